@@ -1,0 +1,71 @@
+// backend.hpp — the one interface every compute backend implements (BabelStream's Stream, reduced to the
+// verbs of the Cliffs time step). All calls block: when a call returns, its results are in place.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace scarp {
+
+// Geometry and fixed parameters of one grid, as the sweeps need them.
+struct SweepGeometry {
+  int nx = 0, ny = 0;          // nodes along x and y (x fastest in every 2-D array)
+  std::vector<double> s1;      // x spacing, m: s1[j*(nx-1) + i] = distance node (i,j) -> (i+1,j); i<nx-1 (empty if nx<=2)
+  std::vector<double> s2;      // y spacing, m: s2[j] = distance row j -> j+1; j<ny-1 (empty if ny<=2)
+  std::vector<double> zeta;    // curvature factor of the y-sweep per row j, 1/m; ny values (empty if ny<=2)
+  double dt = 0;               // time step, s
+  double ground = 0;           // h_min, minimal flow depth, m (> 0)
+  double crough = 0;           // friction coefficient n^2
+  bool xrun() const { return nx > 2; }
+  bool yrun() const { return ny > 2; }
+  // Lines of each sweep (numerics.md §3.1): x-sweep rows and y-sweep columns, 0-based.
+  int first_row() const { return ny > 2 ? 1 : 0; }
+  int last_row() const { return ny > 2 ? ny - 2 : 0; }
+  int first_column() const { return nx > 2 ? 1 : 0; }
+  int last_column() const { return nx > 2 ? nx - 2 : 0; }
+};
+
+// The model state of one grid on the host. Every array has nx*ny values, node (i,j) at j*nx + i.
+struct State {
+  std::vector<double> dep;     // still-water depth, m: positive below datum, negative = land elevation
+  std::vector<double> cel;     // celerity sqrt(g h) of the flow depth h, m/s; <= celmin means dry
+  std::vector<double> xvel;    // velocity along x / east, m/s
+  std::vector<double> yvel;    // velocity along y / north, m/s
+  std::vector<double> hmax;    // running maximum of cel since the first step, m/s
+  std::vector<double> velmax;  // running maximum of xvel^2 + yvel^2, m^2/s^2
+  void resize(size_t n) {
+    for (auto* a : {&dep, &cel, &xvel, &yvel, &hmax, &velmax}) a->assign(n, 0.0);
+  }
+};
+
+enum class Direction { x, y };
+
+// Boundary forcing of one sweep: for every line (row j in the x-sweep, column i in the y-sweep) the
+// 3-vector (u east, v north, eta) at its low end (west/south: `low`) and high end (east/north: `high`),
+// index line*3 + component. Null pointers mean still water (all zero).
+struct SweepForcing {
+  const double* low = nullptr;
+  const double* high = nullptr;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  // Copies the whole state (dep included) to the backend.
+  virtual void upload(const State& state) = 0;
+  // Copies cel, xvel, yvel, hmax and velmax back (dep never changes during a run).
+  virtual void download(State& state) = 0;
+  // One 1-D sweep of every line in direction `dir` (numerics.md §7/§14).
+  virtual void sweep(Direction dir, const SweepForcing& forcing) = 0;
+  // Max-wave tracking after both sweeps (numerics.md §8).
+  virtual void update_max() = 0;
+};
+
+// Backends compiled into this binary, reference first.
+std::vector<std::string> available_backends();
+// Makes a backend by name ("openmp", ...); throws std::invalid_argument naming the choices.
+std::unique_ptr<Backend> make_backend(const std::string& name, const SweepGeometry& geometry);
+
+}  // namespace scarp

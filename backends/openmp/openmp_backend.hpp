@@ -1,0 +1,30 @@
+// openmp_backend.hpp — the reference backend: the kernels/ passes run line by line, one line per OpenMP
+// iteration, with the line's scratch in a per-thread buffer (cache-resident).
+#pragma once
+
+#include "../backend.hpp"
+
+namespace scarp {
+
+class OpenMPBackend final : public Backend {
+ public:
+  explicit OpenMPBackend(const SweepGeometry& geometry);
+  std::string name() const override { return "openmp"; }
+  void upload(const State& state) override;
+  void download(State& state) override;
+  void sweep(Direction dir, const SweepForcing& forcing) override;
+  void update_max() override;
+
+ private:
+  // Scratch of one line for one thread: post-front state and flag bytes, max(nx, ny) entries each.
+  struct LineScratch {
+    std::vector<double> c, u, v;
+    std::vector<unsigned char> flags;
+  };
+  SweepGeometry geo_;
+  State s_;                         // the state, owned by the backend
+  std::vector<double> zeros_;       // curvature factor of the x-sweep (none): max(nx,ny) zeros
+  std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once
+};
+
+}  // namespace scarp

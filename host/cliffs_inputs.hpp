@@ -1,0 +1,86 @@
+// cliffs_inputs.hpp — Cliffs' initial-condition files (numerics.md §4) and boundary-input files (§5).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "grid.hpp"
+
+namespace scarp {
+
+// locate() of numerics.md §4.3 on a strictly increasing array: returns the 0-based left bracket index ip and
+// the weight w of xx[ip] (value = f[ip]*w + f[ip+1]*(1-w)); w = 0.5 when xx has one value.
+struct Bracket {
+  int ip = 0;
+  double w = 0.5;
+};
+Bracket locate(const std::vector<double>& xx, double xp);
+
+// ---- Initial conditions -------------------------------------------------------------------------------
+// One IC field on its source lattice, one time record, values widened from float32 (below -1e10 -> 0).
+struct IcField {
+  std::string path;
+  std::vector<double> values;  // (nx_src * ny_src), x fastest
+};
+struct InitialConditions {
+  std::vector<double> xs, ys, ts;  // source lattice and record times (from the primary file)
+  int record = 0;                  // 0-based record used
+  std::optional<IcField> h, u, v;  // present files
+  std::string primary;             // primary file path
+  // Log figures (numerics.md §9.4): max and min of each field, -99999 when absent.
+  double max_u = -99999, max_v = -99999, max_h = -99999, min_u = -99999, min_v = -99999, min_h = -99999;
+};
+
+// Which IC files exist for prefix `base` (= srcdir + aprefix): base_h.nc, base_u.nc, base_v.nc.
+// Reads them at the record chosen by §4.1 (boundary start time `t_start`, or the first record if none).
+// Returns nullopt when none of the three exists.
+std::optional<InitialConditions> read_initial_conditions(const std::string& base, std::optional<double> t_start);
+
+// Adds the interpolation I[q] of a source field onto the grid's nodes to `target` (nx*ny), §4.3.
+void add_interpolated(const InitialConditions& ic, const std::vector<double>& q, const Grid& grid,
+                      std::vector<double>& target, double sign = 1.0);
+
+// ---- Boundary input -----------------------------------------------------------------------------------
+// One side's boundary series: vals(tim, uvq, pnt) with components (u east, v north, eta).
+struct BoundarySide {
+  std::string path;
+  int points = 0;
+  std::vector<double> vals;  // [record][component][point]
+  std::vector<double> time;  // record times, s
+  double at(int rec, int comp, int pnt) const {
+    return vals[(static_cast<size_t>(rec) * 3 + comp) * points + pnt];
+  }
+};
+
+// The boundary input of one grid and its time stepping (§5.2, §5.3).
+class BoundaryInput {
+ public:
+  // Reads base_<stem>_{west,east,south,north}.nc for the active sweeps and finds the start record with the
+  // still-sea threshold cuke. Throws Error on a missing file, a layout mismatch or a signal below threshold.
+  BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double cuke);
+
+  double start_time() const { return time_[static_cast<size_t>(start_record_)]; }
+  int start_record() const { return start_record_; }  // 0-based
+  int records() const { return records_; }
+  bool active() const { return active_; }
+  const std::vector<std::string>& files() const { return files_; }
+
+  // Advances the forcing to time t (§5.3 step 1). Returns true if the input ended in this call.
+  bool advance(double t);
+  // Fills the forcing of the x-sweep (west, east: per row j, 3 values) and the y-sweep (south, north: per
+  // column i) at time t, interpolated in time; zeros once the input is inactive.
+  void fill(double t, std::vector<double>& west, std::vector<double>& east, std::vector<double>& south,
+            std::vector<double>& north) const;
+
+ private:
+  std::optional<BoundarySide> west_, east_, south_, north_;
+  std::vector<double> time_;
+  std::vector<std::string> files_;
+  int records_ = 0;
+  int start_record_ = 0;
+  int irec_ = 0;  // 0-based current upper record
+  bool active_ = true;
+};
+
+}  // namespace scarp

@@ -1,0 +1,313 @@
+// cliffs_outputs.cpp — writers of Cliffs' output files.
+#include "cliffs_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "../kernels/portable.h"
+#include "cliffs_inputs.hpp"
+#include "error.hpp"
+
+namespace scarp {
+
+namespace {
+
+const float kFill = -1e32f;           // Cliffs' mask value (float32 -1e32)
+const double kFillDouble = -1e32f;    // its double widening, used in the gauge file
+const char* kNameAtt = "name";  // Cliffs names its descriptive attribute "name" (file sizes match the original)
+
+std::string x_name(const Grid& g) { return g.spherical ? "lon" : "xxx"; }
+std::string y_name(const Grid& g) { return g.spherical ? "lat" : "yyy"; }
+
+double eta_of(const State& s, const std::vector<double>& dep, size_t k) {
+  return (s.cel[k] * s.cel[k]) / SCARP_G - dep[k];
+}
+
+}  // namespace
+
+// ---- Screenshots ----------------------------------------------------------------------------------------
+
+ScreenshotWriter::ScreenshotWriter(const std::string& out, const Grid& grid, long lonsub, long latsub)
+    : grid_(grid), lonsub_(grid.nx <= 2 ? 1 : lonsub), latsub_(grid.ny <= 2 ? 1 : latsub),
+      has_u_(grid.nx > 2), has_v_(grid.ny > 2) {
+  for (int i = 0; i < grid.nx; i += static_cast<int>(lonsub_)) is_.push_back(i);
+  for (int j = 0; j < grid.ny; j += static_cast<int>(latsub_)) js_.push_back(j);
+  std::vector<double> xs, ys;
+  for (int i : is_) xs.push_back(grid.x[i]);
+  for (int j : js_) ys.push_back(grid.y[j]);
+  auto create = [&](Out& o, const std::string& path, const char* var, const char* long_name, const char* units) {
+    o.file = NcFile(path, NcFile::Mode::create_classic);
+    files_.push_back(path);
+    int dx = o.file.def_dim(x_name(grid), xs.size());
+    int dy = o.file.def_dim(y_name(grid), ys.size());
+    int dt = o.file.def_dim("time", 0);
+    int vx = o.file.def_var(x_name(grid), NC_DOUBLE, {dx});
+    int vy = o.file.def_var(y_name(grid), NC_DOUBLE, {dy});
+    o.time_var = o.file.def_var("time", NC_DOUBLE, {dt});
+    o.data_var = o.file.def_var(var, NC_FLOAT, {dt, dy, dx});
+    o.file.put_att(vx, kNameAtt, grid.spherical ? "subset_longitude" : "subset_x");
+    o.file.put_att(vx, "units", grid.spherical ? "degrees_east" : "meters");
+    o.file.put_att(vy, kNameAtt, grid.spherical ? "subset_latitude" : "subset_y");
+    o.file.put_att(vy, "units", grid.spherical ? "degrees_north" : "meters");
+    o.file.put_att(o.time_var, kNameAtt, "time");
+    o.file.put_att(o.time_var, "units", "seconds");
+    o.file.put_att(o.data_var, kNameAtt, long_name);
+    o.file.put_att(o.data_var, "units", units);
+    o.file.enddef();
+    o.file.write_double(vx, {0}, {xs.size()}, xs.data());
+    o.file.write_double(vy, {0}, {ys.size()}, ys.data());
+  };
+  create(h_, out + "_sea_h.nc", "ha", "Surface Displacement", "meters");
+  if (has_u_) create(u_, out + "_sea_u.nc", "ua", "U (zonal) Velocity", "meters/second");
+  if (has_v_) create(v_, out + "_sea_v.nc", "va", "V (meridional) Velocity", "meters/second");
+  buf_.resize(is_.size() * js_.size());
+}
+
+void ScreenshotWriter::write(double t, const State& s, double celmin) {
+  const std::vector<size_t> start = {record_, 0, 0}, count = {1, js_.size(), is_.size()};
+  auto put = [&](Out& o, auto value) {
+    size_t n = 0;
+    for (int j : js_)
+      for (int i : is_) {
+        const size_t k = grid_.at(i, j);
+        buf_[n++] = s.cel[k] > celmin ? static_cast<float>(value(k)) : kFill;
+      }
+    o.file.write_double(o.time_var, {record_}, {1}, &t);
+    o.file.write_float(o.data_var, start, count, buf_.data());
+    o.file.sync();
+  };
+  put(h_, [&](size_t k) { return eta_of(s, s.dep, k); });
+  last_max_ = *std::max_element(buf_.begin(), buf_.end());
+  if (has_u_) put(u_, [&](size_t k) { return s.xvel[k]; });
+  if (has_v_) put(v_, [&](size_t k) { return s.yvel[k]; });
+  ++record_;
+}
+
+// ---- Gauges ---------------------------------------------------------------------------------------------
+
+GaugeWriter::GaugeWriter(const std::string& out, const Grid& grid, const std::vector<std::pair<int, int>>& gauges)
+    : grid_(grid), file_(out + "_gages.nc", NcFile::Mode::create_classic) {
+  std::vector<double> gx, gy;
+  for (auto [I, J] : gauges) {
+    nodes_.push_back(grid.at(I - 1, J - 1));
+    gx.push_back(grid.x[static_cast<size_t>(I - 1)]);
+    gy.push_back(grid.y[static_cast<size_t>(J - 1)]);
+  }
+  int dp = file_.def_dim("point", gauges.size());
+  int dt = file_.def_dim("time", 0);
+  int vx = file_.def_var(x_name(grid), NC_DOUBLE, {dp});
+  int vy = file_.def_var(y_name(grid), NC_DOUBLE, {dp});
+  time_var_ = file_.def_var("time", NC_DOUBLE, {dt});
+  gage_var_ = file_.def_var("gage", NC_DOUBLE, {dt, dp});
+  if (grid.nx > 2) u_var_ = file_.def_var("u", NC_DOUBLE, {dt, dp});
+  if (grid.ny > 2) v_var_ = file_.def_var("v", NC_DOUBLE, {dt, dp});
+  file_.put_att(gage_var_, kNameAtt, "wave elevation at the gage");
+  file_.put_att(gage_var_, "units", "meters");
+  if (u_var_ >= 0) {
+    file_.put_att(u_var_, kNameAtt, "x (zonal) velocity");
+    file_.put_att(u_var_, "units", "m/s");
+  }
+  if (v_var_ >= 0) {
+    file_.put_att(v_var_, kNameAtt, "y (meridional) velocity");
+    file_.put_att(v_var_, "units", "m/s");
+  }
+  file_.put_att(vx, kNameAtt, grid.spherical ? "longitude" : "x-axis");
+  file_.put_att(vx, "units", grid.spherical ? "degrees_east" : "meters");
+  file_.put_att(vy, kNameAtt, grid.spherical ? "latitude" : "y-axis");
+  file_.put_att(vy, "units", grid.spherical ? "degrees_north" : "meters");
+  file_.put_att(time_var_, kNameAtt, "time");
+  file_.put_att(time_var_, "units", "seconds");  // the original writes 35 garbage bytes here (§9.2)
+  file_.put_att(NC_GLOBAL, "model", "Cliffs");
+  file_.enddef();
+  file_.write_double(vx, {0}, {gx.size()}, gx.data());
+  file_.write_double(vy, {0}, {gy.size()}, gy.data());
+  buf_.resize(nodes_.size());
+}
+
+void GaugeWriter::write(double t, const State& s, double celmin) {
+  const std::vector<size_t> start = {record_, 0}, count = {1, nodes_.size()};
+  file_.write_double(time_var_, {record_}, {1}, &t);
+  for (size_t g = 0; g < nodes_.size(); ++g)
+    buf_[g] = s.cel[nodes_[g]] > celmin ? eta_of(s, s.dep, nodes_[g]) : kFillDouble;
+  file_.write_double(gage_var_, start, count, buf_.data());
+  if (u_var_ >= 0) {
+    for (size_t g = 0; g < nodes_.size(); ++g) buf_[g] = s.xvel[nodes_[g]];
+    file_.write_double(u_var_, start, count, buf_.data());
+  }
+  if (v_var_ >= 0) {
+    for (size_t g = 0; g < nodes_.size(); ++g) buf_[g] = s.yvel[nodes_[g]];
+    file_.write_double(v_var_, start, count, buf_.data());
+  }
+  file_.sync();
+  ++record_;
+}
+
+// ---- Max wave -------------------------------------------------------------------------------------------
+
+MaxwaveWriter::MaxwaveWriter(const std::string& out, const Grid& grid)
+    : grid_(grid), file_(out + "_maxwave.nc", NcFile::Mode::create_classic) {
+  int dx = file_.def_dim(x_name(grid), static_cast<size_t>(grid.nx));
+  int dy = file_.def_dim(y_name(grid), static_cast<size_t>(grid.ny));
+  int vx = file_.def_var(x_name(grid), NC_DOUBLE, {dx});
+  int vy = file_.def_var(y_name(grid), NC_DOUBLE, {dy});
+  e_var_ = file_.def_var("MaxE", NC_FLOAT, {dy, dx});
+  v_var_ = file_.def_var("MaxV", NC_FLOAT, {dy, dx});
+  file_.put_att(e_var_, kNameAtt, "Maximal Water Elevation");
+  file_.put_att(e_var_, "units", "m");
+  file_.put_att(v_var_, kNameAtt, "Maximal Current");
+  file_.put_att(v_var_, "units", "m/s");
+  file_.put_att(vx, kNameAtt, grid.spherical ? "longitude" : "x-axis");
+  file_.put_att(vx, "units", grid.spherical ? "degrees East" : "meters");
+  file_.put_att(vy, kNameAtt, grid.spherical ? "latitude" : "y-axis");
+  file_.put_att(vy, "units", grid.spherical ? "degrees North" : "meters");
+  file_.enddef();
+  file_.write_double(vx, {0}, {grid.x.size()}, grid.x.data());
+  file_.write_double(vy, {0}, {grid.y.size()}, grid.y.data());
+  e_.resize(grid.size());
+  v_.resize(grid.size());
+}
+
+void MaxwaveWriter::write(const State& s, const std::vector<double>& dep, double celmin) {
+  for (size_t k = 0; k < grid_.size(); ++k) {
+    const bool wet = s.hmax[k] > celmin;
+    e_[k] = wet ? static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G - dep[k]) : kFill;
+    v_[k] = wet ? static_cast<float>(std::sqrt(s.velmax[k])) : kFill;
+  }
+  const std::vector<size_t> start = {0, 0}, count = {static_cast<size_t>(grid_.ny), static_cast<size_t>(grid_.nx)};
+  file_.write_float(e_var_, start, count, e_.data());
+  file_.write_float(v_var_, start, count, v_.data());
+  file_.sync();
+}
+
+// ---- Child feeds ----------------------------------------------------------------------------------------
+
+ChildFeed::ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc,
+                     const Grid& parent, double cuke, double hmin)
+    : name_(name), xc_(xc), yc_(yc), parent_(parent), cuke_(cuke), hmin_(hmin) {
+  if (xc.front() < parent.x.front() || xc.back() > parent.x.back() || yc.front() < parent.y.front() ||
+      yc.back() > parent.y.back())
+    throw Error("nested grid '" + name + "' is not inside its parent grid " + parent.path);
+  Bracket b;
+  b = locate(parent.y, yc.front()); S_j_ = b.ip; S_w_ = b.w;
+  b = locate(parent.y, yc.back());  N_j_ = b.ip; N_w_ = b.w;
+  b = locate(parent.x, xc.front()); W_i_ = b.ip; W_w_ = b.w;
+  b = locate(parent.x, xc.back());  E_i_ = b.ip; E_w_ = b.w;
+  for (double x : xc) {
+    b = locate(parent.x, x);
+    SN_i_.push_back(b.ip);
+    SN_w_.push_back(b.w);
+  }
+  for (double y : yc) {
+    b = locate(parent.y, y);
+    WE_j_.push_back(b.ip);
+    WE_w_.push_back(b.w);
+  }
+}
+
+bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
+  if (arrived_) return true;
+  const double tenth = static_cast<double>(0.1f);
+  for (int k = WE_j_.front(); k <= WE_j_.back() + 1 && !arrived_; ++k) {
+    for (int i = SN_i_.front(); i <= SN_i_.back() + 1; ++i) {
+      const size_t n = parent_.at(i, k);
+      if (!(dep[n] > hmin_)) continue;
+      const double c = s.cel[n];
+      if (std::fabs((c * c) / SCARP_G - dep[n]) > tenth * cuke_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > cuke_) {
+        arrived_ = true;
+        break;
+      }
+    }
+  }
+  return arrived_;
+}
+
+void ChildFeed::value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const {
+  const size_t n = parent_.at(i, k);
+  if (dep[n] > hmin_) {
+    const double c = s.cel[n];
+    out[0] = w * s.xvel[n];
+    out[1] = w * s.yvel[n];
+    out[2] = w * ((c * c) / SCARP_G - dep[n]);
+  } else {
+    out[0] = out[1] = out[2] = 0.0;
+  }
+}
+
+void ChildFeed::sides(const State& s, const std::vector<double>& dep, std::vector<double>& west,
+                      std::vector<double>& east, std::vector<double>& south, std::vector<double>& north) const {
+  double a[3], b[3];
+  // West/east: a column value per parent row, then interpolation along the child's rows.
+  auto column_side = [&](int ic, double wc, std::vector<double>& out) {
+    const int k0 = WE_j_.front(), k1 = WE_j_.back() + 1;
+    std::vector<double> col(static_cast<size_t>(k1 - k0 + 1) * 3);
+    for (int k = k0; k <= k1; ++k) {
+      value(s, dep, ic, k, wc, a);
+      value(s, dep, ic + 1, k, 1.0 - wc, b);
+      for (int c = 0; c < 3; ++c) col[static_cast<size_t>(k - k0) * 3 + c] = a[c] + b[c];
+    }
+    out.resize(yc_.size() * 3);
+    for (size_t q = 0; q < yc_.size(); ++q) {
+      const size_t r = static_cast<size_t>(WE_j_[q] - k0);
+      for (int c = 0; c < 3; ++c)
+        out[q * 3 + c] = col[r * 3 + c] * WE_w_[q] + col[(r + 1) * 3 + c] * (1.0 - WE_w_[q]);
+    }
+  };
+  auto row_side = [&](int kr, double wr, std::vector<double>& out) {
+    const int i0 = SN_i_.front(), i1 = SN_i_.back() + 1;
+    std::vector<double> row(static_cast<size_t>(i1 - i0 + 1) * 3);
+    for (int i = i0; i <= i1; ++i) {
+      value(s, dep, i, kr, wr, a);
+      value(s, dep, i, kr + 1, 1.0 - wr, b);
+      for (int c = 0; c < 3; ++c) row[static_cast<size_t>(i - i0) * 3 + c] = a[c] + b[c];
+    }
+    out.resize(xc_.size() * 3);
+    for (size_t p = 0; p < xc_.size(); ++p) {
+      const size_t r = static_cast<size_t>(SN_i_[p] - i0);
+      for (int c = 0; c < 3; ++c)
+        out[p * 3 + c] = row[r * 3 + c] * SN_w_[p] + row[(r + 1) * 3 + c] * (1.0 - SN_w_[p]);
+    }
+  };
+  column_side(W_i_, W_w_, west);
+  column_side(E_i_, E_w_, east);
+  row_side(S_j_, S_w_, south);
+  row_side(N_j_, N_w_, north);
+}
+
+FeedWriter::FeedWriter(const std::string& out, const ChildFeed& child) {
+  const char* names[4] = {"west", "east", "south", "north"};
+  for (int s = 0; s < 4; ++s) {
+    Side& side = sides_[s];
+    side.points = s < 2 ? child.l() : child.m();
+    side.file = NcFile(out + "_" + child.name() + "_" + names[s] + ".nc", NcFile::Mode::create_classic);
+    int dp = side.file.def_dim("pnt", static_cast<size_t>(side.points));
+    int dc = side.file.def_dim("uvq", 3);
+    int dt = side.file.def_dim("tim", 0);
+    side.vals = side.file.def_var("vals", NC_DOUBLE, {dt, dc, dp});
+    side.time = side.file.def_var("time", NC_DOUBLE, {dt});
+    side.file.enddef();
+  }
+}
+
+std::vector<std::string> FeedWriter::files() const {
+  std::vector<std::string> f;
+  for (const auto& s : sides_) f.push_back(s.file.path());
+  return f;
+}
+
+void FeedWriter::write(double t, const std::vector<double>& west, const std::vector<double>& east,
+                       const std::vector<double>& south, const std::vector<double>& north) {
+  const std::vector<double>* data[4] = {&west, &east, &south, &north};
+  for (int s = 0; s < 4; ++s) {
+    Side& side = sides_[s];
+    const size_t np = static_cast<size_t>(side.points);
+    buf_.resize(3 * np);
+    for (size_t p = 0; p < np; ++p)
+      for (int c = 0; c < 3; ++c) buf_[static_cast<size_t>(c) * np + p] = (*data[s])[p * 3 + c];  // (uvq, pnt)
+    side.file.write_double(side.time, {record_}, {1}, &t);
+    side.file.write_double(side.vals, {record_, 0, 0}, {1, 3, np}, buf_.data());
+    side.file.sync();
+  }
+  ++record_;
+}
+
+}  // namespace scarp

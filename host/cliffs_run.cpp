@@ -1,0 +1,242 @@
+// cliffs_run.cpp — the Cliffs program flow (numerics.md §6) on a scarp backend.
+#include "cliffs_run.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "../kernels/portable.h"
+#include "cliffs_inputs.hpp"
+#include "cliffs_outputs.hpp"
+#include "cliffs_params.hpp"
+#include "error.hpp"
+#include "grid.hpp"
+#include "progress.hpp"
+#include "solver.hpp"
+
+namespace scarp {
+
+namespace {
+
+std::string now_text() {
+  std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&t));
+  return buf;
+}
+
+// Split at the last '/': (directory including '/', rest).
+std::pair<std::string, std::string> split_last_slash(const std::string& s) {
+  size_t k = s.find_last_of('/');
+  if (k == std::string::npos) return {"", s};
+  return {s.substr(0, k + 1), s.substr(k + 1)};
+}
+
+std::pair<double, double> spacing_range(const std::vector<double>& s) {
+  if (s.empty()) return {0, 0};
+  auto [lo, hi] = std::minmax_element(s.begin(), s.end());
+  return {*lo, *hi};
+}
+
+}  // namespace
+
+CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
+  const auto& a = opt.args;
+  if (a.size() < 5)
+    throw Error("usage: scarp cliffs OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]");
+  auto [outdir, casetitle] = split_last_slash(a[0]);
+  if (casetitle.empty()) throw Error("argument 1 '" + a[0] + "': the case title after the last '/' is empty");
+  const std::string srcdir = a[1], bprefix = a[2], aprefix = a[3];
+  std::string notes;
+  for (size_t k = 5; k < a.size(); ++k) notes += (k > 5 ? " " : "") + a[k];
+  const std::string out = outdir + casetitle;
+  if (bprefix == "0" && aprefix == "0") throw Error("no input of any kind (BPREFIX and APREFIX are both 0)");
+
+  // Inputs first: every check that can fail does so before an output file exists.
+  CliffsParams P = read_cliffs_params(a[4]);
+  Grid grid = read_cliffs_grid(P.indir + P.master_grid, P.spherical());
+  if (!P.children.empty() && (grid.nx < 3 || grid.ny < 3))
+    throw Error(P.file + ": nested grids need a 2-D master grid (nesting in 1-D is not permitted)");
+  for (auto [I, J] : P.gauges)
+    if (I < 1 || I > grid.nx || J < 1 || J > grid.ny)
+      throw Error(P.file + ": gauge (" + std::to_string(I) + ", " + std::to_string(J) + ") is outside the grid (1.." +
+                  std::to_string(grid.nx) + ", 1.." + std::to_string(grid.ny) + ")");
+  std::vector<ChildFeed> children;
+  for (const auto& line : P.children) {
+    std::vector<double> xc, yc;
+    read_cliffs_lattice(P.indir + line, xc, yc);
+    children.emplace_back(cliffs_child_name(line), xc, yc, grid, P.cuke, P.ground);
+  }
+  // Walls (§3.3): before the initial conditions.
+  if (P.itopo == 0)
+    for (double& d : grid.dep)
+      if (d <= P.dwall) d = -999.0;
+
+  std::optional<BoundaryInput> bnd;
+  if (bprefix != "0") bnd.emplace(srcdir + bprefix, P.master_stem(), grid, P.cuke);
+  std::optional<InitialConditions> ic;
+  if (aprefix != "0") {
+    ic = read_initial_conditions(srcdir + aprefix,
+                                 bnd ? std::optional<double>(bnd->start_time()) : std::nullopt);
+    if (!ic && !bnd)
+      throw Error(srcdir + aprefix + "_{h,u,v}.nc: no initial-condition file found and no boundary input");
+  }
+  const bool freeze = bnd && P.freeze_flag == 0 && bnd->records() >= 2;
+  double t = bnd ? bnd->start_time() : (ic ? ic->ts.front() : 0.0);
+
+  // Initial state (§4.2).
+  State s;
+  s.resize(grid.size());
+  s.cel = grid.dep;
+  if (ic && ic->u) add_interpolated(*ic, ic->u->values, grid, s.xvel);
+  if (ic && ic->v) add_interpolated(*ic, ic->v->values, grid, s.yvel);
+  if (ic && ic->h) {
+    if (P.quake == 1)
+      add_interpolated(*ic, ic->h->values, grid, grid.dep, -1.0);  // bottom deformation: dep + I[-eta0]
+    else
+      add_interpolated(*ic, ic->h->values, grid, s.cel);  // surface deformation: cel + I[eta0]
+  }
+  for (double& c : s.cel) c = celerity_of_depth(c, P.ground);
+  s.dep = grid.dep;
+
+  Solver solver(grid, P.dt, P.ground, P.crough, opt.backend);
+  const double celmin = solver.celmin();
+  solver.set_state(s);
+
+  // Outputs. On any failure from here on, every file created is removed.
+  std::vector<std::string> created;
+  CliffsRunSummary summary;
+  std::ofstream log(out + "_log.txt");
+  if (!log) throw Error(out + "_log.txt: cannot create the log (does the directory '" + outdir + "' exist?)");
+  std::printf("*%s_log.txt*\n", out.c_str());
+  created.push_back(out + "_log.txt");
+  try {
+    log << "scarp " << SCARP_VERSION << " (Cliffs mode), started " << now_text() << "\n" << notes << "\n";
+    log << "backend " << solver.backend().name() << ", threads " << omp_get_max_threads() << "\n";
+    log << fmt::format("parameters {}: {} grid {}, {} nested; cuke {} ground {} crough {} itopo {} dwall {} dt {} "
+                       "steps {} quake {} freeze-flag {} seaout {} lonsub {} latsub {} bndout {} maxout {} gauges {}\n",
+                       P.file, P.spherical() ? "spherical" : "Cartesian", P.master_grid, P.children.size(), P.cuke,
+                       P.ground, P.crough, P.itopo, P.dwall, P.dt, P.steps_total, P.quake, P.freeze_flag, P.seaout,
+                       P.lonsub, P.latsub, P.bndout, P.maxout, P.gauges.size());
+    log << fmt::format("grid {} x {}\n", grid.nx, grid.ny);
+    auto [s1lo, s1hi] = spacing_range(solver.geometry().s1);
+    auto [s2lo, s2hi] = spacing_range(solver.geometry().s2);
+    log << fmt::format("x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m\n", s1lo, s1hi, s2lo, s2hi);
+    if (bnd) {
+      for (auto& f : bnd->files()) log << "boundary input " << f << "\n";
+      log << fmt::format("boundary threshold exceeded at record {} of {}, t0 = {}\n", bnd->start_record() + 1,
+                         bnd->records(), bnd->start_time());
+    }
+    if (aprefix != "0") {
+      for (const char* c : {"_h.nc", "_u.nc", "_v.nc"}) {
+        std::string p = srcdir + aprefix + c;
+        bool found = ic && ((ic->h && ic->h->path == p) || (ic->u && ic->u->path == p) || (ic->v && ic->v->path == p));
+        log << "initial condition " << p << (found ? "" : " not found") << "\n";
+      }
+      if (ic) {
+        log << fmt::format("IC record {} at time {} applied at {}\n", ic->record + 1, ic->ts[static_cast<size_t>(ic->record)], t);
+        log << fmt::format("Max initial u/v/q {:.16E} {} {:.16E}\n", ic->max_u, ic->max_v, ic->max_h);
+        log << fmt::format("Min initial u/v/q {:.16E} {} {:.16E}\n", ic->min_u, ic->min_v, ic->min_h);
+      }
+    }
+
+    std::vector<std::unique_ptr<FeedWriter>> feeds;
+    for (auto& c : children) {
+      feeds.push_back(std::make_unique<FeedWriter>(out, c));
+      for (auto& f : feeds.back()->files()) created.push_back(f);
+    }
+    MaxwaveWriter maxwave(out, grid);
+    created.push_back(maxwave.file());
+    std::unique_ptr<ScreenshotWriter> shots;
+    if (P.seaout <= P.steps_total) {
+      shots = std::make_unique<ScreenshotWriter>(out, grid, P.lonsub, P.latsub);
+      for (auto& f : shots->files()) created.push_back(f);
+      shots->write(t, solver.state(), celmin);
+      log << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots->records(), t, shots->last_max_elevation());
+    }
+    std::unique_ptr<GaugeWriter> gauges;
+    if (!P.gauges.empty()) {
+      gauges = std::make_unique<GaugeWriter>(out, grid, P.gauges);
+      created.push_back(gauges->file());
+      gauges->write(t, solver.state(), celmin);
+    }
+    std::vector<double> fw, fe, fs, fn;  // child feed sides, reused
+    auto feed_children = [&](double time) {
+      for (size_t c = 0; c < children.size(); ++c) {
+        bool was = children[c].arrived();
+        if (!children[c].test_arrival(solver.state(), solver.state().dep)) continue;
+        if (!was) log << fmt::format("reached child grid {} at t = {} s\n", c + 1, time);
+        children[c].sides(solver.state(), solver.state().dep, fw, fe, fs, fn);
+        feeds[c]->write(time, fw, fe, fs, fn);
+      }
+    };
+    if (!children.empty()) feed_children(t);
+
+    // Forcing buffers: per row (west/east) and per column (south/north), 3 values each.
+    std::vector<double> west(3 * static_cast<size_t>(grid.ny)), east(west.size());
+    std::vector<double> south(3 * static_cast<size_t>(grid.nx)), north(south.size());
+    summary.volume_start = water_volume(grid, solver.state(), celmin);
+    Progress progress(opt.quiet, P.steps_total, t, P.dt);
+    const auto t_begin = std::chrono::steady_clock::now();
+    long istep = 0;
+    for (istep = 1; istep <= P.steps_total; ++istep) {
+      t = t + P.dt;  // accumulated, never recomputed (§6.2)
+      bool forcing_on = false;
+      if (bnd) {
+        if (bnd->advance(t)) {
+          log << "bndr feed ended at step " << istep << "\n";
+          if (freeze) break;  // the rest of this step is skipped (quirk 9)
+        }
+        forcing_on = bnd->active();
+        if (forcing_on) bnd->fill(t, west, east, south, north);
+      }
+      SweepForcing fx, fy;
+      if (forcing_on) {
+        fx = {west.data(), east.data()};
+        fy = {south.data(), north.data()};
+      }
+      solver.step(fx, fy);
+      if (!children.empty() && istep % P.bndout == 0) feed_children(t);
+      if (shots && istep % P.seaout == 0) {
+        shots->write(t, solver.state(), celmin);
+        log << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots->records(), t,
+                           shots->last_max_elevation());
+      }
+      if (gauges && istep % P.gout == 0) gauges->write(t, solver.state(), celmin);
+      if (istep % P.maxout == 0) maxwave.write(solver.state(), solver.state().dep, celmin);
+      progress.update(istep, t, static_cast<double>(grid.size()));
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+    maxwave.write(solver.state(), solver.state().dep, celmin);
+    progress.finish();
+    summary.steps = solver.steps();
+    summary.t_end = t;
+    summary.wall_seconds = wall;
+    summary.node_steps_per_second = wall > 0 ? static_cast<double>(grid.size()) * summary.steps / wall : 0;
+    summary.volume_end = water_volume(grid, solver.state(), celmin);
+    log << fmt::format("end at t = {} s after {} steps; {:.3f} s in the time loop, {:.4g} node-steps/s\n", t,
+                       summary.steps, wall, summary.node_steps_per_second);
+    log << fmt::format("water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", summary.volume_start,
+                       summary.volume_end,
+                       summary.volume_start > 0 ? (summary.volume_end - summary.volume_start) / summary.volume_start : 0.0);
+    log << "finished " << now_text() << "\n";
+  } catch (const std::exception& e) {
+    log << "error: " << e.what() << "\n";
+    log.close();
+    for (size_t k = 1; k < created.size(); ++k) std::remove(created[k].c_str());  // keep the log with the error
+    throw;
+  }
+  summary.outputs = created;
+  return summary;
+}
+
+}  // namespace scarp

@@ -1,0 +1,28 @@
+// cliffs_run.hpp — `scarp cliffs`: the original program's command line, parameter file, inputs and outputs
+// (numerics.md §2–§10), run on a scarp backend.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace scarp {
+
+struct CliffsRunOptions {
+  std::vector<std::string> args;  // Cliffs' own arguments: OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes]
+  std::string backend = "openmp";
+  bool quiet = false;             // no progress line
+};
+
+struct CliffsRunSummary {
+  long steps = 0;                // steps computed
+  double t_end = 0;              // model time at the end, s
+  double wall_seconds = 0;       // time spent in the time loop, s
+  double node_steps_per_second = 0;
+  double volume_start = 0, volume_end = 0;  // water volume sum(h*area) over wet nodes, m^3 (1-D: m^2)
+  std::vector<std::string> outputs;         // files written
+};
+
+// Runs one Cliffs case. Throws scarp::Error on bad input (nothing is left half-written).
+CliffsRunSummary run_cliffs(const CliffsRunOptions& options);
+
+}  // namespace scarp

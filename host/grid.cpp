@@ -1,0 +1,145 @@
+// grid.cpp — grid input and the metric arrays.
+#include "grid.hpp"
+
+#include <cmath>
+
+#include "../kernels/portable.h"
+#include "netcdf.hpp"
+
+namespace scarp {
+
+namespace {
+
+std::vector<double> read_real_variable(const NcFile& f, int varid, const std::string& role) {
+  nc_type t = f.var_type(varid);
+  if (t != NC_FLOAT && t != NC_DOUBLE)
+    throw Error(f.path() + ": variable " + std::to_string(varid + 1) + " ('" + f.var_name(varid) + "', " + role +
+                ") must be float or double");
+  return f.read_double(varid);  // float values widen exactly
+}
+
+void check_increasing(const std::vector<double>& c, const std::string& file, const std::string& name) {
+  for (size_t k = 0; k + 1 < c.size(); ++k) {
+    if (!(c[k + 1] > c[k]))
+      throw Error(file + ": coordinate '" + name + "' is not strictly increasing (values " + std::to_string(k + 1) +
+                  " and " + std::to_string(k + 2) + ")");
+  }
+  for (double v : c)
+    if (!std::isfinite(v)) throw Error(file + ": coordinate '" + name + "' has a non-finite value");
+}
+
+void read_lattice_by_id(const NcFile& f, std::vector<double>& x, std::vector<double>& y, int& nx, int& ny) {
+  if (f.ndims() < 2) throw Error(f.path() + ": a grid file needs 2 dimensions (x, y); it has " + std::to_string(f.ndims()));
+  if (f.nvars() < 2)
+    throw Error(f.path() + ": a grid file needs the variables x, y (and depth); it has " + std::to_string(f.nvars()));
+  nx = static_cast<int>(f.dim_len(0));
+  ny = static_cast<int>(f.dim_len(1));
+  x = read_real_variable(f, 0, "x coordinate");
+  y = read_real_variable(f, 1, "y coordinate");
+  if (x.size() != static_cast<size_t>(nx))
+    throw Error(f.path() + ": x coordinate '" + f.var_name(0) + "' has " + std::to_string(x.size()) +
+                " values but dimension 1 ('" + f.dim_name(0) + "') is " + std::to_string(nx));
+  if (y.size() != static_cast<size_t>(ny))
+    throw Error(f.path() + ": y coordinate '" + f.var_name(1) + "' has " + std::to_string(y.size()) +
+                " values but dimension 2 ('" + f.dim_name(1) + "') is " + std::to_string(ny));
+  check_increasing(x, f.path(), f.var_name(0));
+  check_increasing(y, f.path(), f.var_name(1));
+}
+
+}  // namespace
+
+Grid read_cliffs_grid(const std::string& path, bool spherical) {
+  NcFile f(path, NcFile::Mode::read);
+  Grid g;
+  g.path = path;
+  g.spherical = spherical;
+  read_lattice_by_id(f, g.x, g.y, g.nx, g.ny);
+  if (f.nvars() < 3) throw Error(path + ": no depth variable (variable 3)");
+  auto dims = f.var_dims(2);
+  if (dims.size() != 2 || dims[0] != 1 || dims[1] != 0)
+    throw Error(path + ": depth variable '" + f.var_name(2) + "' must be stored as (" + f.dim_name(1) + ", " +
+                f.dim_name(0) + ")");
+  g.dep = read_real_variable(f, 2, "depth");
+  for (size_t k = 0; k < g.dep.size(); ++k) {
+    if (!std::isfinite(g.dep[k]))
+      throw Error(path + ": depth variable '" + f.var_name(2) + "' has a non-finite value at node (" +
+                  std::to_string(k % g.nx + 1) + ", " + std::to_string(k / g.nx + 1) + ")");
+  }
+  if (f.nvars() > 3) {
+    int last = f.nvars() - 1;
+    if (g.ny <= 2)
+      throw Error(path + ": extra variable '" + f.var_name(last) +
+                  "' (zeta override) needs more than 2 rows; Cliffs crashes here, scarp refuses");
+    auto z = read_real_variable(f, last, "zeta override");
+    if (z.size() < static_cast<size_t>(g.ny))
+      throw Error(path + ": zeta override '" + f.var_name(last) + "' needs " + std::to_string(g.ny) + " values");
+    z.resize(static_cast<size_t>(g.ny));
+    g.zeta_override = z;
+  }
+  return g;
+}
+
+void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::vector<double>& y) {
+  NcFile f(path, NcFile::Mode::read);
+  int nx = 0, ny = 0;
+  read_lattice_by_id(f, x, y, nx, ny);
+}
+
+SweepGeometry make_geometry(const Grid& g, double dt, double ground, double crough) {
+  SweepGeometry s;
+  s.nx = g.nx;
+  s.ny = g.ny;
+  s.dt = dt;
+  s.ground = ground;
+  s.crough = crough;
+  const double pi = SCARP_PI, R = SCARP_EARTH_R;
+  const double beta = (pi * R) / 180.0;
+  if (g.nx > 2) {
+    s.s1.resize(static_cast<size_t>(g.nx - 1) * g.ny);
+    for (int j = 0; j < g.ny; ++j) {
+      const double a = g.spherical ? std::cos((pi / 180.0) * g.y[j]) : 0.0;
+      for (int i = 0; i < g.nx - 1; ++i) {
+        const double dx = g.x[i + 1] - g.x[i];
+        s.s1[static_cast<size_t>(j) * (g.nx - 1) + i] = g.spherical ? a * (beta * dx) : dx;
+      }
+    }
+  }
+  if (g.ny > 2) {
+    s.s2.resize(static_cast<size_t>(g.ny - 1));
+    for (int j = 0; j < g.ny - 1; ++j) {
+      const double dy = g.y[j + 1] - g.y[j];
+      s.s2[j] = g.spherical ? beta * dy : dy;
+    }
+    s.zeta.assign(static_cast<size_t>(g.ny), 0.0);
+    if (g.spherical) {
+      const double f = 0.125 / R;
+      for (int j = 0; j < g.ny; ++j) s.zeta[j] = f * std::tan((pi / 180.0) * g.y[j]);
+    }
+    if (g.zeta_override) s.zeta = *g.zeta_override;
+  }
+  return s;
+}
+
+std::vector<double> node_areas(const Grid& g) {
+  const double pi = SCARP_PI, R = SCARP_EARTH_R;
+  const double beta = (pi * R) / 180.0;
+  auto half_width = [](const std::vector<double>& c, int k) {
+    const int n = static_cast<int>(c.size());
+    if (n == 1) return 1.0;  // a 1-D grid: per unit width
+    const double lo = k > 0 ? c[k] - c[k - 1] : 0.0;
+    const double hi = k < n - 1 ? c[k + 1] - c[k] : 0.0;
+    return 0.5 * (lo + hi);
+  };
+  std::vector<double> a(g.size());
+  for (int j = 0; j < g.ny; ++j) {
+    const double wy = half_width(g.y, j) * ((g.spherical && g.ny > 1) ? beta : 1.0);
+    const double cl = g.spherical ? std::cos((pi / 180.0) * g.y[j]) : 1.0;
+    for (int i = 0; i < g.nx; ++i) {
+      const double wx = half_width(g.x, i) * ((g.spherical && g.nx > 1) ? beta * cl : 1.0);
+      a[g.at(i, j)] = wx * wy;
+    }
+  }
+  return a;
+}
+
+}  // namespace scarp

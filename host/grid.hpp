@@ -1,0 +1,39 @@
+// grid.hpp — a structured grid: coordinates, still-water depth and the metric arrays of the sweeps
+// (numerics.md §2.3, §3).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../backends/backend.hpp"
+
+namespace scarp {
+
+struct Grid {
+  std::string path;           // file it was read from
+  int nx = 0, ny = 0;         // nodes along x (lon) and y (lat)
+  std::vector<double> x;      // x coordinate per column i (nx values): m (Cartesian) or degrees east
+  std::vector<double> y;      // y coordinate per row j (ny values): m or degrees north
+  std::vector<double> dep;    // still-water depth at (i,j), index j*nx+i, m: >0 water, <0 land elevation
+  bool spherical = false;     // true: x, y are lon/lat in degrees
+  std::optional<std::vector<double>> zeta_override;  // 4th variable of a Cliffs grid: replaces zeta (ny values)
+
+  size_t size() const { return static_cast<size_t>(nx) * static_cast<size_t>(ny); }
+  size_t at(int i, int j) const { return static_cast<size_t>(j) * nx + i; }
+};
+
+// Reads a Cliffs master grid by ID: dims 1, 2 -> nx, ny; vars 1, 2, 3 -> x, y, depth(y, x); a 4th (last)
+// variable, if any, is the zeta override. Coordinates must be strictly increasing.
+Grid read_cliffs_grid(const std::string& path, bool spherical);
+
+// Reads only the lattice (x, y) of a grid file by ID (child grids, numerics.md §10.2).
+void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::vector<double>& y);
+
+// The metric arrays of §3.2 (s1, s2, zeta) for the sweeps, with the run parameters.
+SweepGeometry make_geometry(const Grid& grid, double dt, double ground, double crough);
+
+// Area represented by node (i,j), m^2 (half-spacing box, with cos(lat) in spherical grids); for mass balance.
+std::vector<double> node_areas(const Grid& grid);
+
+}  // namespace scarp

@@ -1,0 +1,85 @@
+// main.cpp — the scarp command line:
+//   scarp cliffs [--backend B] [--quiet] OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes...]
+//   scarp info
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "../backends/backend.hpp"
+#include "cliffs_run.hpp"
+#include "error.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace {
+
+void print_info() {
+  fmt::print("scarp {} — a portable implementation of the Cliffs tsunami model\n", SCARP_VERSION);
+  fmt::print("compiler: {}\n", SCARP_COMPILER);
+  fmt::print("build flags: {}\n", SCARP_BUILD_FLAGS);
+  fmt::print("precision: {}\n", sizeof(double) == 8 ? "double (float64)" : "?");
+  std::string list;
+  for (auto& b : scarp::available_backends()) list += (list.empty() ? "" : ", ") + b;
+  fmt::print("backends: {} (default: openmp)\n", list);
+#ifdef _OPENMP
+  fmt::print("OpenMP: {} threads available (OMP_NUM_THREADS sets it)\n", omp_get_max_threads());
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"scarp — a portable C++ implementation of the Cliffs tsunami model (VTCS-2, moving shoreline)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(SCARP_VERSION));
+
+  std::string backend = "openmp";
+  if (const char* env = std::getenv("SCARP_BACKEND")) backend = env;
+  bool quiet = false;
+  std::vector<std::string> cliffs_args;
+  auto* cliffs = app.add_subcommand("cliffs", "Run a case with Cliffs' own arguments, parameter file and file layout");
+  cliffs->add_option("--backend", backend, "compute backend (or SCARP_BACKEND)")->capture_default_str();
+  cliffs->add_flag("--quiet", quiet, "no progress line");
+  cliffs->add_option("args", cliffs_args,
+                     "OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]")
+      ->required();
+  cliffs->positionals_at_end();
+
+  auto* info = app.add_subcommand("info", "Print version, backends and build options");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    if (*info) {
+      print_info();
+      return 0;
+    }
+    if (*cliffs) {
+      scarp::CliffsRunOptions o;
+      o.args = cliffs_args;
+      o.backend = backend;
+      o.quiet = quiet;
+      auto s = scarp::run_cliffs(o);
+      if (!quiet)
+        fmt::print("scarp cliffs: {} steps to t = {} s in {:.2f} s ({:.3g} node-steps/s); water volume change {:.3e}\n",
+                   s.steps, s.t_end, s.wall_seconds, s.node_steps_per_second,
+                   s.volume_start > 0 ? (s.volume_end - s.volume_start) / s.volume_start : 0.0);
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scarp: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,173 @@
+// netcdf.cpp — checked netCDF-C calls.
+#include "netcdf.hpp"
+
+#include <utility>
+
+namespace scarp {
+
+void nc_check(int status, const std::string& what, const std::string& file) {
+  if (status != NC_NOERR) throw Error(file + ": " + what + ": " + nc_strerror(status));
+}
+
+NcFile::NcFile(const std::string& path, Mode mode) : path_(path) {
+  int id = -1;
+  switch (mode) {
+    case Mode::read: check(nc_open(path.c_str(), NC_NOWRITE, &id), "cannot open for reading"); break;
+    case Mode::write: check(nc_open(path.c_str(), NC_WRITE, &id), "cannot open for writing"); break;
+    case Mode::create_classic: check(nc_create(path.c_str(), NC_CLOBBER, &id), "cannot create"); break;
+    case Mode::create_netcdf4:
+      check(nc_create(path.c_str(), NC_CLOBBER | NC_NETCDF4, &id), "cannot create");
+      break;
+  }
+  id_ = id;
+}
+
+NcFile::~NcFile() {
+  if (id_ >= 0) nc_close(id_);
+}
+
+NcFile::NcFile(NcFile&& o) noexcept : id_(o.id_), path_(std::move(o.path_)) { o.id_ = -1; }
+
+NcFile& NcFile::operator=(NcFile&& o) noexcept {
+  if (this != &o) {
+    if (id_ >= 0) nc_close(id_);
+    id_ = o.id_;
+    path_ = std::move(o.path_);
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+void NcFile::close() {
+  if (id_ >= 0) {
+    int id = id_;
+    id_ = -1;
+    check(nc_close(id), "cannot close");
+  }
+}
+
+int NcFile::ndims() const {
+  int n = 0;
+  check(nc_inq_ndims(id_, &n), "cannot count dimensions");
+  return n;
+}
+int NcFile::nvars() const {
+  int n = 0;
+  check(nc_inq_nvars(id_, &n), "cannot count variables");
+  return n;
+}
+std::string NcFile::dim_name(int dimid) const {
+  char name[NC_MAX_NAME + 1] = {0};
+  check(nc_inq_dimname(id_, dimid, name), "cannot read the name of dimension " + std::to_string(dimid + 1));
+  return name;
+}
+size_t NcFile::dim_len(int dimid) const {
+  size_t len = 0;
+  check(nc_inq_dimlen(id_, dimid, &len), "cannot read the length of dimension " + std::to_string(dimid + 1));
+  return len;
+}
+int NcFile::find_dim(const std::string& name) const {
+  int id = -1;
+  return nc_inq_dimid(id_, name.c_str(), &id) == NC_NOERR ? id : -1;
+}
+int NcFile::find_var(const std::string& name) const {
+  int id = -1;
+  return nc_inq_varid(id_, name.c_str(), &id) == NC_NOERR ? id : -1;
+}
+std::string NcFile::var_name(int varid) const {
+  char name[NC_MAX_NAME + 1] = {0};
+  check(nc_inq_varname(id_, varid, name), "cannot read the name of variable " + std::to_string(varid + 1));
+  return name;
+}
+nc_type NcFile::var_type(int varid) const {
+  nc_type t = NC_NAT;
+  check(nc_inq_vartype(id_, varid, &t), "cannot read the type of variable '" + var_name(varid) + "'");
+  return t;
+}
+std::vector<int> NcFile::var_dims(int varid) const {
+  int nd = 0;
+  check(nc_inq_varndims(id_, varid, &nd), "cannot read the rank of variable '" + var_name(varid) + "'");
+  std::vector<int> dims(static_cast<size_t>(nd));
+  if (nd > 0) check(nc_inq_vardimid(id_, varid, dims.data()), "cannot read the dimensions of '" + var_name(varid) + "'");
+  return dims;
+}
+bool NcFile::has_att(int varid, const std::string& name) const {
+  size_t len = 0;
+  return nc_inq_attlen(id_, varid, name.c_str(), &len) == NC_NOERR;
+}
+std::string NcFile::att_text(int varid, const std::string& name) const {
+  size_t len = 0;
+  nc_type t = NC_NAT;
+  if (nc_inq_att(id_, varid, name.c_str(), &t, &len) != NC_NOERR || t != NC_CHAR) return "";
+  std::string s(len, '\0');
+  check(nc_get_att_text(id_, varid, name.c_str(), s.data()), "cannot read attribute '" + name + "'");
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+namespace {
+size_t product(const std::vector<size_t>& c) {
+  size_t n = 1;
+  for (size_t v : c) n *= v;
+  return n;
+}
+}  // namespace
+
+std::vector<double> NcFile::read_double(int varid) const {
+  std::vector<size_t> count;
+  for (int d : var_dims(varid)) count.push_back(dim_len(d));
+  return read_double(varid, std::vector<size_t>(count.size(), 0), count);
+}
+std::vector<float> NcFile::read_float(int varid) const {
+  std::vector<size_t> count;
+  for (int d : var_dims(varid)) count.push_back(dim_len(d));
+  return read_float(varid, std::vector<size_t>(count.size(), 0), count);
+}
+std::vector<double> NcFile::read_double(int varid, const std::vector<size_t>& start,
+                                        const std::vector<size_t>& count) const {
+  std::vector<double> v(product(count));
+  if (!v.empty())
+    check(nc_get_vara_double(id_, varid, start.data(), count.data(), v.data()),
+          "cannot read variable '" + var_name(varid) + "'");
+  return v;
+}
+std::vector<float> NcFile::read_float(int varid, const std::vector<size_t>& start,
+                                      const std::vector<size_t>& count) const {
+  std::vector<float> v(product(count));
+  if (!v.empty())
+    check(nc_get_vara_float(id_, varid, start.data(), count.data(), v.data()),
+          "cannot read variable '" + var_name(varid) + "'");
+  return v;
+}
+
+int NcFile::def_dim(const std::string& name, size_t len) {
+  int id = -1;
+  check(nc_def_dim(id_, name.c_str(), len == 0 ? NC_UNLIMITED : len, &id), "cannot define dimension '" + name + "'");
+  return id;
+}
+int NcFile::def_var(const std::string& name, nc_type type, const std::vector<int>& dims) {
+  int id = -1;
+  check(nc_def_var(id_, name.c_str(), type, static_cast<int>(dims.size()), dims.data(), &id),
+        "cannot define variable '" + name + "'");
+  return id;
+}
+void NcFile::put_att(int varid, const std::string& name, const std::string& text) {
+  check(nc_put_att_text(id_, varid, name.c_str(), text.size(), text.c_str()), "cannot write attribute '" + name + "'");
+}
+void NcFile::put_att(int varid, const std::string& name, nc_type type, const std::vector<double>& values) {
+  check(nc_put_att_double(id_, varid, name.c_str(), type, values.size(), values.data()),
+        "cannot write attribute '" + name + "'");
+}
+void NcFile::enddef() { check(nc_enddef(id_), "cannot leave define mode"); }
+void NcFile::redef() { check(nc_redef(id_), "cannot enter define mode"); }
+void NcFile::sync() { check(nc_sync(id_), "cannot sync"); }
+void NcFile::write_double(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
+                          const double* data) {
+  check(nc_put_vara_double(id_, varid, start.data(), count.data(), data), "cannot write '" + var_name(varid) + "'");
+}
+void NcFile::write_float(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
+                         const float* data) {
+  check(nc_put_vara_float(id_, varid, start.data(), count.data(), data), "cannot write '" + var_name(varid) + "'");
+}
+
+}  // namespace scarp

@@ -1,0 +1,71 @@
+// netcdf.hpp — a thin RAII wrapper over netCDF-C. Every call is checked; a failure throws scarp::Error
+// with the library message, what was being done and the file name.
+#pragma once
+
+#include <netcdf.h>
+
+#include <string>
+#include <vector>
+
+#include "error.hpp"
+
+namespace scarp {
+
+// Throws Error("<file>: <what>: <nc_strerror>") unless status == NC_NOERR.
+void nc_check(int status, const std::string& what, const std::string& file);
+
+class NcFile {
+ public:
+  enum class Mode { read, create_classic, create_netcdf4, write };
+  NcFile() = default;
+  NcFile(const std::string& path, Mode mode);
+  ~NcFile();
+  NcFile(const NcFile&) = delete;
+  NcFile& operator=(const NcFile&) = delete;
+  NcFile(NcFile&& o) noexcept;
+  NcFile& operator=(NcFile&& o) noexcept;
+
+  bool is_open() const { return id_ >= 0; }
+  int id() const { return id_; }
+  const std::string& path() const { return path_; }
+  void close();
+  void check(int status, const std::string& what) const { nc_check(status, what, path_); }
+
+  // Reading.
+  int ndims() const;
+  int nvars() const;
+  std::string dim_name(int dimid) const;
+  size_t dim_len(int dimid) const;
+  int find_dim(const std::string& name) const;  // -1 if absent
+  int find_var(const std::string& name) const;  // -1 if absent
+  std::string var_name(int varid) const;
+  nc_type var_type(int varid) const;
+  std::vector<int> var_dims(int varid) const;
+  std::string att_text(int varid, const std::string& name) const;  // "" if absent
+  bool has_att(int varid, const std::string& name) const;
+  std::vector<double> read_double(int varid) const;  // whole variable, converted to double
+  std::vector<float> read_float(int varid) const;    // whole variable, converted to float
+  std::vector<double> read_double(int varid, const std::vector<size_t>& start,
+                                  const std::vector<size_t>& count) const;
+  std::vector<float> read_float(int varid, const std::vector<size_t>& start,
+                                const std::vector<size_t>& count) const;
+
+  // Writing (define mode).
+  int def_dim(const std::string& name, size_t len);  // len 0 = unlimited
+  int def_var(const std::string& name, nc_type type, const std::vector<int>& dims);
+  void put_att(int varid, const std::string& name, const std::string& text);
+  void put_att(int varid, const std::string& name, nc_type type, const std::vector<double>& values);
+  void enddef();
+  void redef();
+  void sync();
+  void write_double(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
+                    const double* data);
+  void write_float(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
+                   const float* data);
+
+ private:
+  int id_ = -1;
+  std::string path_;
+};
+
+}  // namespace scarp

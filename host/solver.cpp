@@ -1,0 +1,65 @@
+// solver.cpp — the time step of one grid.
+#include "solver.hpp"
+
+#include <cmath>
+
+#include "../kernels/portable.h"
+#include "error.hpp"
+
+namespace scarp {
+
+Solver::Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend)
+    : grid_(grid), geo_(make_geometry(grid, dt, ground, crough)), celmin_(std::sqrt(SCARP_G * ground)),
+      backend_(make_backend(backend, geo_)) {
+  if (!(ground > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(ground) + ")");
+  if (!(dt > 0)) throw Error("time step must be > 0 (got " + std::to_string(dt) + ")");
+}
+
+void Solver::set_state(const State& s) {
+  backend_->upload(s);
+  host_ = s;
+  host_current_ = true;
+}
+
+const State& Solver::state() {
+  if (!host_current_) {
+    backend_->download(host_);
+    host_current_ = true;
+  }
+  return host_;
+}
+
+void Solver::step(const SweepForcing& fx, const SweepForcing& fy) {
+  if (geo_.xrun()) backend_->sweep(Direction::x, fx);
+  if (geo_.yrun()) backend_->sweep(Direction::y, fy);
+  backend_->update_max();
+  host_current_ = false;
+  ++steps_;
+}
+
+double celerity_of_depth(double depth, double ground) { return depth > ground ? std::sqrt(SCARP_G * depth) : 0.0; }
+
+State make_state(const Grid& grid, const std::vector<double>& eta, const std::vector<double>& u,
+                 const std::vector<double>& v, double ground) {
+  State s;
+  s.resize(grid.size());
+  s.dep = grid.dep;
+  for (size_t k = 0; k < grid.size(); ++k) {
+    s.cel[k] = celerity_of_depth(grid.dep[k] + eta[k], ground);
+    s.xvel[k] = u[k];
+    s.yvel[k] = v[k];
+  }
+  return s;
+}
+
+double elevation(const State& s, size_t k) { return (s.cel[k] * s.cel[k]) / SCARP_G - s.dep[k]; }
+
+double water_volume(const Grid& grid, const State& s, double celmin) {
+  const std::vector<double> area = node_areas(grid);
+  double total = 0;
+  for (size_t k = 0; k < grid.size(); ++k)
+    if (s.cel[k] > celmin) total += (s.cel[k] * s.cel[k]) / SCARP_G * area[k];
+  return total;
+}
+
+}  // namespace scarp

@@ -1,0 +1,56 @@
+// solver.hpp — one grid's time step, backend-neutral:
+//   x-sweep of every row (Jx), then y-sweep of every column (Iy), then max-wave tracking (numerics.md §6.2).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "../backends/backend.hpp"
+#include "grid.hpp"
+
+namespace scarp {
+
+class Solver {
+ public:
+  // dt: time step (s); ground: h_min (m, > 0); crough: friction coefficient n^2.
+  Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend = "openmp");
+
+  const Grid& grid() const { return grid_; }
+  const SweepGeometry& geometry() const { return geo_; }
+  Backend& backend() { return *backend_; }
+  double celmin() const { return celmin_; }
+
+  // Sets the whole state (dep included) on the backend.
+  void set_state(const State& s);
+  // The current state (downloaded from the backend when it changed since the last call).
+  const State& state();
+  // One time step with the given boundary forcing of each sweep (defaults: still water outside).
+  void step(const SweepForcing& fx = {}, const SweepForcing& fy = {});
+  // Time steps taken since construction.
+  long steps() const { return steps_; }
+
+ private:
+  Grid grid_;
+  SweepGeometry geo_;
+  double celmin_;
+  std::unique_ptr<Backend> backend_;
+  State host_;
+  bool host_current_ = false;
+  long steps_ = 0;
+};
+
+// The celerity of flow depth `depth` with the h_min rule of §4.2: sqrt(g depth) if depth > ground, else 0.
+double celerity_of_depth(double depth, double ground);
+
+// A state from surface elevation eta (m) and velocities (m/s) on the grid's depth, all nx*ny arrays (§4.2
+// step 5). hmax = velmax = 0.
+State make_state(const Grid& grid, const std::vector<double>& eta, const std::vector<double>& u,
+                 const std::vector<double>& v, double ground);
+
+// Surface elevation eta = c*c/g - dep of node k (meaningful where wet).
+double elevation(const State& s, size_t k);
+
+// Total water volume sum(h * area) over wet nodes (c > celmin), m^3 (per unit width in 1-D grids).
+double water_volume(const Grid& grid, const State& s, double celmin);
+
+}  // namespace scarp

@@ -1,0 +1,103 @@
+/* riemann.h — pure per-node functions of the Cliffs VTCS-2 scheme on Riemann invariants
+ * (numerics.md §1.3, §7.5, §7.6). No memory access: scalars in, scalars out.
+ *
+ * Along one sweep line, with c = sqrt(g h) the celerity and u the velocity along the line:
+ *   P = u + 2c,  Q = u - 2c,   and back  c = (P - Q)/4,  u = (P + Q)/2.
+ * Every formula is evaluated exactly as numerics.md parenthesises it (bitwise reproducibility).
+ */
+#ifndef SCARP_RIEMANN_H
+#define SCARP_RIEMANN_H
+
+#include "portable.h"
+
+/* A neighbour of an updated node as the update sees it: its invariants, transverse velocity and depth.
+ * A dry neighbour is replaced by the mirror of the node itself (scarp_mirror). */
+typedef struct {
+  scarp_real p; /* P = u + 2c, m/s */
+  scarp_real q; /* Q = u - 2c, m/s */
+  scarp_real v; /* transverse velocity, m/s */
+  scarp_real d; /* still-water depth (positive below datum), m */
+} scarp_pqvd;
+
+/* The new invariants and transverse velocity of one interior node. */
+typedef struct {
+  scarp_real pp; /* new P, m/s */
+  scarp_real qq; /* new Q, m/s */
+  scarp_real vv; /* new transverse velocity, m/s */
+} scarp_pq_update;
+
+SCARP_FN scarp_real scarp_invariant_p(scarp_real u, scarp_real c) { return u + 2.0 * c; }
+SCARP_FN scarp_real scarp_invariant_q(scarp_real u, scarp_real c) { return u - 2.0 * c; }
+SCARP_FN scarp_real scarp_celerity_from_pq(scarp_real p, scarp_real q) { return (p - q) / 4.0; }
+SCARP_FN scarp_real scarp_velocity_from_pq(scarp_real p, scarp_real q) { return (p + q) / 2.0; }
+
+/* Ghost for a dry neighbour: the mirror of node (P, Q, v, d) itself — u -> -u, same c, v and depth. */
+SCARP_FN scarp_pqvd scarp_mirror(scarp_real p, scarp_real q, scarp_real v, scarp_real d) {
+  scarp_pqvd g;
+  g.p = -q;
+  g.q = -p;
+  g.v = v;
+  g.d = d;
+  return g;
+}
+
+/* "Almost Manning" friction of Cliffs (§7.5): g n^2 u |U| / h^(3/2), with crough = n^2 and H = c^2/g. */
+SCARP_FN scarp_real scarp_friction(scarp_real crough, scarp_real uj, scarp_real vj, scarp_real H) {
+  return (((SCARP_G * crough) * uj) * sqrt((uj * uj + vj * vj) / H)) / H;
+}
+
+/* One invariant's flux term A of §7.5. `w` is the invariant being updated (P or Q) and `o` the other one,
+ * at the node (wj, oj) and its left (w1, o1) and right (w2, o2) neighbours. Dp/Dm are the bottom-slope
+ * terms, fm/fp the left/right spacings, tau = dt/(fm+fp), deep the depth condition of the two-cell branch. */
+SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1, scarp_real o1, scarp_real w2,
+                                    scarp_real o2, scarp_real dj, scarp_real d1, scarp_real d2, scarp_real Dp,
+                                    scarp_real Dm, scarp_real fm, scarp_real fp, scarp_real tau, int deep) {
+  scarp_real ej = 3.0 * wj + oj;
+  scarp_real e2 = 3.0 * w2 + o2;
+  scarp_real e1 = 3.0 * w1 + o1;
+  scarp_real Ap = ((0.125 * (e2 + ej)) * (w2 - wj) - Dp) / fp;
+  scarp_real Am = ((0.125 * (ej + e1)) * (wj - w1) - Dm) / fm;
+  scarp_real A;
+  if ((e1 < 0.0) && (e2 > 0.0) && deep) {
+    /* two-cell (sonic) branch: centred difference over both cells */
+    A = ((0.25 * ej) * (w2 - w1) - (2.0 * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
+  } else {
+    A = (Ap + Am) / 2.0;
+  }
+  A = A + ((0.25 * ej) * tau) * (Am - Ap);
+  return A;
+}
+
+/* The VTCS-2 (Cliffs, Dec 2014) update of one interior node (§7.5).
+ *   pj, qj, uj, vj, cj, dj : the node's invariants, velocities, celerity and depth (post-front state)
+ *   left, right            : neighbours (their own values, or the node's mirror where they are dry)
+ *   fm, fp                 : spacing to the left and right neighbour, m
+ *   s                      : curvature factor of the node (zeta; 0 in the x-sweep), 1/m
+ *   dt, crough, ground     : time step (s), friction coefficient n^2, minimal flow depth (m) */
+SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
+                                               scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
+                                               scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
+                                               scarp_real crough, scarp_real ground) {
+  scarp_pq_update r;
+  scarp_real H = (cj * cj) / SCARP_G;
+  scarp_real Ffr = scarp_friction(crough, uj, vj, H);
+  scarp_real S = ((pj - qj) * (pj + qj)) * s;
+  scarp_real tau = dt / (fm + fp);
+  scarp_real Dp = SCARP_G * (right.d - dj);
+  scarp_real Dm = SCARP_G * (dj - left.d);
+  int deep = (dj > ground) && (left.d > ground) && (right.d > ground);
+  scarp_real A;
+  scarp_real B;
+
+  A = scarp_flux_term(pj, qj, left.p, left.q, right.p, right.q, dj, left.d, right.d, Dp, Dm, fm, fp, tau, deep);
+  r.pp = pj - dt * ((A + Ffr) - S);
+  A = scarp_flux_term(qj, pj, left.q, left.p, right.q, right.p, dj, left.d, right.d, Dp, Dm, fm, fp, tau, deep);
+  r.qq = qj - dt * ((A + Ffr) + S);
+
+  /* transverse velocity: second-order advection v_t + u v_x = 0 on a non-uniform grid */
+  B = (right.v - vj) / fp - (vj - left.v) / fm;
+  r.vv = vj - (uj * tau) * ((right.v - left.v) - B * ((uj * dt + fp) - fm));
+  return r;
+}
+
+#endif /* SCARP_RIEMANN_H */

@@ -1,0 +1,190 @@
+/* sweep.h — per-node bodies of one Cliffs 1-D sweep (numerics.md §14), shared by every backend.
+ *
+ * A sweep runs on every line of the grid (rows in the x-sweep, columns in the y-sweep) as five passes; all
+ * nodes of one pass are independent, so a backend may run a pass node by node in any order:
+ *   0. line flag : does the line have a wet node? If not, the sweep writes nothing on it.
+ *   1. front     : wet/dry decisions and flooding -> post-front state in scratch arrays (fc, fu, fv, flags)
+ *   2. update    : VTCS-2 update of wet interior nodes, reading scratch only, writing the state
+ *   3. shore     : limiter on flooded nodes, reading the updated state of their wet neighbour
+ *   4. edge      : the two end nodes, from the scratch (pre-update) values and the boundary forcing
+ *
+ * Addressing. Node k (0-based, 0..n-1) of a line is at
+ *   state arrays (cel, un, ut, dep) : base + k*stride
+ *   scratch arrays (fc, fu, fv, flg): sbase + k*sstride   (the grid's own layout on GPUs, a line buffer on CPUs)
+ *   spacing ds (n-1 values, ds[k] = distance from node k to k+1, m): dsbase + k*dsstride
+ *   curvature factor curv (n values, 1/m; zeros in the x-sweep): cvbase + k*cvstride
+ * `un` is the velocity along the sweep (xvel in the x-sweep, yvel in the y-sweep), `ut` the transverse one.
+ */
+#ifndef SCARP_SWEEP_H
+#define SCARP_SWEEP_H
+
+#include "portable.h"
+#include "riemann.h"
+#include "front.h"
+#include "shore.h"
+#include "edge.h"
+
+/* Where the nodes of one line are. */
+typedef struct {
+  scarp_index base, stride;     /* state and depth arrays */
+  scarp_index sbase, sstride;   /* scratch arrays */
+  scarp_index dsbase, dsstride; /* spacing array */
+  scarp_index cvbase, cvstride; /* curvature-factor array */
+  int n;                        /* number of nodes, >= 3 */
+} scarp_line;
+
+/* Scalars of one sweep. */
+typedef struct {
+  scarp_real dt;     /* time step, s */
+  scarp_real celmin; /* sqrt(g h_min): celerity at and below which a node is dry, m/s */
+  scarp_real ground; /* h_min, minimal flow depth, m (> 0) */
+  scarp_real crough; /* friction coefficient n^2 (Cliffs' "Manning n^2"), s^2/m^(2/3) */
+} scarp_sweep_params;
+
+SCARP_FN scarp_index scarp_at(scarp_index base, scarp_index stride, int k) { return base + (scarp_index)k * stride; }
+
+/* Pass 0. 1 if some node of the line is wet (c > celmin). */
+SCARP_FN int scarp_line_is_wet(SCARP_GLOBAL const scarp_real* cel, scarp_line L, scarp_real celmin) {
+  int k;
+  for (k = 0; k < L.n; ++k) {
+    if (!scarp_is_land(cel[scarp_at(L.base, L.stride, k)], celmin)) return 1;
+  }
+  return 0;
+}
+
+/* Pass 1. Front decision of node k: writes its post-front state and flag byte to scratch. */
+SCARP_FN void scarp_front_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL const scarp_real* un,
+                               SCARP_GLOBAL const scarp_real* ut, SCARP_GLOBAL const scarp_real* dep,
+                               SCARP_GLOBAL scarp_real* fc, SCARP_GLOBAL scarp_real* fu, SCARP_GLOBAL scarp_real* fv,
+                               SCARP_GLOBAL unsigned char* flg, scarp_line L, scarp_sweep_params sp, int k) {
+  scarp_index i = scarp_at(L.base, L.stride, k);
+  scarp_index il = (k > 0) ? i - L.stride : i;
+  scarp_index ir = (k < L.n - 1) ? i + L.stride : i;
+  scarp_front_state s = scarp_front_rule(k, L.n, sp.celmin, sp.ground, cel[il], un[il], ut[il], dep[il], cel[i],
+                                         un[i], ut[i], dep[i], cel[ir], un[ir], ut[ir], dep[ir]);
+  scarp_index o = scarp_at(L.sbase, L.sstride, k);
+  fc[o] = s.c;
+  fu[o] = s.u;
+  fv[o] = s.v;
+  flg[o] = (unsigned char)s.flags;
+}
+
+/* The (P, Q, v, d) a neighbour contributes to the update of node k: its own if it is wet after the front,
+ * else the mirror of node k. */
+SCARP_FN scarp_pqvd scarp_neighbour(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
+                                    SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
+                                    SCARP_GLOBAL const scarp_real* dep, scarp_line L, int kn, scarp_real pj,
+                                    scarp_real qj, scarp_real vj, scarp_real dj) {
+  scarp_index o = scarp_at(L.sbase, L.sstride, kn);
+  if (flg[o] & SCARP_FLAG_WET) {
+    scarp_pqvd w;
+    w.p = scarp_invariant_p(fu[o], fc[o]);
+    w.q = scarp_invariant_q(fu[o], fc[o]);
+    w.v = fv[o];
+    w.d = dep[scarp_at(L.base, L.stride, kn)];
+    return w;
+  }
+  return scarp_mirror(pj, qj, vj, dj);
+}
+
+/* Pass 2. Node k's new state: the VTCS-2 update if 1 <= k <= n-2 and wet after the front, otherwise its
+ * post-front state carried forward. Writes cel, un, ut of node k. */
+SCARP_FN void scarp_update_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
+                                SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
+                                SCARP_GLOBAL const scarp_real* dep, SCARP_GLOBAL const scarp_real* ds,
+                                SCARP_GLOBAL const scarp_real* curv, SCARP_GLOBAL scarp_real* cel,
+                                SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_line L,
+                                scarp_sweep_params sp, int k) {
+  scarp_index o = scarp_at(L.sbase, L.sstride, k);
+  scarp_index i = scarp_at(L.base, L.stride, k);
+  scarp_real cj = fc[o], uj = fu[o], vj = fv[o];
+  if (k >= 1 && k <= L.n - 2 && (flg[o] & SCARP_FLAG_WET)) {
+    scarp_real dj = dep[i];
+    scarp_real pj = scarp_invariant_p(uj, cj);
+    scarp_real qj = scarp_invariant_q(uj, cj);
+    scarp_pqvd left = scarp_neighbour(fc, fu, fv, flg, dep, L, k - 1, pj, qj, vj, dj);
+    scarp_pqvd right = scarp_neighbour(fc, fu, fv, flg, dep, L, k + 1, pj, qj, vj, dj);
+    scarp_real fm = ds[scarp_at(L.dsbase, L.dsstride, k - 1)];
+    scarp_real fp = ds[scarp_at(L.dsbase, L.dsstride, k)];
+    scarp_real s = curv[scarp_at(L.cvbase, L.cvstride, k)];
+    scarp_pq_update r = scarp_interior_update(pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, sp.dt, sp.crough,
+                                              sp.ground);
+    cel[i] = scarp_celerity_from_pq(r.pp, r.qq); /* no positivity clip (§7.6) */
+    un[i] = scarp_velocity_from_pq(r.pp, r.qq);
+    ut[i] = r.vv;
+  } else {
+    cel[i] = cj;
+    un[i] = uj;
+    ut[i] = vj;
+  }
+}
+
+/* Pass 3. Limiter on node k if it was updated and flooded in this sweep; reads the updated state of its wet
+ * neighbour j (never limited itself, so the pass may run in place in any order). */
+SCARP_FN void scarp_shore_node(SCARP_GLOBAL const unsigned char* flg, SCARP_GLOBAL scarp_real* cel,
+                               SCARP_GLOBAL scarp_real* un, scarp_line L, int k) {
+  scarp_index o, i, j;
+  unsigned int f;
+  scarp_cu r;
+  if (k < 1 || k > L.n - 2) return;
+  o = scarp_at(L.sbase, L.sstride, k);
+  f = flg[o];
+  if (!((f & SCARP_FLAG_LAND) && (f & SCARP_FLAG_WET))) return;
+  i = scarp_at(L.base, L.stride, k);
+  r.c = cel[i];
+  r.u = un[i];
+  if (!(flg[o - L.sstride] & SCARP_FLAG_WET)) {
+    j = i + L.stride;
+    r = scarp_limit_left_shore(r.c, r.u, cel[j], un[j]);
+  }
+  if (!(flg[o + L.sstride] & SCARP_FLAG_WET)) {
+    j = i - L.stride;
+    r = scarp_limit_right_shore(r.c, r.u, cel[j], un[j]);
+  }
+  cel[i] = r.c;
+  un[i] = r.u;
+}
+
+/* Pass 4. The end node `k` (0 or n-1) with the forcing `b` of that end. Reads only scratch (post-front) values
+ * of the end node and its neighbour; writes cel, un, ut of the end node when the edge test passes. */
+SCARP_FN void scarp_edge_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
+                              SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
+                              SCARP_GLOBAL const scarp_real* dep, SCARP_GLOBAL const scarp_real* ds,
+                              SCARP_GLOBAL const scarp_real* curv, SCARP_GLOBAL scarp_real* cel,
+                              SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_line L,
+                              scarp_sweep_params sp, int k, scarp_forcing b) {
+  int left = (k == 0);
+  int kn = left ? 1 : L.n - 2;
+  scarp_index o = scarp_at(L.sbase, L.sstride, k), on = scarp_at(L.sbase, L.sstride, kn);
+  scarp_index i = scarp_at(L.base, L.stride, k), in = scarp_at(L.base, L.stride, kn);
+  scarp_real F;
+  scarp_real spacing;
+  scarp_cuv r;
+  if (!((flg[o] & SCARP_FLAG_WET) && (flg[on] & SCARP_FLAG_WET))) return;
+  F = left ? (b.eta + dep[i]) : (dep[i] + b.eta);
+  if (!(F > sp.ground)) return;
+  spacing = ds[scarp_at(L.dsbase, L.dsstride, left ? 0 : L.n - 2)];
+  if (left) {
+    r = scarp_edge_left(fc[o], fu[o], fv[o], dep[i], curv[scarp_at(L.cvbase, L.cvstride, k)], fc[on], fu[on],
+                        fv[on], dep[in], spacing, b, F, sp.dt);
+  } else {
+    r = scarp_edge_right(fc[o], fu[o], fv[o], dep[i], curv[scarp_at(L.cvbase, L.cvstride, k)], fc[on], fu[on],
+                         fv[on], dep[in], spacing, b, F, sp.dt);
+  }
+  cel[i] = r.c;
+  un[i] = r.u;
+  ut[i] = r.v;
+}
+
+/* Maximum-wave tracking after both sweeps (§8): hmax holds the running maximum of the celerity and velmax
+ * that of u*u + v*v, both from 0, over all nodes. */
+SCARP_FN void scarp_max_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL const scarp_real* xvel,
+                             SCARP_GLOBAL const scarp_real* yvel, SCARP_GLOBAL scarp_real* hmax,
+                             SCARP_GLOBAL scarp_real* velmax, scarp_index i) {
+  scarp_real a;
+  if (cel[i] > hmax[i]) hmax[i] = cel[i];
+  a = xvel[i] * xvel[i] + yvel[i] * yvel[i];
+  if (a > velmax[i]) velmax[i] = a;
+}
+
+#endif /* SCARP_SWEEP_H */
