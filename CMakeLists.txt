@@ -35,6 +35,7 @@ add_library(scarp_core STATIC
   host/cliffs_outputs.cpp
   host/cliffs_run.cpp
   host/solver.cpp
+  host/demo.cpp
 )
 target_include_directories(scarp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scarp_core PUBLIC scarp_flags OpenMP::OpenMP_CXX PkgConfig::NETCDF fmt::fmt)
@@ -44,6 +45,7 @@ target_compile_definitions(scarp_core PUBLIC SCARP_VERSION="${PROJECT_VERSION}"
 
 add_executable(scarp host/main.cpp)
 target_link_libraries(scarp PRIVATE scarp_core CLI11::CLI11)
+target_compile_definitions(scarp PRIVATE SCARP_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 if(SCARP_BUILD_TESTS)
   enable_testing()

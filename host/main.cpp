@@ -1,5 +1,6 @@
 // main.cpp — the scarp command line:
 //   scarp cliffs [--backend B] [--quiet] OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes...]
+//   scarp demo [--data DIR] [--out DIR]
 //   scarp info
 #include <CLI/CLI.hpp>
 
@@ -12,6 +13,7 @@
 
 #include "../backends/backend.hpp"
 #include "cliffs_run.hpp"
+#include "demo.hpp"
 #include "error.hpp"
 
 #ifdef _OPENMP
@@ -54,6 +56,13 @@ int main(int argc, char** argv) {
 
   auto* info = app.add_subcommand("info", "Print version, backends and build options");
 
+  std::string data_dir = SCARP_DEFAULT_DATA_DIR, demo_out = "scarp-demo";
+  auto* demo = app.add_subcommand("demo", "Run the embedded default case (BP1 solitary wave on a beach) and print its runup");
+  demo->add_option("--data", data_dir, "the project's data/ directory")->capture_default_str();
+  demo->add_option("--out", demo_out, "output directory")->capture_default_str();
+  demo->add_option("--backend", backend, "compute backend (or SCARP_BACKEND)")->capture_default_str();
+  demo->add_flag("--quiet", quiet, "no progress line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,6 +72,10 @@ int main(int argc, char** argv) {
   try {
     if (*info) {
       print_info();
+      return 0;
+    }
+    if (*demo) {
+      scarp::run_demo(data_dir, demo_out, backend, quiet);
       return 0;
     }
     if (*cliffs) {
