@@ -1,0 +1,28 @@
+// cli.hpp — how a subcommand joins the `scarp` command line: a module adds its CLI11 subcommand and the
+// action to run when it was chosen. Actions return the exit status and throw scarp::Error on bad input.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace scarp {
+
+struct CommandRegistry {
+  std::vector<std::pair<CLI::App*, std::function<int()>>> actions;
+  void add(CLI::App* sub, std::function<int()> action) { actions.emplace_back(sub, std::move(action)); }
+};
+
+// Options every run-like command shares.
+struct CommonOptions {
+  std::string backend = "openmp";  // --backend, or the SCARP_BACKEND environment variable
+  bool quiet = false;              // --quiet: no progress line
+};
+
+// Adds --backend and --quiet to a subcommand.
+void add_common_options(CLI::App* sub, CommonOptions& common);
+
+}  // namespace scarp
