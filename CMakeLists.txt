@@ -18,6 +18,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET netcdf)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
 
 # Flags every scarp target gets: warnings, and the floating-point discipline of numerics.md.
 add_library(scarp_flags INTERFACE)
@@ -25,7 +26,12 @@ target_compile_options(scarp_flags INTERFACE -Wall -Wextra -ffp-contract=off -fn
 
 # The numerics (kernels/), the backends and the backend-neutral host code, in one library that the
 # program and the tests link.
+# Native mode (host/native) and the companion tools (host/tools) are picked up by glob.
+file(GLOB scarp_native_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/native/*.cpp)
+file(GLOB scarp_tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/tools/*.cpp)
 add_library(scarp_core STATIC
+  ${scarp_native_sources}
+  ${scarp_tool_sources}
   backends/factory.cpp
   backends/openmp/openmp_backend.cpp
   host/netcdf.cpp
@@ -38,7 +44,7 @@ add_library(scarp_core STATIC
   host/demo.cpp
 )
 target_include_directories(scarp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(scarp_core PUBLIC scarp_flags OpenMP::OpenMP_CXX PkgConfig::NETCDF fmt::fmt)
+target_link_libraries(scarp_core PUBLIC scarp_flags OpenMP::OpenMP_CXX PkgConfig::NETCDF fmt::fmt CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_definitions(scarp_core PUBLIC SCARP_VERSION="${PROJECT_VERSION}"
   SCARP_BUILD_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} -ffp-contract=off"
   SCARP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")

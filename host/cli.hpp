@@ -25,4 +25,8 @@ struct CommonOptions {
 // Adds --backend and --quiet to a subcommand.
 void add_common_options(CLI::App* sub, CommonOptions& common);
 
+// Module registrations, called once by main (host/native/commands.cpp, host/tools/commands.cpp).
+void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions& common);
+void register_tool_commands(CLI::App& app, CommandRegistry& reg, CommonOptions& common);
+
 }  // namespace scarp

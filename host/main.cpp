@@ -84,6 +84,8 @@ int main(int argc, char** argv) {
     return 0;
   });
 
+  register_native_commands(app, reg, common);
+  register_tool_commands(app, reg, common);
   reg.add(app.add_subcommand("info", "Print version, backends and build options"), [] { return print_info(); });
 
   try {
