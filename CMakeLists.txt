@@ -12,6 +12,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SCARP_BUILD_TESTS "Build the test suite" ON)
+option(SCARP_WITH_OPENCL "Build the OpenCL backend" ON)
+option(SCARP_WITH_KOKKOS "Build the Kokkos backend" ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -42,12 +45,40 @@ add_library(scarp_core STATIC
   host/cliffs_run.cpp
   host/solver.cpp
   host/demo.cpp
+  host/pass_dump.cpp
 )
 target_include_directories(scarp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scarp_core PUBLIC scarp_flags OpenMP::OpenMP_CXX PkgConfig::NETCDF fmt::fmt CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_definitions(scarp_core PUBLIC SCARP_VERSION="${PROJECT_VERSION}"
   SCARP_BUILD_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} -ffp-contract=off"
   SCARP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
+# Optional backends, all compiled into the one binary.
+if(SCARP_WITH_OPENCL)
+  find_package(OpenCL REQUIRED)
+  set(scarp_cl_generated ${CMAKE_CURRENT_BINARY_DIR}/generated/opencl_sweep_source.cpp)
+  file(GLOB scarp_kernel_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/*.h
+       ${CMAKE_CURRENT_SOURCE_DIR}/kernels/cl/*.cl)
+  add_custom_command(OUTPUT ${scarp_cl_generated}
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/kernels/cl/sweep.cl -DOUTPUT=${scarp_cl_generated}
+            -DSYMBOL=scarp_opencl_sweep_source -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_opencl.cmake
+    DEPENDS ${scarp_kernel_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_opencl.cmake
+    COMMENT "Embedding the OpenCL kernel source")
+  target_sources(scarp_core PRIVATE backends/opencl/opencl_backend.cpp ${scarp_cl_generated})
+  target_link_libraries(scarp_core PUBLIC OpenCL::OpenCL)
+  target_compile_definitions(scarp_core PUBLIC SCARP_HAVE_OPENCL=1)
+endif()
+if(SCARP_WITH_KOKKOS)
+  find_package(ScarpKokkos)
+  if(NOT ScarpKokkos_FOUND)
+    message(FATAL_ERROR "SCARP_WITH_KOKKOS is on but no Kokkos was found (install libtrilinos-kokkos-dev, set "
+                        "Kokkos_ROOT to your own Kokkos, or configure with -DSCARP_WITH_KOKKOS=OFF)")
+  endif()
+  message(STATUS "scarp: Kokkos backend with ${ScarpKokkos_DESCRIPTION}")
+  target_sources(scarp_core PRIVATE backends/kokkos/kokkos_backend.cpp)
+  target_link_libraries(scarp_core PUBLIC scarp::kokkos)
+  target_compile_definitions(scarp_core PUBLIC SCARP_HAVE_KOKKOS=1)
+endif()
 
 add_executable(scarp host/main.cpp)
 target_link_libraries(scarp PRIVATE scarp_core CLI11::CLI11)

@@ -2,9 +2,12 @@
 // verbs of the Cliffs time step). All calls block: when a call returns, its results are in place.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "../kernels/portable.h"
 
 namespace scarp {
 
@@ -17,6 +20,7 @@ struct SweepGeometry {
   double dt = 0;               // time step, s
   double ground = 0;           // h_min, minimal flow depth, m (> 0)
   double crough = 0;           // friction coefficient n^2
+  double celmin() const { return std::sqrt(SCARP_G * ground); }  // celerity of h_min: dry at or below it, m/s
   bool xrun() const { return nx > 2; }
   bool yrun() const { return ny > 2; }
   // Lines of each sweep (numerics.md §3.1): x-sweep rows and y-sweep columns, 0-based.
@@ -49,6 +53,29 @@ struct SweepForcing {
   const double* high = nullptr;
 };
 
+// Every field after one pass of a sweep, as host copies (debugging and cross-validation: --dump-dir).
+// The scratch arrays have the grid's layout; they hold meaningful values only on lines swept in this
+// sweep (line_wet[line] != 0; lines are rows in the x-sweep, columns in the y-sweep).
+struct PassFields {
+  const std::vector<double>& cel;     // celerity, m/s (nx*ny)
+  const std::vector<double>& xvel;    // m/s
+  const std::vector<double>& yvel;    // m/s
+  const std::vector<double>& hmax;    // running max of cel, m/s
+  const std::vector<double>& velmax;  // running max of speed squared, m^2/s^2
+  const std::vector<double>& front_c;  // post-front celerity, m/s
+  const std::vector<double>& front_u;  // post-front velocity along the sweep, m/s
+  const std::vector<double>& front_v;  // post-front transverse velocity, m/s
+  const std::vector<unsigned char>& front_flags;  // SCARP_FLAG_* bits (kernels/front.h)
+  const std::vector<unsigned char>& line_wet;     // per line index (0..nx-1 or 0..ny-1): swept or not
+};
+
+class PassObserver {
+ public:
+  virtual ~PassObserver() = default;
+  // pass: "front", "update", "shore", "edge" (dir = the sweep) or "max" (after both sweeps; dir = y).
+  virtual void pass(Direction dir, const char* pass, const PassFields& fields) = 0;
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -61,11 +88,20 @@ class Backend {
   virtual void sweep(Direction dir, const SweepForcing& forcing) = 0;
   // Max-wave tracking after both sweeps (numerics.md §8).
   virtual void update_max() = 0;
+  // With an observer, sweeps run pass by pass over the whole grid and report every field after every pass
+  // (slow; for tracing a divergence between backends). Null switches it off.
+  virtual void set_pass_observer(PassObserver* observer) = 0;
+};
+
+// Options of backend construction.
+struct BackendOptions {
+  std::string opencl_device;  // "" = first device with fp64; "P:D" indices; or a substring of the device name
 };
 
 // Backends compiled into this binary, reference first.
 std::vector<std::string> available_backends();
 // Makes a backend by name ("openmp", ...); throws std::invalid_argument naming the choices.
-std::unique_ptr<Backend> make_backend(const std::string& name, const SweepGeometry& geometry);
+std::unique_ptr<Backend> make_backend(const std::string& name, const SweepGeometry& geometry,
+                                      const BackendOptions& options = {});
 
 }  // namespace scarp

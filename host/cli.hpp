@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "../backends/backend.hpp"
+
 namespace scarp {
 
 struct CommandRegistry {
@@ -19,6 +21,8 @@ struct CommandRegistry {
 // Options every run-like command shares.
 struct CommonOptions {
   std::string backend = "openmp";  // --backend, or the SCARP_BACKEND environment variable
+  BackendOptions backend_options;  // --device (OpenCL), or SCARP_OPENCL_DEVICE
+  std::string dump_dir;            // --dump-dir: every field after every pass, for tracing divergences
   bool quiet = false;              // --quiet: no progress line
 };
 

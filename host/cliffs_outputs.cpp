@@ -181,34 +181,38 @@ void MaxwaveWriter::write(const State& s, const std::vector<double>& dep, double
 
 // ---- Child feeds ----------------------------------------------------------------------------------------
 
-ChildFeed::ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc,
-                     const Grid& parent, double cuke, double hmin)
-    : name_(name), xc_(xc), yc_(yc), parent_(parent), cuke_(cuke), hmin_(hmin) {
-  if (xc.front() < parent.x.front() || xc.back() > parent.x.back() || yc.front() < parent.y.front() ||
-      yc.back() > parent.y.back())
-    throw Error("nested grid '" + name + "' is not inside its parent grid " + parent.path);
+FeedInterpolation::FeedInterpolation(const std::vector<double>& x, const std::vector<double>& y,
+                                     const std::vector<double>& xc, const std::vector<double>& yc) {
   Bracket b;
-  b = locate(parent.y, yc.front()); S_j_ = b.ip; S_w_ = b.w;
-  b = locate(parent.y, yc.back());  N_j_ = b.ip; N_w_ = b.w;
-  b = locate(parent.x, xc.front()); W_i_ = b.ip; W_w_ = b.w;
-  b = locate(parent.x, xc.back());  E_i_ = b.ip; E_w_ = b.w;
-  for (double x : xc) {
-    b = locate(parent.x, x);
+  b = locate(y, yc.front()); S_j_ = b.ip; S_w_ = b.w;
+  b = locate(y, yc.back());  N_j_ = b.ip; N_w_ = b.w;
+  b = locate(x, xc.front()); W_i_ = b.ip; W_w_ = b.w;
+  b = locate(x, xc.back());  E_i_ = b.ip; E_w_ = b.w;
+  for (double xp : xc) {
+    b = locate(x, xp);
     SN_i_.push_back(b.ip);
     SN_w_.push_back(b.w);
   }
-  for (double y : yc) {
-    b = locate(parent.y, y);
+  for (double yp : yc) {
+    b = locate(y, yp);
     WE_j_.push_back(b.ip);
     WE_w_.push_back(b.w);
   }
 }
 
+ChildFeed::ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc,
+                     const Grid& parent, double cuke, double hmin)
+    : name_(name), parent_(parent), cuke_(cuke), hmin_(hmin), interp_(parent.x, parent.y, xc, yc) {
+  if (xc.front() < parent.x.front() || xc.back() > parent.x.back() || yc.front() < parent.y.front() ||
+      yc.back() > parent.y.back())
+    throw Error("nested grid '" + name + "' is not inside its parent grid " + parent.path);
+}
+
 bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
   if (arrived_) return true;
   const double tenth = static_cast<double>(0.1f);
-  for (int k = WE_j_.front(); k <= WE_j_.back() + 1 && !arrived_; ++k) {
-    for (int i = SN_i_.front(); i <= SN_i_.back() + 1; ++i) {
+  for (int k = interp_.k_first(); k <= interp_.k_last() && !arrived_; ++k) {
+    for (int i = interp_.i_first(); i <= interp_.i_last(); ++i) {
       const size_t n = parent_.at(i, k);
       if (!(dep[n] > hmin_)) continue;
       const double c = s.cel[n];
@@ -235,50 +239,17 @@ void ChildFeed::value(const State& s, const std::vector<double>& dep, int i, int
 
 void ChildFeed::sides(const State& s, const std::vector<double>& dep, std::vector<double>& west,
                       std::vector<double>& east, std::vector<double>& south, std::vector<double>& north) const {
-  double a[3], b[3];
-  // West/east: a column value per parent row, then interpolation along the child's rows.
-  auto column_side = [&](int ic, double wc, std::vector<double>& out) {
-    const int k0 = WE_j_.front(), k1 = WE_j_.back() + 1;
-    std::vector<double> col(static_cast<size_t>(k1 - k0 + 1) * 3);
-    for (int k = k0; k <= k1; ++k) {
-      value(s, dep, ic, k, wc, a);
-      value(s, dep, ic + 1, k, 1.0 - wc, b);
-      for (int c = 0; c < 3; ++c) col[static_cast<size_t>(k - k0) * 3 + c] = a[c] + b[c];
-    }
-    out.resize(yc_.size() * 3);
-    for (size_t q = 0; q < yc_.size(); ++q) {
-      const size_t r = static_cast<size_t>(WE_j_[q] - k0);
-      for (int c = 0; c < 3; ++c)
-        out[q * 3 + c] = col[r * 3 + c] * WE_w_[q] + col[(r + 1) * 3 + c] * (1.0 - WE_w_[q]);
-    }
-  };
-  auto row_side = [&](int kr, double wr, std::vector<double>& out) {
-    const int i0 = SN_i_.front(), i1 = SN_i_.back() + 1;
-    std::vector<double> row(static_cast<size_t>(i1 - i0 + 1) * 3);
-    for (int i = i0; i <= i1; ++i) {
-      value(s, dep, i, kr, wr, a);
-      value(s, dep, i, kr + 1, 1.0 - wr, b);
-      for (int c = 0; c < 3; ++c) row[static_cast<size_t>(i - i0) * 3 + c] = a[c] + b[c];
-    }
-    out.resize(xc_.size() * 3);
-    for (size_t p = 0; p < xc_.size(); ++p) {
-      const size_t r = static_cast<size_t>(SN_i_[p] - i0);
-      for (int c = 0; c < 3; ++c)
-        out[p * 3 + c] = row[r * 3 + c] * SN_w_[p] + row[(r + 1) * 3 + c] * (1.0 - SN_w_[p]);
-    }
-  };
-  column_side(W_i_, W_w_, west);
-  column_side(E_i_, E_w_, east);
-  row_side(S_j_, S_w_, south);
-  row_side(N_j_, N_w_, north);
+  interp_.sides([&](int i, int k, double w, double out[3]) { value(s, dep, i, k, w, out); }, west, east, south, north);
 }
 
-FeedWriter::FeedWriter(const std::string& out, const ChildFeed& child) {
+FeedWriter::FeedWriter(const std::string& out, const ChildFeed& child) : FeedWriter(out, child.name(), child.m(), child.l()) {}
+
+FeedWriter::FeedWriter(const std::string& out, const std::string& name, int m, int l) {
   const char* names[4] = {"west", "east", "south", "north"};
   for (int s = 0; s < 4; ++s) {
     Side& side = sides_[s];
-    side.points = s < 2 ? child.l() : child.m();
-    side.file = NcFile(out + "_" + child.name() + "_" + names[s] + ".nc", NcFile::Mode::create_classic);
+    side.points = s < 2 ? l : m;
+    side.file = NcFile(out + "_" + name + "_" + names[s] + ".nc", NcFile::Mode::create_classic);
     int dp = side.file.def_dim("pnt", static_cast<size_t>(side.points));
     int dc = side.file.def_dim("uvq", 3);
     int dt = side.file.def_dim("tim", 0);

@@ -69,6 +69,77 @@ class MaxwaveWriter {
   std::vector<float> e_, v_;
 };
 
+// The interpolation of numerics.md §10.1 from a parent lattice (x, y) onto the boundary nodes of a child
+// lattice (xc, yc) inside it: the brackets and weights of locate() per side, and the two-stage bilinear
+// interpolation (across the side between two parent lines, then along the side). Shared by the feed of a
+// nested grid (ChildFeed, with its static land mask) and by `scarp boundary-from-sea` (sea-state files, no mask).
+class FeedInterpolation {
+ public:
+  FeedInterpolation(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& xc,
+                    const std::vector<double>& yc);
+  int m() const { return static_cast<int>(SN_i_.size()); }  // child nodes along x (south/north side points)
+  int l() const { return static_cast<int>(WE_j_.size()); }  // child nodes along y (west/east side points)
+  // The parent block covering the child, 0-based and inclusive: columns i_first..i_last, rows k_first..k_last.
+  int i_first() const { return SN_i_.front(); }
+  int i_last() const { return SN_i_.back() + 1; }
+  int k_first() const { return WE_j_.front(); }
+  int k_last() const { return WE_j_.back() + 1; }
+
+  // The four sides' (u, v, eta) per child boundary node: west/east l values, south/north m values, [p*3 + c].
+  // value(i, k, w, out) writes the three components of parent node (i, k) (0-based), each multiplied by w.
+  template <class NodeValue>
+  void sides(const NodeValue& value, std::vector<double>& west, std::vector<double>& east,
+             std::vector<double>& south, std::vector<double>& north) const;
+
+ private:
+  int S_j_, N_j_, W_i_, E_i_;       // parent row/column left of the child's south, north, west, east side
+  double S_w_, N_w_, W_w_, E_w_;    // their locate() weights
+  std::vector<int> SN_i_, WE_j_;    // per child column p (m) / row q (l): parent column / row bracket
+  std::vector<double> SN_w_, WE_w_; // their weights
+};
+
+template <class NodeValue>
+void FeedInterpolation::sides(const NodeValue& value, std::vector<double>& west, std::vector<double>& east,
+                              std::vector<double>& south, std::vector<double>& north) const {
+  double a[3], b[3];
+  // West/east: a column value per parent row, then interpolation along the child's rows.
+  auto column_side = [&](int ic, double wc, std::vector<double>& out) {
+    const int k0 = k_first(), k1 = k_last();
+    std::vector<double> col(static_cast<size_t>(k1 - k0 + 1) * 3);
+    for (int k = k0; k <= k1; ++k) {
+      value(ic, k, wc, a);
+      value(ic + 1, k, 1.0 - wc, b);
+      for (int c = 0; c < 3; ++c) col[static_cast<size_t>(k - k0) * 3 + c] = a[c] + b[c];
+    }
+    out.resize(WE_j_.size() * 3);
+    for (size_t q = 0; q < WE_j_.size(); ++q) {
+      const size_t r = static_cast<size_t>(WE_j_[q] - k0);
+      for (int c = 0; c < 3; ++c)
+        out[q * 3 + c] = col[r * 3 + c] * WE_w_[q] + col[(r + 1) * 3 + c] * (1.0 - WE_w_[q]);
+    }
+  };
+  // South/north: a row value per parent column, then interpolation along the child's columns.
+  auto row_side = [&](int kr, double wr, std::vector<double>& out) {
+    const int i0 = i_first(), i1 = i_last();
+    std::vector<double> row(static_cast<size_t>(i1 - i0 + 1) * 3);
+    for (int i = i0; i <= i1; ++i) {
+      value(i, kr, wr, a);
+      value(i, kr + 1, 1.0 - wr, b);
+      for (int c = 0; c < 3; ++c) row[static_cast<size_t>(i - i0) * 3 + c] = a[c] + b[c];
+    }
+    out.resize(SN_i_.size() * 3);
+    for (size_t p = 0; p < SN_i_.size(); ++p) {
+      const size_t r = static_cast<size_t>(SN_i_[p] - i0);
+      for (int c = 0; c < 3; ++c)
+        out[p * 3 + c] = row[r * 3 + c] * SN_w_[p] + row[(r + 1) * 3 + c] * (1.0 - SN_w_[p]);
+    }
+  };
+  column_side(W_i_, W_w_, west);
+  column_side(E_i_, E_w_, east);
+  row_side(S_j_, S_w_, south);
+  row_side(N_j_, N_w_, north);
+}
+
 // One child grid fed by its parent (numerics.md §10.1): the interpolation set-up, the arrival test and the
 // four side records.
 class ChildFeed {
@@ -82,19 +153,15 @@ class ChildFeed {
   // The four sides' (u, v, eta) per child boundary node: west/east l values, south/north m values, [p*3 + c].
   void sides(const State& s, const std::vector<double>& dep, std::vector<double>& west, std::vector<double>& east,
              std::vector<double>& south, std::vector<double>& north) const;
-  int m() const { return static_cast<int>(xc_.size()); }
-  int l() const { return static_cast<int>(yc_.size()); }
+  int m() const { return interp_.m(); }
+  int l() const { return interp_.l(); }
 
  private:
   void value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const;
   std::string name_;
-  std::vector<double> xc_, yc_;
   const Grid& parent_;
   double cuke_, hmin_;
-  int S_j_, N_j_, W_i_, E_i_;
-  double S_w_, N_w_, W_w_, E_w_;
-  std::vector<int> SN_i_, WE_j_;
-  std::vector<double> SN_w_, WE_w_;
+  FeedInterpolation interp_;
   bool arrived_ = false;
 };
 
@@ -102,6 +169,8 @@ class ChildFeed {
 class FeedWriter {
  public:
   FeedWriter(const std::string& out_prefix, const ChildFeed& child);
+  // Files <out_prefix>_<name>_{west,east,south,north}.nc for a grid of m x l nodes.
+  FeedWriter(const std::string& out_prefix, const std::string& name, int m, int l);
   void write(double t, const std::vector<double>& west, const std::vector<double>& east,
              const std::vector<double>& south, const std::vector<double>& north);
   std::vector<std::string> files() const;

@@ -20,6 +20,7 @@
 #include "cliffs_params.hpp"
 #include "error.hpp"
 #include "grid.hpp"
+#include "pass_dump.hpp"
 #include "progress.hpp"
 #include "solver.hpp"
 
@@ -108,7 +109,12 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   for (double& c : s.cel) c = celerity_of_depth(c, P.ground);
   s.dep = grid.dep;
 
-  Solver solver(grid, P.dt, P.ground, P.crough, opt.backend);
+  Solver solver(grid, P.dt, P.ground, P.crough, opt.backend, opt.backend_options);
+  std::unique_ptr<PassDumper> dumper;
+  if (!opt.dump_dir.empty()) {
+    dumper = std::make_unique<PassDumper>(opt.dump_dir, grid.nx, grid.ny);
+    solver.backend().set_pass_observer(dumper.get());
+  }
   const double celmin = solver.celmin();
   solver.set_state(s);
 

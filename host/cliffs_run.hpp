@@ -5,12 +5,16 @@
 #include <string>
 #include <vector>
 
+#include "../backends/backend.hpp"
+
 namespace scarp {
 
 struct CliffsRunOptions {
   std::vector<std::string> args;  // Cliffs' own arguments: OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes]
   std::string backend = "openmp";
-  bool quiet = false;             // no progress line
+  BackendOptions backend_options;  // OpenCL device choice
+  std::string dump_dir;            // if set: every field after every pass is written there (pass_dump.hpp)
+  bool quiet = false;              // no progress line
 };
 
 struct CliffsRunSummary {

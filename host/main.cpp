@@ -15,15 +15,25 @@
 #include "cliffs_run.hpp"
 #include "demo.hpp"
 #include "error.hpp"
+#include "pass_dump.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
+#endif
+#ifdef SCARP_HAVE_OPENCL
+#include "../backends/opencl/opencl_backend.hpp"
+#endif
+#ifdef SCARP_HAVE_KOKKOS
+#include "../backends/kokkos/kokkos_backend.hpp"
 #endif
 
 namespace scarp {
 
 void add_common_options(CLI::App* sub, CommonOptions& common) {
-  sub->add_option("--backend", common.backend, "compute backend (or SCARP_BACKEND)")->capture_default_str();
+  sub->add_option("--backend", common.backend, "compute backend: openmp, kokkos or opencl (or SCARP_BACKEND)")
+      ->capture_default_str();
+  sub->add_option("--device", common.backend_options.opencl_device,
+                  "OpenCL device: P:D indices or part of its name (or SCARP_OPENCL_DEVICE); see `scarp info`");
   sub->add_flag("--quiet", common.quiet, "no progress line");
 }
 
@@ -38,7 +48,15 @@ int print_info() {
   for (auto& b : available_backends()) list += (list.empty() ? "" : ", ") + b;
   fmt::print("backends: {} (default: openmp)\n", list);
 #ifdef _OPENMP
-  fmt::print("OpenMP: {} threads available (OMP_NUM_THREADS sets it)\n", omp_get_max_threads());
+  fmt::print("  openmp: {} threads available (OMP_NUM_THREADS sets it)\n", omp_get_max_threads());
+#endif
+#ifdef SCARP_HAVE_KOKKOS
+  fmt::print("  kokkos: {}\n", KokkosRuntime::initialized() ? KokkosRuntime::description() : "not initialised");
+#endif
+#ifdef SCARP_HAVE_OPENCL
+  auto devices = opencl_device_list();
+  fmt::print("  opencl: {} device(s){}\n", devices.size(), devices.empty() ? " (no platform found)" : "");
+  for (auto& d : devices) fmt::print("    {}\n", d);
 #endif
   return 0;
 }
@@ -54,10 +72,15 @@ int main(int argc, char** argv) {
   CommandRegistry reg;
   CommonOptions common;
   if (const char* env = std::getenv("SCARP_BACKEND")) common.backend = env;
+  if (const char* env = std::getenv("SCARP_OPENCL_DEVICE")) common.backend_options.opencl_device = env;
+#ifdef SCARP_HAVE_KOKKOS
+  KokkosRuntime kokkos(argc, argv);  // once per process, for the whole run
+#endif
 
   std::vector<std::string> cliffs_args;
   auto* cliffs = app.add_subcommand("cliffs", "Run a case with Cliffs' own arguments, parameter file and file layout");
   add_common_options(cliffs, common);
+  cliffs->add_option("--dump-dir", common.dump_dir, "write every field after every pass to this directory (slow)");
   cliffs->add_option("args", cliffs_args, "OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]")
       ->required();
   cliffs->positionals_at_end();
@@ -65,6 +88,8 @@ int main(int argc, char** argv) {
     CliffsRunOptions o;
     o.args = cliffs_args;
     o.backend = common.backend;
+    o.backend_options = common.backend_options;
+    o.dump_dir = common.dump_dir;
     o.quiet = common.quiet;
     auto s = run_cliffs(o);
     if (!common.quiet)
@@ -82,6 +107,16 @@ int main(int argc, char** argv) {
   reg.add(demo, [&] {
     run_demo(data_dir, demo_out, common.backend, common.quiet);
     return 0;
+  });
+
+  std::string dump_a, dump_b;
+  auto* dump_diff = app.add_subcommand("dump-diff", "Report the first pass and node where two --dump-dir runs differ");
+  dump_diff->add_option("first", dump_a, "dump directory")->required();
+  dump_diff->add_option("second", dump_b, "dump directory")->required();
+  reg.add(dump_diff, [&] {
+    std::string d = first_dump_difference(dump_a, dump_b);
+    fmt::print("{}\n", d.empty() ? "identical: every field after every pass is bitwise equal" : d);
+    return d.empty() ? 0 : 2;
   });
 
   register_native_commands(app, reg, common);

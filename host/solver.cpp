@@ -8,9 +8,10 @@
 
 namespace scarp {
 
-Solver::Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend)
-    : grid_(grid), geo_(make_geometry(grid, dt, ground, crough)), celmin_(std::sqrt(SCARP_G * ground)),
-      backend_(make_backend(backend, geo_)) {
+Solver::Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend,
+               const BackendOptions& options)
+    : grid_(grid), geo_(make_geometry(grid, dt, ground, crough)), celmin_(geo_.celmin()),
+      backend_(make_backend(backend, geo_, options)) {
   if (!(ground > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(ground) + ")");
   if (!(dt > 0)) throw Error("time step must be > 0 (got " + std::to_string(dt) + ")");
 }

@@ -13,7 +13,8 @@ namespace scarp {
 class Solver {
  public:
   // dt: time step (s); ground: h_min (m, > 0); crough: friction coefficient n^2.
-  Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend = "openmp");
+  Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend = "openmp",
+         const BackendOptions& options = {});
 
   const Grid& grid() const { return grid_; }
   const SweepGeometry& geometry() const { return geo_; }

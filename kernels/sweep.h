@@ -43,6 +43,35 @@ typedef struct {
 
 SCARP_FN scarp_index scarp_at(scarp_index base, scarp_index stride, int k) { return base + (scarp_index)k * stride; }
 
+/* Line `line` of a sweep whose scratch arrays have the grid's own layout (grid-wide passes, GPUs):
+ * node k at line*line_step + k*stride; spacing at line*ds_line_step + k; curvature factor at k.
+ *   x-sweep (line = row j):    line_step = nx, stride = 1,  ds_line_step = nx-1
+ *   y-sweep (line = column i): line_step = 1,  stride = nx, ds_line_step = 0 */
+SCARP_FN scarp_line scarp_grid_line(int line, scarp_index line_step, scarp_index stride, scarp_index ds_line_step,
+                                    int n) {
+  scarp_line L;
+  L.n = n;
+  L.base = (scarp_index)line * line_step;
+  L.stride = stride;
+  L.sbase = L.base;
+  L.sstride = stride;
+  L.dsbase = (scarp_index)line * ds_line_step;
+  L.dsstride = 1;
+  L.cvbase = 0;
+  L.cvstride = 1;
+  return L;
+}
+
+/* The forcing of one end from a per-line array of 3-vectors (u east, v north, eta); `along` is the component
+ * along the sweep (0 in the x-sweep, 1 in the y-sweep). A null array means still water. */
+SCARP_FN scarp_forcing scarp_line_forcing(SCARP_GLOBAL const scarp_real* f, int line, int along) {
+  scarp_forcing b;
+  b.along = f[3 * line + along];
+  b.trans = f[3 * line + (1 - along)];
+  b.eta = f[3 * line + 2];
+  return b;
+}
+
 /* Pass 0. 1 if some node of the line is wet (c > celmin). */
 SCARP_FN int scarp_line_is_wet(SCARP_GLOBAL const scarp_real* cel, scarp_line L, scarp_real celmin) {
   int k;

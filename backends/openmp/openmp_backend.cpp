@@ -61,63 +61,124 @@ void OpenMPBackend::download(State& state) {
   if (state.dep.size() != s_.dep.size()) state.dep = s_.dep;
 }
 
-void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
-  const int nx = geo_.nx, ny = geo_.ny;
-  const bool along_x = (dir == Direction::x);
-  if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
-  const int first = along_x ? geo_.first_row() : geo_.first_column();
-  const int last = along_x ? geo_.last_row() : geo_.last_column();
+namespace {
 
+// Everything one sweep direction needs, taken from the geometry and the state.
+struct SweepSetup {
+  bool along_x;
+  int first, last;           // lines swept: rows (x) or columns (y), 0-based
+  int lines;                 // number of lines of that kind in the grid (ny or nx): forcing arrays hold 3 per line
   scarp_sweep_params sp;
-  sp.dt = geo_.dt;
-  sp.ground = geo_.ground;
-  sp.celmin = std::sqrt(SCARP_G * geo_.ground);
-  sp.crough = geo_.crough;
+  double *cel, *un, *ut;     // state: celerity, velocity along and across the sweep
+  const double *dep, *ds, *curv;
+  int along;                 // forcing component along the sweep
+  // Line `line` with grid-layout scratch (scratch pointers then index like the state).
+  scarp_line grid_line(int line, const SweepGeometry& g) const {
+    return along_x ? scarp_grid_line(line, g.nx, 1, g.nx - 1, g.nx) : scarp_grid_line(line, 1, g.nx, 0, g.ny);
+  }
+};
 
-  double* cel = s_.cel.data();
-  double* un = along_x ? s_.xvel.data() : s_.yvel.data();  // along the sweep
-  double* ut = along_x ? s_.yvel.data() : s_.xvel.data();  // transverse
-  const double* dep = s_.dep.data();
-  const double* ds = along_x ? geo_.s1.data() : geo_.s2.data();
-  const double* curv = along_x ? zeros_.data() : geo_.zeta.data();
-  const int along = along_x ? 0 : 1;  // forcing component along the sweep (u east or v north)
+SweepSetup make_setup(Direction dir, const SweepGeometry& g, State& s, const std::vector<double>& zeros) {
+  SweepSetup S;
+  S.along_x = (dir == Direction::x);
+  S.first = S.along_x ? g.first_row() : g.first_column();
+  S.last = S.along_x ? g.last_row() : g.last_column();
+  S.lines = S.along_x ? g.ny : g.nx;
+  S.sp.dt = g.dt;
+  S.sp.ground = g.ground;
+  S.sp.celmin = g.celmin();
+  S.sp.crough = g.crough;
+  S.cel = s.cel.data();
+  S.un = S.along_x ? s.xvel.data() : s.yvel.data();
+  S.ut = S.along_x ? s.yvel.data() : s.xvel.data();
+  S.dep = s.dep.data();
+  S.ds = S.along_x ? g.s1.data() : g.s2.data();
+  S.curv = S.along_x ? zeros.data() : g.zeta.data();
+  S.along = S.along_x ? 0 : 1;
+  return S;
+}
 
+scarp_forcing end_forcing(const double* f, int line, int along) {
+  scarp_forcing still = {0.0, 0.0, 0.0};
+  return f ? scarp_line_forcing(f, line, along) : still;
+}
+
+}  // namespace
+
+void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
+  if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
+  if (observer_) return sweep_pass_by_pass(dir, forcing);
+  const SweepSetup S = make_setup(dir, geo_, s_, zeros_);
+  const scarp_sweep_params sp = S.sp;
+
+  // Fused: all passes of one line while it is in cache, the line's scratch in a per-thread buffer.
 #pragma omp parallel for schedule(static)
-  for (int line = first; line <= last; ++line) {
-    scarp_line L;
-    L.n = along_x ? nx : ny;
-    L.base = along_x ? static_cast<scarp_index>(line) * nx : line;
-    L.stride = along_x ? 1 : nx;
+  for (int line = S.first; line <= S.last; ++line) {
+    scarp_line L = S.grid_line(line, geo_);
+    if (!scarp_line_is_wet(S.cel, L, sp.celmin)) continue;  // a dry line is not written back (§14.1)
     L.sbase = 0;
     L.sstride = 1;
-    L.dsbase = along_x ? static_cast<scarp_index>(line) * (nx - 1) : 0;
-    L.dsstride = 1;
-    L.cvbase = 0;
-    L.cvstride = 1;
-    if (!scarp_line_is_wet(cel, L, sp.celmin)) continue;  // a dry line is not written back (§14.1)
-
     LineScratch& b = scratch_[static_cast<size_t>(thread_id())];
     double *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
     unsigned char* flg = b.flags.data();
-    for (int k = 0; k < L.n; ++k) scarp_front_node(cel, un, ut, dep, fc, fu, fv, flg, L, sp, k);
-    for (int k = 0; k < L.n; ++k) scarp_update_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, k);
-    for (int k = 1; k < L.n - 1; ++k) scarp_shore_node(flg, cel, un, L, k);
-    scarp_forcing low = {0.0, 0.0, 0.0}, high = {0.0, 0.0, 0.0};
-    if (forcing.low) {
-      const double* e = forcing.low + 3 * line;
-      low.along = e[along];
-      low.trans = e[1 - along];
-      low.eta = e[2];
-    }
-    if (forcing.high) {
-      const double* e = forcing.high + 3 * line;
-      high.along = e[along];
-      high.trans = e[1 - along];
-      high.eta = e[2];
-    }
-    scarp_edge_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, 0, low);
-    scarp_edge_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, L.n - 1, high);
+    for (int k = 0; k < L.n; ++k) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L, sp, k);
+    for (int k = 0; k < L.n; ++k) scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, k);
+    for (int k = 1; k < L.n - 1; ++k) scarp_shore_node(flg, S.cel, S.un, L, k);
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, 0,
+                    end_forcing(forcing.low, line, S.along));
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, L.n - 1,
+                    end_forcing(forcing.high, line, S.along));
   }
+}
+
+void OpenMPBackend::set_pass_observer(PassObserver* observer) {
+  observer_ = observer;
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  if (observer_ && grid_scratch_.c.size() != n) {
+    grid_scratch_.c.assign(n, 0.0);
+    grid_scratch_.u.assign(n, 0.0);
+    grid_scratch_.v.assign(n, 0.0);
+    grid_scratch_.flags.assign(n, 0);
+    line_wet_.assign(static_cast<size_t>(std::max(geo_.nx, geo_.ny)), 0);
+  }
+}
+
+void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcing) {
+  const SweepSetup S = make_setup(dir, geo_, s_, zeros_);
+  const scarp_sweep_params sp = S.sp;
+  double *fc = grid_scratch_.c.data(), *fu = grid_scratch_.u.data(), *fv = grid_scratch_.v.data();
+  unsigned char* flg = grid_scratch_.flags.data();
+  auto report = [&](const char* pass) {
+    observer_->pass(dir, pass,
+                    PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,
+                               grid_scratch_.v, grid_scratch_.flags, line_wet_});
+  };
+  std::fill(line_wet_.begin(), line_wet_.end(), 0);
+  for (int line = S.first; line <= S.last; ++line)
+    line_wet_[static_cast<size_t>(line)] = static_cast<unsigned char>(scarp_line_is_wet(S.cel, S.grid_line(line, geo_), sp.celmin));
+  auto each_wet_line = [&](auto body) {
+    for (int line = S.first; line <= S.last; ++line)
+      if (line_wet_[static_cast<size_t>(line)]) body(line, S.grid_line(line, geo_));
+  };
+  each_wet_line([&](int, scarp_line L) {
+    for (int k = 0; k < L.n; ++k) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L, sp, k);
+  });
+  report("front");
+  each_wet_line([&](int, scarp_line L) {
+    for (int k = 0; k < L.n; ++k) scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, k);
+  });
+  report("update");
+  each_wet_line([&](int, scarp_line L) {
+    for (int k = 1; k < L.n - 1; ++k) scarp_shore_node(flg, S.cel, S.un, L, k);
+  });
+  report("shore");
+  each_wet_line([&](int line, scarp_line L) {
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, 0,
+                    end_forcing(forcing.low, line, S.along));
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, L.n - 1,
+                    end_forcing(forcing.high, line, S.along));
+  });
+  report("edge");
 }
 
 void OpenMPBackend::update_max() {
@@ -129,6 +190,10 @@ void OpenMPBackend::update_max() {
   double* vmax = s_.velmax.data();
 #pragma omp parallel for schedule(static)
   for (scarp_index i = 0; i < n; ++i) scarp_max_node(cel, xv, yv, hmax, vmax, i);
+  if (observer_)
+    observer_->pass(Direction::y, "max",
+                    PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,
+                               grid_scratch_.v, grid_scratch_.flags, line_wet_});
 }
 
 }  // namespace scarp

@@ -14,6 +14,7 @@ class OpenMPBackend final : public Backend {
   void download(State& state) override;
   void sweep(Direction dir, const SweepForcing& forcing) override;
   void update_max() override;
+  void set_pass_observer(PassObserver* observer) override;
 
  private:
   // Scratch of one line for one thread: post-front state and flag bytes, max(nx, ny) entries each.
@@ -25,6 +26,11 @@ class OpenMPBackend final : public Backend {
   State s_;                         // the state, owned by the backend
   std::vector<double> zeros_;       // curvature factor of the x-sweep (none): max(nx,ny) zeros
   std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once
+  // Observer mode only: grid-wide scratch (grid layout) and per-line flags, so passes can run one at a time.
+  PassObserver* observer_ = nullptr;
+  LineScratch grid_scratch_;
+  std::vector<unsigned char> line_wet_;
+  void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing);
 };
 
 }  // namespace scarp

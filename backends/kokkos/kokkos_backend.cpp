@@ -1,0 +1,227 @@
+// kokkos_backend.cpp — thin Kokkos launcher of kernels/sweep.h.
+#define SCARP_USE_KOKKOS_QUALIFIERS 1
+#include "kokkos_backend.hpp"
+
+#include <Kokkos_Core.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "../../host/error.hpp"
+#include "../../kernels/sweep.h"
+
+namespace scarp {
+
+KokkosRuntime::KokkosRuntime(int& argc, char** argv) {
+  if (!Kokkos::is_initialized()) {
+    Kokkos::initialize(argc, argv);
+    owner_ = true;
+  }
+}
+KokkosRuntime::~KokkosRuntime() {
+  if (owner_) Kokkos::finalize();
+}
+bool KokkosRuntime::initialized() { return Kokkos::is_initialized(); }
+std::string KokkosRuntime::description() {
+  return std::string(Kokkos::DefaultExecutionSpace::name()) + " (Kokkos " + std::to_string(KOKKOS_VERSION) + ")";
+}
+
+using RealView = Kokkos::View<double*>;
+using ByteView = Kokkos::View<unsigned char*>;
+
+struct KokkosBackend::Impl {
+  RealView cel, xvel, yvel, dep, hmax, velmax;  // state, nx*ny
+  RealView fc, fu, fv;                          // post-front scratch, grid layout
+  ByteView flg, line_wet;                       // per-node flags; per-line "has a wet node"
+  RealView s1, s2, zeta, zeros;                 // metrics (as SweepGeometry); zeros: x-sweep curvature
+  RealView force_low, force_high;               // 3 per line
+};
+
+namespace {
+RealView view_of(const char* label, const std::vector<double>& v, size_t min_size = 1) {
+  RealView d(std::string(label), std::max(v.size(), min_size));
+  if (!v.empty()) {
+    auto h = Kokkos::create_mirror_view(d);
+    for (size_t k = 0; k < v.size(); ++k) h(k) = v[k];
+    Kokkos::deep_copy(d, h);
+  }
+  return d;
+}
+void to_device(RealView d, const std::vector<double>& v) {
+  auto h = Kokkos::create_mirror_view(d);
+  for (size_t k = 0; k < v.size(); ++k) h(k) = v[k];
+  Kokkos::deep_copy(d, h);
+}
+void to_host(std::vector<double>& v, RealView d, size_t n) {
+  auto h = Kokkos::create_mirror_view(d);
+  Kokkos::deep_copy(h, d);
+  v.resize(n);
+  for (size_t k = 0; k < n; ++k) v[k] = h(k);
+}
+void to_host(std::vector<unsigned char>& v, ByteView d, size_t n) {
+  auto h = Kokkos::create_mirror_view(d);
+  Kokkos::deep_copy(h, d);
+  v.resize(n);
+  for (size_t k = 0; k < n; ++k) v[k] = h(k);
+}
+}  // namespace
+
+KokkosBackend::KokkosBackend(const SweepGeometry& geometry) : impl_(std::make_unique<Impl>()), geo_(geometry) {
+  if (!KokkosRuntime::initialized())
+    throw Error("kokkos backend: Kokkos is not initialised (scarp initialises it in main; tests in their main)");
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny, longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
+  Impl& m = *impl_;
+  m.cel = RealView("cel", n);
+  m.xvel = RealView("xvel", n);
+  m.yvel = RealView("yvel", n);
+  m.dep = RealView("dep", n);
+  m.hmax = RealView("hmax", n);
+  m.velmax = RealView("velmax", n);
+  m.fc = RealView("front_c", n);
+  m.fu = RealView("front_u", n);
+  m.fv = RealView("front_v", n);
+  m.flg = ByteView("front_flags", n);
+  m.line_wet = ByteView("line_wet", longest);
+  m.s1 = view_of("s1", geo_.s1);
+  m.s2 = view_of("s2", geo_.s2);
+  m.zeta = view_of("zeta", geo_.zeta);
+  m.zeros = RealView("zeros", longest);
+  m.force_low = RealView("force_low", 3 * longest);
+  m.force_high = RealView("force_high", 3 * longest);
+}
+
+KokkosBackend::~KokkosBackend() = default;
+
+void KokkosBackend::upload(const State& s) {
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
+    if (a->size() != n) throw std::invalid_argument("kokkos backend: state array size does not match the grid");
+  Impl& m = *impl_;
+  to_device(m.dep, s.dep);
+  to_device(m.cel, s.cel);
+  to_device(m.xvel, s.xvel);
+  to_device(m.yvel, s.yvel);
+  to_device(m.hmax, s.hmax);
+  to_device(m.velmax, s.velmax);
+}
+
+void KokkosBackend::download(State& s) {
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  Impl& m = *impl_;
+  to_host(s.cel, m.cel, n);
+  to_host(s.xvel, m.xvel, n);
+  to_host(s.yvel, m.yvel, n);
+  to_host(s.hmax, m.hmax, n);
+  to_host(s.velmax, m.velmax, n);
+  if (s.dep.size() != n) to_host(s.dep, m.dep, n);
+}
+
+namespace {
+void report(KokkosBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, Direction dir, const char* pass) {
+  const size_t n = static_cast<size_t>(g.nx) * g.ny, longest = static_cast<size_t>(std::max(g.nx, g.ny));
+  std::vector<double> cel, xv, yv, hm, vm, c, u, v;
+  std::vector<unsigned char> flags, raw, wet(longest, 0);
+  to_host(cel, m.cel, n);
+  to_host(xv, m.xvel, n);
+  to_host(yv, m.yvel, n);
+  to_host(hm, m.hmax, n);
+  to_host(vm, m.velmax, n);
+  to_host(c, m.fc, n);
+  to_host(u, m.fu, n);
+  to_host(v, m.fv, n);
+  to_host(flags, m.flg, n);
+  to_host(raw, m.line_wet, longest);
+  const int first = dir == Direction::x ? g.first_row() : g.first_column();
+  const int last = dir == Direction::x ? g.last_row() : g.last_column();
+  for (int l = first; l <= last; ++l) wet[static_cast<size_t>(l)] = raw[static_cast<size_t>(l - first)];
+  obs->pass(dir, pass, PassFields{cel, xv, yv, hm, vm, c, u, v, flags, wet});
+}
+}  // namespace
+
+void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
+  const bool along_x = (dir == Direction::x);
+  if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
+  Impl& m = *impl_;
+  const int nx = geo_.nx, ny = geo_.ny;
+  const int first = along_x ? geo_.first_row() : geo_.first_column();
+  const int nlines = (along_x ? geo_.last_row() : geo_.last_column()) - first + 1;
+  const scarp_index line_step = along_x ? nx : 1, stride = along_x ? 1 : nx, ds_line_step = along_x ? nx - 1 : 0;
+  const int n = along_x ? nx : ny;
+  scarp_sweep_params sp;
+  sp.dt = geo_.dt;
+  sp.ground = geo_.ground;
+  sp.celmin = geo_.celmin();
+  sp.crough = geo_.crough;
+  const bool has_forcing = forcing.low && forcing.high;
+  if (has_forcing) {
+    const size_t lines = static_cast<size_t>(along_x ? ny : nx);
+    using HostConst = Kokkos::View<const double*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
+    const auto range = std::make_pair(size_t(0), 3 * lines);
+    Kokkos::deep_copy(Kokkos::subview(m.force_low, range), HostConst(forcing.low, 3 * lines));
+    Kokkos::deep_copy(Kokkos::subview(m.force_high, range), HostConst(forcing.high, 3 * lines));
+  }
+  const int along = along_x ? 0 : 1;
+  // Raw pointers into the Views: the kernels take plain arrays.
+  double* cel = m.cel.data();
+  double* un = along_x ? m.xvel.data() : m.yvel.data();
+  double* ut = along_x ? m.yvel.data() : m.xvel.data();
+  const double* dep = m.dep.data();
+  const double* ds = along_x ? m.s1.data() : m.s2.data();
+  const double* curv = along_x ? m.zeros.data() : m.zeta.data();
+  double *fc = m.fc.data(), *fu = m.fu.data(), *fv = m.fv.data();
+  unsigned char *flg = m.flg.data(), *wet = m.line_wet.data();
+  const double *flow = m.force_low.data(), *fhigh = m.force_high.data();
+  const long total = static_cast<long>(nlines) * n;
+
+  Kokkos::parallel_for("scarp_line_flag", Kokkos::RangePolicy<>(0, nlines), KOKKOS_LAMBDA(const int l) {
+    scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
+    wet[l] = static_cast<unsigned char>(scarp_line_is_wet(cel, L, sp.celmin));
+  });
+  Kokkos::parallel_for("scarp_front", Kokkos::RangePolicy<>(0, total), KOKKOS_LAMBDA(const long i) {
+    const int l = static_cast<int>(i / n), k = static_cast<int>(i % n);
+    if (!wet[l]) return;
+    scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
+    scarp_front_node(cel, un, ut, dep, fc, fu, fv, flg, L, sp, k);
+  });
+  Kokkos::fence();
+  if (observer_) report(m, geo_, observer_, dir, "front");
+  Kokkos::parallel_for("scarp_update", Kokkos::RangePolicy<>(0, total), KOKKOS_LAMBDA(const long i) {
+    const int l = static_cast<int>(i / n), k = static_cast<int>(i % n);
+    if (!wet[l]) return;
+    scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
+    scarp_update_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, k);
+  });
+  Kokkos::fence();
+  if (observer_) report(m, geo_, observer_, dir, "update");
+  Kokkos::parallel_for("scarp_shore", Kokkos::RangePolicy<>(0, total), KOKKOS_LAMBDA(const long i) {
+    const int l = static_cast<int>(i / n), k = static_cast<int>(i % n);
+    if (!wet[l]) return;
+    scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
+    scarp_shore_node(flg, cel, un, L, k);
+  });
+  Kokkos::fence();
+  if (observer_) report(m, geo_, observer_, dir, "shore");
+  Kokkos::parallel_for("scarp_edge", Kokkos::RangePolicy<>(0, 2 * nlines), KOKKOS_LAMBDA(const int i) {
+    const int l = i / 2, end = i % 2;
+    if (!wet[l]) return;
+    scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
+    scarp_forcing b = {0.0, 0.0, 0.0};
+    if (has_forcing) b = scarp_line_forcing(end ? fhigh : flow, first + l, along);
+    scarp_edge_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, end ? n - 1 : 0, b);
+  });
+  Kokkos::fence();
+  if (observer_) report(m, geo_, observer_, dir, "edge");
+}
+
+void KokkosBackend::update_max() {
+  Impl& m = *impl_;
+  const long nodes = static_cast<long>(geo_.nx) * geo_.ny;
+  const double *cel = m.cel.data(), *xv = m.xvel.data(), *yv = m.yvel.data();
+  double *hmax = m.hmax.data(), *vmax = m.velmax.data();
+  Kokkos::parallel_for("scarp_max", Kokkos::RangePolicy<>(0, nodes),
+                       KOKKOS_LAMBDA(const long i) { scarp_max_node(cel, xv, yv, hmax, vmax, i); });
+  Kokkos::fence();
+  if (observer_) report(m, geo_, observer_, Direction::y, "max");
+}
+
+}  // namespace scarp

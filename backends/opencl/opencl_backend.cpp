@@ -1,0 +1,364 @@
+// opencl_backend.cpp — OpenCL host code: device choice and checks, program build, buffers, launches.
+#define CL_TARGET_OPENCL_VERSION 120
+#include "opencl_backend.hpp"
+
+#include <CL/cl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "../../host/error.hpp"
+
+extern const char* const scarp_opencl_sweep_source;  // kernels/cl/sweep.cl, flattened at build time
+
+namespace scarp {
+
+namespace {
+
+const char* cl_error_name(cl_int e) {
+  switch (e) {
+#define SCARP_CL_CASE(x) \
+  case x:                \
+    return #x;
+    SCARP_CL_CASE(CL_SUCCESS) SCARP_CL_CASE(CL_DEVICE_NOT_FOUND) SCARP_CL_CASE(CL_DEVICE_NOT_AVAILABLE)
+    SCARP_CL_CASE(CL_COMPILER_NOT_AVAILABLE) SCARP_CL_CASE(CL_MEM_OBJECT_ALLOCATION_FAILURE)
+    SCARP_CL_CASE(CL_OUT_OF_RESOURCES) SCARP_CL_CASE(CL_OUT_OF_HOST_MEMORY) SCARP_CL_CASE(CL_BUILD_PROGRAM_FAILURE)
+    SCARP_CL_CASE(CL_INVALID_VALUE) SCARP_CL_CASE(CL_INVALID_DEVICE_TYPE) SCARP_CL_CASE(CL_INVALID_PLATFORM)
+    SCARP_CL_CASE(CL_INVALID_DEVICE) SCARP_CL_CASE(CL_INVALID_CONTEXT) SCARP_CL_CASE(CL_INVALID_QUEUE_PROPERTIES)
+    SCARP_CL_CASE(CL_INVALID_COMMAND_QUEUE) SCARP_CL_CASE(CL_INVALID_MEM_OBJECT) SCARP_CL_CASE(CL_INVALID_BUILD_OPTIONS)
+    SCARP_CL_CASE(CL_INVALID_PROGRAM) SCARP_CL_CASE(CL_INVALID_PROGRAM_EXECUTABLE) SCARP_CL_CASE(CL_INVALID_KERNEL_NAME)
+    SCARP_CL_CASE(CL_INVALID_KERNEL) SCARP_CL_CASE(CL_INVALID_ARG_INDEX) SCARP_CL_CASE(CL_INVALID_ARG_VALUE)
+    SCARP_CL_CASE(CL_INVALID_ARG_SIZE) SCARP_CL_CASE(CL_INVALID_KERNEL_ARGS) SCARP_CL_CASE(CL_INVALID_WORK_DIMENSION)
+    SCARP_CL_CASE(CL_INVALID_WORK_GROUP_SIZE) SCARP_CL_CASE(CL_INVALID_WORK_ITEM_SIZE)
+    SCARP_CL_CASE(CL_INVALID_GLOBAL_OFFSET) SCARP_CL_CASE(CL_INVALID_EVENT_WAIT_LIST) SCARP_CL_CASE(CL_INVALID_OPERATION)
+    SCARP_CL_CASE(CL_INVALID_BUFFER_SIZE) SCARP_CL_CASE(CL_INVALID_GLOBAL_WORK_SIZE)
+    case -1001:
+      return "CL_PLATFORM_NOT_FOUND_KHR";
+#undef SCARP_CL_CASE
+    default:
+      return "unknown OpenCL error";
+  }
+}
+
+void check(cl_int e, const std::string& call) {
+  if (e != CL_SUCCESS) throw Error("OpenCL: " + call + " failed: " + cl_error_name(e) + " (" + std::to_string(e) + ")");
+}
+
+std::string device_string(cl_device_id d, cl_device_info what) {
+  size_t n = 0;
+  check(clGetDeviceInfo(d, what, 0, nullptr, &n), "clGetDeviceInfo");
+  std::string s(n, '\0');
+  check(clGetDeviceInfo(d, what, n, s.data(), nullptr), "clGetDeviceInfo");
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+template <class T>
+T device_value(cl_device_id d, cl_device_info what) {
+  T v{};
+  check(clGetDeviceInfo(d, what, sizeof v, &v, nullptr), "clGetDeviceInfo");
+  return v;
+}
+
+struct DeviceRef {
+  int platform, device;
+  cl_platform_id pid;
+  cl_device_id did;
+  std::string name;
+};
+
+std::vector<DeviceRef> all_devices() {
+  std::vector<DeviceRef> out;
+  cl_uint np = 0;
+  if (clGetPlatformIDs(0, nullptr, &np) != CL_SUCCESS || np == 0) return out;
+  std::vector<cl_platform_id> ps(np);
+  check(clGetPlatformIDs(np, ps.data(), nullptr), "clGetPlatformIDs");
+  for (cl_uint p = 0; p < np; ++p) {
+    cl_uint nd = 0;
+    if (clGetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, 0, nullptr, &nd) != CL_SUCCESS) continue;
+    std::vector<cl_device_id> ds(nd);
+    check(clGetDeviceIDs(ps[p], CL_DEVICE_TYPE_ALL, nd, ds.data(), nullptr), "clGetDeviceIDs");
+    for (cl_uint d = 0; d < nd; ++d)
+      out.push_back({static_cast<int>(p), static_cast<int>(d), ps[p], ds[d], device_string(ds[d], CL_DEVICE_NAME)});
+  }
+  return out;
+}
+
+bool has_fp64(cl_device_id d) { return device_value<cl_device_fp_config>(d, CL_DEVICE_DOUBLE_FP_CONFIG) != 0; }
+
+}  // namespace
+
+std::vector<std::string> opencl_device_list() {
+  std::vector<std::string> out;
+  for (auto& d : all_devices()) {
+    out.push_back("platform " + std::to_string(d.platform) + ", device " + std::to_string(d.device) + ": " + d.name +
+                  " (" + device_string(d.did, CL_DEVICE_VERSION) + "), " +
+                  std::to_string(device_value<cl_ulong>(d.did, CL_DEVICE_GLOBAL_MEM_SIZE) >> 20) + " MiB, fp64 " +
+                  (has_fp64(d.did) ? "yes" : "no"));
+  }
+  return out;
+}
+
+struct OpenCLBackend::Impl {
+  cl_device_id device = nullptr;
+  cl_context context = nullptr;
+  cl_command_queue queue = nullptr;
+  cl_program program = nullptr;
+  cl_kernel k_flag = nullptr, k_front = nullptr, k_update = nullptr, k_shore = nullptr, k_edge = nullptr, k_max = nullptr;
+  // Device buffers: state (nx*ny doubles each), scratch (grid layout), metrics, forcing, per-line flags.
+  cl_mem cel = nullptr, xvel = nullptr, yvel = nullptr, dep = nullptr, hmax = nullptr, velmax = nullptr;
+  cl_mem fc = nullptr, fu = nullptr, fv = nullptr, flg = nullptr, line_wet = nullptr;
+  cl_mem s1 = nullptr, s2 = nullptr, zeta = nullptr, zeros = nullptr, force_low = nullptr, force_high = nullptr;
+  std::string name;
+
+  ~Impl() {
+    for (cl_mem m : {cel, xvel, yvel, dep, hmax, velmax, fc, fu, fv, flg, line_wet, s1, s2, zeta, zeros, force_low, force_high})
+      if (m) clReleaseMemObject(m);
+    for (cl_kernel k : {k_flag, k_front, k_update, k_shore, k_edge, k_max})
+      if (k) clReleaseKernel(k);
+    if (program) clReleaseProgram(program);
+    if (queue) clReleaseCommandQueue(queue);
+    if (context) clReleaseContext(context);
+  }
+
+  cl_mem buffer(size_t bytes, const void* init = nullptr) {
+    cl_int e = CL_SUCCESS;
+    if (bytes == 0) bytes = 8;  // OpenCL refuses zero-size buffers; a dummy stands in for an unused array
+    cl_mem m = clCreateBuffer(context, CL_MEM_READ_WRITE | (init ? CL_MEM_COPY_HOST_PTR : 0), bytes,
+                              const_cast<void*>(init), &e);
+    check(e, "clCreateBuffer (" + std::to_string(bytes) + " bytes)");
+    if (!init) {
+      const unsigned char zero = 0;
+      check(clEnqueueFillBuffer(queue, m, &zero, 1, 0, bytes, 0, nullptr, nullptr), "clEnqueueFillBuffer");
+    }
+    return m;
+  }
+  void write(cl_mem m, const void* p, size_t bytes) {
+    check(clEnqueueWriteBuffer(queue, m, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueWriteBuffer");
+  }
+  void read(cl_mem m, void* p, size_t bytes) {
+    check(clEnqueueReadBuffer(queue, m, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
+  }
+  cl_kernel kernel(const char* name) {
+    cl_int e = CL_SUCCESS;
+    cl_kernel k = clCreateKernel(program, name, &e);
+    check(e, std::string("clCreateKernel ") + name);
+    return k;
+  }
+};
+
+namespace {
+
+// Sets the arguments of a kernel in order; each argument is a cl_mem, int, cl_long or double.
+template <class... A>
+void set_args(cl_kernel k, const char* name, A... args) {
+  cl_uint i = 0;
+  auto one = [&](auto v) {
+    check(clSetKernelArg(k, i, sizeof v, &v), std::string("clSetKernelArg ") + std::to_string(i) + " of " + name);
+    ++i;
+  };
+  (one(args), ...);
+}
+
+void launch(cl_command_queue q, cl_kernel k, const char* name, size_t g0, size_t g1 = 0) {
+  size_t global[2] = {g0, g1};
+  check(clEnqueueNDRangeKernel(q, k, g1 ? 2 : 1, nullptr, global, nullptr, 0, nullptr, nullptr),
+        std::string("clEnqueueNDRangeKernel ") + name);
+}
+
+}  // namespace
+
+OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& spec)
+    : impl_(std::make_unique<Impl>()), geo_(geometry) {
+  auto devices = all_devices();
+  if (devices.empty()) throw Error("OpenCL: no platform or device found (is an ICD such as pocl-opencl-icd installed?)");
+  const DeviceRef* chosen = nullptr;
+  int P = -1, D = -1;
+  if (spec.empty()) {
+    for (auto& d : devices)
+      if (has_fp64(d.did)) {
+        chosen = &d;
+        break;
+      }
+    if (!chosen) throw Error("OpenCL: no device supports double precision (cl_khr_fp64); scarp needs it");
+  } else if (std::sscanf(spec.c_str(), "%d:%d", &P, &D) == 2) {
+    for (auto& d : devices)
+      if (d.platform == P && d.device == D) chosen = &d;
+    if (!chosen) throw Error("OpenCL: no device " + spec + " (see `scarp info` for the list)");
+  } else {
+    for (auto& d : devices)
+      if (d.name.find(spec) != std::string::npos) {
+        chosen = &d;
+        break;
+      }
+    if (!chosen) throw Error("OpenCL: no device whose name contains '" + spec + "' (see `scarp info`)");
+  }
+  Impl& m = *impl_;
+  m.device = chosen->did;
+  m.name = chosen->name;
+  if (!has_fp64(m.device)) throw Error("OpenCL: device '" + m.name + "' has no double precision (cl_khr_fp64)");
+  const size_t nodes = static_cast<size_t>(geo_.nx) * geo_.ny;
+  const cl_ulong need = nodes * (9 * sizeof(double) + 1);
+  const cl_ulong have = device_value<cl_ulong>(m.device, CL_DEVICE_GLOBAL_MEM_SIZE);
+  const cl_ulong max_alloc = device_value<cl_ulong>(m.device, CL_DEVICE_MAX_MEM_ALLOC_SIZE);
+  if (need > have || nodes * sizeof(double) > max_alloc)
+    throw Error("OpenCL: device '" + m.name + "' has " + std::to_string(have >> 20) + " MiB (largest buffer " +
+                std::to_string(max_alloc >> 20) + " MiB); this grid needs " + std::to_string(need >> 20) + " MiB");
+
+  cl_int e = CL_SUCCESS;
+  m.context = clCreateContext(nullptr, 1, &m.device, nullptr, nullptr, &e);
+  check(e, "clCreateContext");
+  m.queue = clCreateCommandQueue(m.context, m.device, 0, &e);
+  check(e, "clCreateCommandQueue");
+
+  // The generated prelude, then the flattened kernels/cl/sweep.cl.
+  const std::string prelude =
+      "#pragma OPENCL EXTENSION cl_khr_fp64 : enable\n"
+      "#pragma OPENCL FP_CONTRACT OFF\n"
+      "#define SCARP_OPENCL 1\n";
+  const char* sources[2] = {prelude.c_str(), scarp_opencl_sweep_source};
+  m.program = clCreateProgramWithSource(m.context, 2, sources, nullptr, &e);
+  check(e, "clCreateProgramWithSource");
+  e = clBuildProgram(m.program, 1, &m.device, "-cl-std=CL1.2", nullptr, nullptr);
+  if (e != CL_SUCCESS) {
+    size_t n = 0;
+    clGetProgramBuildInfo(m.program, m.device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n);
+    std::string log(n, '\0');
+    clGetProgramBuildInfo(m.program, m.device, CL_PROGRAM_BUILD_LOG, n, log.data(), nullptr);
+    throw Error("OpenCL: building kernels/cl/sweep.cl for '" + m.name + "' failed (" + cl_error_name(e) +
+                "); build log:\n" + log);
+  }
+  m.k_flag = m.kernel("scarp_cl_line_flag");
+  m.k_front = m.kernel("scarp_cl_front");
+  m.k_update = m.kernel("scarp_cl_update");
+  m.k_shore = m.kernel("scarp_cl_shore");
+  m.k_edge = m.kernel("scarp_cl_edge");
+  m.k_max = m.kernel("scarp_cl_max");
+
+  const size_t bytes = nodes * sizeof(double);
+  const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
+  for (cl_mem* b : {&m.cel, &m.xvel, &m.yvel, &m.dep, &m.hmax, &m.velmax, &m.fc, &m.fu, &m.fv}) *b = m.buffer(bytes);
+  m.flg = m.buffer(nodes);
+  m.line_wet = m.buffer(longest);
+  m.s1 = m.buffer(geo_.s1.size() * sizeof(double), geo_.s1.empty() ? nullptr : geo_.s1.data());
+  m.s2 = m.buffer(geo_.s2.size() * sizeof(double), geo_.s2.empty() ? nullptr : geo_.s2.data());
+  m.zeta = m.buffer(geo_.zeta.size() * sizeof(double), geo_.zeta.empty() ? nullptr : geo_.zeta.data());
+  m.zeros = m.buffer(longest * sizeof(double));
+  m.force_low = m.buffer(3 * longest * sizeof(double));
+  m.force_high = m.buffer(3 * longest * sizeof(double));
+  check(clFinish(m.queue), "clFinish");
+}
+
+OpenCLBackend::~OpenCLBackend() = default;
+
+std::string OpenCLBackend::device_name() const { return impl_->name; }
+
+void OpenCLBackend::upload(const State& s) {
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
+    if (a->size() != n) throw std::invalid_argument("opencl backend: state array size does not match the grid");
+  Impl& m = *impl_;
+  const size_t bytes = n * sizeof(double);
+  m.write(m.dep, s.dep.data(), bytes);
+  m.write(m.cel, s.cel.data(), bytes);
+  m.write(m.xvel, s.xvel.data(), bytes);
+  m.write(m.yvel, s.yvel.data(), bytes);
+  m.write(m.hmax, s.hmax.data(), bytes);
+  m.write(m.velmax, s.velmax.data(), bytes);
+}
+
+void OpenCLBackend::download(State& s) {
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  Impl& m = *impl_;
+  for (auto* a : {&s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax}) a->resize(n);
+  const size_t bytes = n * sizeof(double);
+  m.read(m.cel, s.cel.data(), bytes);
+  m.read(m.xvel, s.xvel.data(), bytes);
+  m.read(m.yvel, s.yvel.data(), bytes);
+  m.read(m.hmax, s.hmax.data(), bytes);
+  m.read(m.velmax, s.velmax.data(), bytes);
+  if (s.dep.size() != n) {
+    s.dep.resize(n);
+    m.read(m.dep, s.dep.data(), bytes);
+  }
+}
+
+namespace {
+// Host copies of everything, for a pass observer.
+void report(OpenCLBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, Direction dir, const char* pass) {
+  const size_t n = static_cast<size_t>(g.nx) * g.ny, longest = static_cast<size_t>(std::max(g.nx, g.ny));
+  std::vector<double> cel(n), xv(n), yv(n), hm(n), vm(n), c(n), u(n), v(n);
+  std::vector<unsigned char> flags(n), wet(longest);
+  m.read(m.cel, cel.data(), n * 8);
+  m.read(m.xvel, xv.data(), n * 8);
+  m.read(m.yvel, yv.data(), n * 8);
+  m.read(m.hmax, hm.data(), n * 8);
+  m.read(m.velmax, vm.data(), n * 8);
+  m.read(m.fc, c.data(), n * 8);
+  m.read(m.fu, u.data(), n * 8);
+  m.read(m.fv, v.data(), n * 8);
+  m.read(m.flg, flags.data(), n);
+  // line_wet holds lines from the first swept one; shift it to line indices
+  std::vector<unsigned char> raw(longest);
+  m.read(m.line_wet, raw.data(), longest);
+  const int first = dir == Direction::x ? g.first_row() : g.first_column();
+  const int last = dir == Direction::x ? g.last_row() : g.last_column();
+  for (int l = first; l <= last; ++l) wet[static_cast<size_t>(l)] = raw[static_cast<size_t>(l - first)];
+  obs->pass(dir, pass, PassFields{cel, xv, yv, hm, vm, c, u, v, flags, wet});
+}
+}  // namespace
+
+void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
+  const bool along_x = (dir == Direction::x);
+  if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
+  Impl& m = *impl_;
+  const int nx = geo_.nx, ny = geo_.ny;
+  const int first = along_x ? geo_.first_row() : geo_.first_column();
+  const int nlines = (along_x ? geo_.last_row() : geo_.last_column()) - first + 1;
+  const cl_long line_step = along_x ? nx : 1, stride = along_x ? 1 : nx, ds_line_step = along_x ? nx - 1 : 0;
+  const int n = along_x ? nx : ny;
+  const double dt = geo_.dt, ground = geo_.ground, celmin = geo_.celmin(), crough = geo_.crough;
+  cl_mem un = along_x ? m.xvel : m.yvel, ut = along_x ? m.yvel : m.xvel;
+  cl_mem ds = along_x ? m.s1 : m.s2, curv = along_x ? m.zeros : m.zeta;
+  const int has_forcing = (forcing.low && forcing.high) ? 1 : 0;
+  if (has_forcing) {
+    const size_t lines = static_cast<size_t>(along_x ? ny : nx);
+    m.write(m.force_low, forcing.low, 3 * lines * sizeof(double));
+    m.write(m.force_high, forcing.high, 3 * lines * sizeof(double));
+  }
+  const int along = along_x ? 0 : 1;
+
+  set_args(m.k_flag, "scarp_cl_line_flag", m.cel, m.line_wet, first, nlines, line_step, stride, ds_line_step, n, celmin);
+  launch(m.queue, m.k_flag, "scarp_cl_line_flag", static_cast<size_t>(nlines));
+  set_args(m.k_front, "scarp_cl_front", m.cel, un, ut, m.dep, m.fc, m.fu, m.fv, m.flg, m.line_wet, first, nlines,
+           line_step, stride, ds_line_step, n, dt, celmin, ground, crough);
+  launch(m.queue, m.k_front, "scarp_cl_front", static_cast<size_t>(nlines), static_cast<size_t>(n));
+  if (observer_) report(m, geo_, observer_, dir, "front");
+  set_args(m.k_update, "scarp_cl_update", m.fc, m.fu, m.fv, m.flg, m.dep, ds, curv, m.cel, un, ut, m.line_wet, first,
+           nlines, line_step, stride, ds_line_step, n, dt, celmin, ground, crough);
+  launch(m.queue, m.k_update, "scarp_cl_update", static_cast<size_t>(nlines), static_cast<size_t>(n));
+  if (observer_) report(m, geo_, observer_, dir, "update");
+  set_args(m.k_shore, "scarp_cl_shore", m.flg, m.cel, un, m.line_wet, first, nlines, line_step, stride, ds_line_step, n);
+  launch(m.queue, m.k_shore, "scarp_cl_shore", static_cast<size_t>(nlines), static_cast<size_t>(n));
+  if (observer_) report(m, geo_, observer_, dir, "shore");
+  set_args(m.k_edge, "scarp_cl_edge", m.fc, m.fu, m.fv, m.flg, m.dep, ds, curv, m.cel, un, ut, m.line_wet, m.force_low,
+           m.force_high, has_forcing, along, first, nlines, line_step, stride, ds_line_step, n, dt, celmin, ground,
+           crough);
+  launch(m.queue, m.k_edge, "scarp_cl_edge", static_cast<size_t>(nlines), 2);
+  check(clFinish(m.queue), "clFinish after the sweep");
+  if (observer_) report(m, geo_, observer_, dir, "edge");
+}
+
+void OpenCLBackend::update_max() {
+  Impl& m = *impl_;
+  const cl_long nodes = static_cast<cl_long>(geo_.nx) * geo_.ny;
+  set_args(m.k_max, "scarp_cl_max", m.cel, m.xvel, m.yvel, m.hmax, m.velmax, nodes);
+  launch(m.queue, m.k_max, "scarp_cl_max", static_cast<size_t>(nodes));
+  check(clFinish(m.queue), "clFinish after max");
+  if (observer_) report(m, geo_, observer_, Direction::y, "max");
+}
+
+}  // namespace scarp

@@ -1,0 +1,38 @@
+// opencl_backend.hpp — the kernels/ passes as OpenCL kernels, each pass grid-wide (kernels/cl/sweep.cl).
+// The program is built at run time from the source embedded at build time, behind a generated prelude
+// (cl_khr_fp64, FP_CONTRACT OFF). Double precision is required: a device without fp64 is refused.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../backend.hpp"
+
+namespace scarp {
+
+// "platform P, device D: name (version), memory" for every OpenCL device found ("" list if none).
+std::vector<std::string> opencl_device_list();
+
+class OpenCLBackend final : public Backend {
+ public:
+  // device: "" (first device with fp64), "P:D" (platform and device index), or a substring of the name.
+  OpenCLBackend(const SweepGeometry& geometry, const std::string& device);
+  ~OpenCLBackend() override;
+  std::string name() const override { return "opencl"; }
+  std::string device_name() const;
+  void upload(const State& state) override;
+  void download(State& state) override;
+  void sweep(Direction dir, const SweepForcing& forcing) override;
+  void update_max() override;
+  void set_pass_observer(PassObserver* observer) override { observer_ = observer; }
+
+  struct Impl;  // OpenCL objects and buffers (opencl_backend.cpp)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  SweepGeometry geo_;
+  PassObserver* observer_ = nullptr;
+};
+
+}  // namespace scarp
