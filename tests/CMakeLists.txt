@@ -4,10 +4,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The main of every test: GoogleTest plus the process-wide Kokkos runtime.
+add_library(scarp_test_main STATIC support/test_main.cpp)
+target_link_libraries(scarp_test_main PUBLIC scarp_core GTest::gtest)
+target_include_directories(scarp_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # scarp_test(NAME LABEL src...) — one gtest executable, every TEST registered with the label.
 function(scarp_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE scarp_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE scarp_test_main)
   target_compile_definitions(${name} PRIVATE
     SCARP_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     SCARP_BINARY="$<TARGET_FILE:scarp>")
@@ -17,6 +22,20 @@ endfunction()
 
 file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 file(GLOB regression_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+file(GLOB parity_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/parity/*.cpp)
+foreach(src ${parity_tests})
+  get_filename_component(stem ${src} NAME_WE)
+  scarp_test(parity_${stem} parity ${src})
+endforeach()
+
+# Every kernels/*.h compiles alone as C99 with -Werror (the common subset of C99, OpenCL C and C++).
+file(GLOB kernel_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/*.h)
+foreach(h ${kernel_headers})
+  get_filename_component(stem ${h} NAME_WE)
+  add_test(NAME kernels_c99_${stem}
+           COMMAND ${CMAKE_C_COMPILER} -std=c99 -pedantic -Wall -Wextra -Werror -fsyntax-only -x c ${h})
+  set_tests_properties(kernels_c99_${stem} PROPERTIES LABELS unit)
+endforeach()
 foreach(src ${unit_tests})
   get_filename_component(stem ${src} NAME_WE)
   scarp_test(unit_${stem} unit ${src})

@@ -15,6 +15,9 @@ extern "C" {
 namespace scarp {
 
 namespace {
+// Grids below this many nodes are swept on one thread.
+constexpr long kMinNodesForThreads = 16384;
+
 int max_threads() {
 #ifdef _OPENMP
   return omp_get_max_threads();
@@ -112,7 +115,10 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
   const scarp_sweep_params sp = S.sp;
 
   // Fused: all passes of one line while it is in cache, the line's scratch in a per-thread buffer.
-#pragma omp parallel for schedule(static)
+  // Small grids run on one thread: waking a team costs more than the work (and far more when the cores are
+  // oversubscribed, as under a parallel ctest).
+  const bool parallel = static_cast<long>(geo_.nx) * geo_.ny >= kMinNodesForThreads;
+#pragma omp parallel for schedule(static) if (parallel)
   for (int line = S.first; line <= S.last; ++line) {
     scarp_line L = S.grid_line(line, geo_);
     if (!scarp_line_is_wet(S.cel, L, sp.celmin)) continue;  // a dry line is not written back (§14.1)
@@ -188,7 +194,7 @@ void OpenMPBackend::update_max() {
   const double* yv = s_.yvel.data();
   double* hmax = s_.hmax.data();
   double* vmax = s_.velmax.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinNodesForThreads)
   for (scarp_index i = 0; i < n; ++i) scarp_max_node(cel, xv, yv, hmax, vmax, i);
   if (observer_)
     observer_->pass(Direction::y, "max",
