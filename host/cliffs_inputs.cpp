@@ -215,24 +215,29 @@ BoundarySide read_side(const std::string& path, int expected_points) {
 
 }  // namespace
 
-BoundaryInput::BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double cuke) {
-  const std::string prefix = base + "_" + stem + "_";
+BoundaryInput::BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double cuke)
+    : BoundaryInput({base + "_" + stem + "_west.nc", base + "_" + stem + "_east.nc", base + "_" + stem + "_south.nc",
+                     base + "_" + stem + "_north.nc"},
+                    grid, cuke, base + "_" + stem + "_*.nc") {}
+
+BoundaryInput::BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double cuke,
+                             const std::string& label) {
   const bool xrun = grid.nx > 2, yrun = grid.ny > 2;
-  auto load = [&](const char* side, int points) {
-    files_.push_back(prefix + side + ".nc");
+  auto load = [&](int side, int points) {
+    files_.push_back(side_files[static_cast<size_t>(side)]);
     return read_side(files_.back(), points);
   };
   if (xrun) {
-    west_ = load("west", grid.ny);
-    east_ = load("east", grid.ny);
+    west_ = load(0, grid.ny);
+    east_ = load(1, grid.ny);
     if (west_->time.size() != east_->time.size())
       throw Error(east_->path + ": has " + std::to_string(east_->time.size()) + " records but the west file has " +
                   std::to_string(west_->time.size()));
     time_ = west_->time;
   }
   if (yrun) {
-    south_ = load("south", grid.nx);
-    north_ = load("north", grid.nx);
+    south_ = load(2, grid.nx);
+    north_ = load(3, grid.nx);
     if (south_->time.size() != north_->time.size())
       throw Error(north_->path + ": record count differs from the south file's");
     if (xrun && south_->time.size() != time_.size())
@@ -252,7 +257,7 @@ BoundaryInput::BoundaryInput(const std::string& base, const std::string& stem, c
     if (m >= cuke) start = k;
   }
   if (start < 0 || start == records_ - 1)
-    throw Error(prefix + "*.nc: boundary signal below the still-sea threshold " + std::to_string(cuke) +
+    throw Error(label + ": boundary signal below the still-sea threshold " + std::to_string(cuke) +
                 (start < 0 ? " in every record" : " until the last record"));
   start_record_ = start;
   irec_ = start;

@@ -1,6 +1,7 @@
 // cliffs_inputs.hpp — Cliffs' initial-condition files (numerics.md §4) and boundary-input files (§5).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +60,10 @@ class BoundaryInput {
   // Reads base_<stem>_{west,east,south,north}.nc for the active sweeps and finds the start record with the
   // still-sea threshold cuke. Throws Error on a missing file, a layout mismatch or a signal below threshold.
   BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double cuke);
+  // The same from the files named one by one, in the order west, east, south, north: west/east are read if
+  // the grid has an x-sweep, south/north if it has a y-sweep (the others are not looked at). `label` names the
+  // set in the below-threshold error.
+  BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double cuke, const std::string& label);
 
   double start_time() const { return time_[static_cast<size_t>(start_record_)]; }
   int start_record() const { return start_record_; }  // 0-based

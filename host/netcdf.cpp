@@ -95,6 +95,14 @@ bool NcFile::has_att(int varid, const std::string& name) const {
   size_t len = 0;
   return nc_inq_attlen(id_, varid, name.c_str(), &len) == NC_NOERR;
 }
+std::vector<double> NcFile::att_numbers(int varid, const std::string& name) const {
+  size_t len = 0;
+  nc_type t = NC_NAT;
+  if (nc_inq_att(id_, varid, name.c_str(), &t, &len) != NC_NOERR || t == NC_CHAR || t == NC_STRING) return {};
+  std::vector<double> v(len);
+  if (len > 0) check(nc_get_att_double(id_, varid, name.c_str(), v.data()), "cannot read attribute '" + name + "'");
+  return v;
+}
 std::string NcFile::att_text(int varid, const std::string& name) const {
   size_t len = 0;
   nc_type t = NC_NAT;
@@ -158,6 +166,21 @@ void NcFile::put_att(int varid, const std::string& name, nc_type type, const std
   check(nc_put_att_double(id_, varid, name.c_str(), type, values.size(), values.data()),
         "cannot write attribute '" + name + "'");
 }
+void NcFile::def_var_deflate(int varid, int level) {
+  check(nc_def_var_deflate(id_, varid, 1, 1, level), "cannot set compression of '" + var_name(varid) + "'");
+}
+void NcFile::def_var_chunking(int varid, const std::vector<size_t>& chunks) {
+  check(nc_def_var_chunking(id_, varid, NC_CHUNKED, chunks.data()), "cannot set chunking of '" + var_name(varid) + "'");
+}
+void NcFile::def_var_fill(int varid, double value) {
+  const std::string what = "cannot set _FillValue of '" + var_name(varid) + "'";
+  if (var_type(varid) == NC_FLOAT) {
+    const float f = static_cast<float>(value);
+    check(nc_def_var_fill(id_, varid, 0, &f), what);
+  } else {
+    check(nc_def_var_fill(id_, varid, 0, &value), what);
+  }
+}
 void NcFile::enddef() { check(nc_enddef(id_), "cannot leave define mode"); }
 void NcFile::redef() { check(nc_redef(id_), "cannot enter define mode"); }
 void NcFile::sync() { check(nc_sync(id_), "cannot sync"); }
@@ -168,6 +191,17 @@ void NcFile::write_double(int varid, const std::vector<size_t>& start, const std
 void NcFile::write_float(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
                          const float* data) {
   check(nc_put_vara_float(id_, varid, start.data(), count.data(), data), "cannot write '" + var_name(varid) + "'");
+}
+
+void NcFile::write_int(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
+                       const int* data) {
+  check(nc_put_vara_int(id_, varid, start.data(), count.data(), data), "cannot write '" + var_name(varid) + "'");
+}
+void NcFile::write_strings(int varid, size_t start, const std::vector<std::string>& values) {
+  std::vector<const char*> p;
+  for (const auto& v : values) p.push_back(v.c_str());
+  const size_t count = values.size();
+  check(nc_put_vara_string(id_, varid, &start, &count, p.data()), "cannot write '" + var_name(varid) + "'");
 }
 
 }  // namespace scarp

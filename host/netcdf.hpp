@@ -43,6 +43,8 @@ class NcFile {
   std::vector<int> var_dims(int varid) const;
   std::string att_text(int varid, const std::string& name) const;  // "" if absent
   bool has_att(int varid, const std::string& name) const;
+  // A numeric attribute's values converted to double; empty if absent or not numeric.
+  std::vector<double> att_numbers(int varid, const std::string& name) const;
   std::vector<double> read_double(int varid) const;  // whole variable, converted to double
   std::vector<float> read_float(int varid) const;    // whole variable, converted to float
   std::vector<double> read_double(int varid, const std::vector<size_t>& start,
@@ -55,6 +57,12 @@ class NcFile {
   int def_var(const std::string& name, nc_type type, const std::vector<int>& dims);
   void put_att(int varid, const std::string& name, const std::string& text);
   void put_att(int varid, const std::string& name, nc_type type, const std::vector<double>& values);
+  // NetCDF-4 only (define mode): zlib compression with the shuffle filter, level 1..9.
+  void def_var_deflate(int varid, int level);
+  // NetCDF-4 only (define mode): chunk sizes, one per dimension of the variable.
+  void def_var_chunking(int varid, const std::vector<size_t>& chunks);
+  // NetCDF-4 only (define mode): the _FillValue attribute, in the variable's own type (float or double).
+  void def_var_fill(int varid, double value);
   void enddef();
   void redef();
   void sync();
@@ -62,6 +70,9 @@ class NcFile {
                     const double* data);
   void write_float(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
                    const float* data);
+  void write_int(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count, const int* data);
+  // NC_STRING variables (NetCDF-4): values[k] goes to element start[0] + k of a 1-D variable.
+  void write_strings(int varid, size_t start, const std::vector<std::string>& values);
 
  private:
   int id_ = -1;

@@ -1,8 +1,60 @@
-// commands.cpp — the companion tools' subcommands (smooth-depth, boundary-from-sea).
+// commands.cpp — the companion tools' subcommands (numerics.md §11):
+//   scarp smooth-depth IN.nc OUTDIR/ [--ratio A] [--min-depth D] [--name OUT] [--quiet]       (depth_ssl)
+//   scarp boundary-from-sea H.nc TARGET.nc OUTDIR/CASE [--units m|cm] [--threshold T] [--quiet]
+//                                                                                  (ComputeBoundaryInput)
+// Every value is an option: unlike the originals, nothing is read from a prompt.
+#include <memory>
+
 #include "../cli.hpp"
+#include "sea_boundary.hpp"
+#include "smooth_depth.hpp"
 
 namespace scarp {
 
-void register_tool_commands(CLI::App& /*app*/, CommandRegistry& /*reg*/, CommonOptions& /*common*/) {}
+void register_tool_commands(CLI::App& app, CommandRegistry& reg, CommonOptions& common) {
+  auto smooth = std::make_shared<SmoothDepthOptions>();
+  auto* sd = app.add_subcommand("smooth-depth",
+                                "Limit abrupt depth jumps in a bathymetry grid (Cliffs' depth_ssl): open-water, "
+                                "then coastline passes; writes OUTDIR/<stem>_ssl.nc");
+  sd->add_option("input", smooth->input, "bathymetry grid (Cliffs layout: x, y, depth(y, x) by ID)")->required();
+  sd->add_option("outdir", smooth->outdir, "existing output directory")->required();
+  sd->add_option("--ratio", smooth->smoothing.ratio,
+                 "alpha: largest allowed ratio of sqrt(depth) between neighbours, 1.5 to 2.5")
+      ->capture_default_str();
+  sd->add_option("--min-depth", smooth->smoothing.min_depth, "depmin, m: nodes shallower than this are land")
+      ->capture_default_str();
+  sd->add_option("--name", smooth->name, "output file name in OUTDIR (default <input stem>_ssl.nc)");
+  sd->add_flag("--quiet", common.quiet, "no per-pass progress");
+  reg.add(sd, [smooth, &common] {
+    smooth->quiet = common.quiet;
+    run_smooth_depth(*smooth);
+    return 0;
+  });
+
+  auto sea = std::make_shared<SeaBoundaryOptions>();
+  auto* bs = app.add_subcommand("boundary-from-sea",
+                                "Build a grid's boundary-input files from a sea-state record (Cliffs' "
+                                "ComputeBoundaryInput), e.g. from a parent run's screenshots");
+  bs->add_option("h_file", sea->h_file,
+                 "sea-surface elevation, lon x lat x time; the u and v files are its name with the last 'h' "
+                 "replaced by 'u' and 'v'")
+      ->required();
+  bs->add_option("target", sea->target_grid, "the grid to force (its lattice is read by ID)")->required();
+  bs->add_option("out_case", sea->out_case,
+                 "OUTDIR/CASE: writes OUTDIR/CASE_<target stem>_{west,east,south,north}.nc (BPREFIX = CASE)")
+      ->required();
+  bs->add_option("--units", sea->units, "units of the data set: m, or cm (h, u and v all scaled by 0.01)")
+      ->capture_default_str();
+  bs->add_option("--threshold", sea->threshold,
+                 "still-sea threshold in the data set's units: start at the first record whose |h| exceeds it "
+                 "around the target")
+      ->capture_default_str();
+  bs->add_flag("--quiet", common.quiet, "no summary");
+  reg.add(bs, [sea, &common] {
+    sea->quiet = common.quiet;
+    run_boundary_from_sea(*sea);
+    return 0;
+  });
+}
 
 }  // namespace scarp

@@ -106,7 +106,9 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
     int changed = 0;
     for (size_t k = 0; k < g.size(); ++k) changed += (start.cel[k] > geo.celmin()) != (a.hmax[k] > geo.celmin());
     RecordProperty("wet_dry_changes", changed);
-    if (expect_wet_dry_change) EXPECT_GT(changed, 0) << "the run should flood or dry some node";
+    if (expect_wet_dry_change) {
+      EXPECT_GT(changed, 0) << "the run should flood or dry some node";
+    }
   }
 };
 

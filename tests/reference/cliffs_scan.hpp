@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "backends/backend.hpp"
@@ -24,8 +25,57 @@ namespace reference {
 inline constexpr double kG = static_cast<double>(9.8f);
 inline constexpr double kSqrt2 = static_cast<double>(1.41421356f);
 
+// Branch counters of the scan (which rules of §7 a test exercised). Optional; they never change the result.
+#define SCARP_REFERENCE_SCAN_COUNTERS(X)                                                              \
+  X(lines)             /* lines swept */                                                            \
+  X(dry_lines)         /* lines with no wet node: nothing written (§7.2 step 4) */                   \
+  X(flood_right)       /* §7.2 step 3 */                                                            \
+  X(flood_left)                                                                                     \
+  X(flood_right_u0)    /* ... from a node with u exactly 0 */                                       \
+  X(flood_left_u0)                                                                                  \
+  X(flood_left_at_2)   /* L = 1: flooded node 1 is a real left neighbour */                         \
+  X(flood_right_at_n)                                                                               \
+  X(flood_F_eq_ground) /* a flood-depth test with F == ground exactly (so no flood) */              \
+  X(glue)              /* L[K] < R[K-1]: merged */                                                  \
+  X(shared_ghost)      /* L[K] == R[K-1]: kept apart */                                             \
+  X(segments)                                                                                       \
+  X(empty_segments)    /* i1 > i2 */                                                                \
+  X(one_node_segments) /* i1 == i2 */                                                               \
+  X(two_cell_P)        /* sonic branch of §7.5 */                                                   \
+  X(two_cell_Q)                                                                                     \
+  X(limit_c_left)      /* §7.7 */                                                                   \
+  X(limit_u_left)                                                                                   \
+  X(limit_c_right)                                                                                  \
+  X(limit_u_right)                                                                                  \
+  X(edge_left)         /* §7.8 edge updated */                                                      \
+  X(edge_right)                                                                                     \
+  X(edge_left_outflow)                                                                              \
+  X(edge_right_outflow)                                                                             \
+  X(edge_F_eq_ground)  /* an edge depth test with F == ground exactly (so no update) */
+
+struct ScanCounters {
+#define SCARP_X_DECLARE(f) long f = 0;
+  SCARP_REFERENCE_SCAN_COUNTERS(SCARP_X_DECLARE)
+#undef SCARP_X_DECLARE
+  long max_segments = 0;  // most segments in one line
+  void add(const ScanCounters& o) {
+#define SCARP_X_ADD(f) f += o.f;
+    SCARP_REFERENCE_SCAN_COUNTERS(SCARP_X_ADD)
+#undef SCARP_X_ADD
+    max_segments = std::max(max_segments, o.max_segments);
+  }
+  std::string str() const {
+    std::string r;
+#define SCARP_X_STR(f) r += std::string(r.empty() ? "" : " ") + #f "=" + std::to_string(f);
+    SCARP_REFERENCE_SCAN_COUNTERS(SCARP_X_STR)
+#undef SCARP_X_STR
+    return r + " max_segments=" + std::to_string(max_segments);
+  }
+};
+
 // Work arrays of one sweep, reusable between calls (the scan has no segment limit: §12.18).
 struct ScanWork {
+  ScanCounters* counters = nullptr;  // optional branch counting
   std::vector<double> c, u, v, d, s, dl;  // 1-based line copies; dl = spacing Δ_1..Δ_{n-1}
   std::vector<char> land, newland;
   std::vector<int> L, R;
@@ -59,6 +109,9 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
   const double g = kG;
   const double celmin = std::sqrt(g * ground);
   const int at = 1 - a;  // transverse component (3 - iu in 1-based terms)
+  ScanCounters dummy;
+  ScanCounters& cnt = w.counters ? *w.counters : dummy;
+  ++cnt.lines;
 
   // ---- §7.1 gather into 1-based work arrays
   w.c.assign(n + 2, 0.0);
@@ -103,7 +156,11 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
     if (inwater) {
       if (land[i]) {
         const double F = ((c[i - 1] * c[i - 1]) / g - d[i - 1]) + d[i];
+        if (F == ground && !land[i - 1] && u[i - 1] >= 0) ++cnt.flood_F_eq_ground;
         if (F > ground && !land[i - 1] && u[i - 1] >= 0) {  // flood right
+          ++cnt.flood_right;
+          if (u[i - 1] == 0) ++cnt.flood_right_u0;
+          if (i == n) ++cnt.flood_right_at_n;
           u[i] = u[i - 1];
           v[i] = v[i - 1];
           c[i] = celmin;
@@ -117,7 +174,11 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
       inwater = true;
       K = K + 1;
       const double F = ((c[i] * c[i]) / g - d[i]) + d[i - 1];
+      if (F == ground && u[i] <= 0) ++cnt.flood_F_eq_ground;
       if (F > ground && u[i] <= 0) {  // flood left
+        ++cnt.flood_left;
+        if (u[i] == 0) ++cnt.flood_left_u0;
+        if (i == 2) ++cnt.flood_left_at_2;
         L[K] = std::max(i - 2, 1);
         newland[i - 1] = 0;
         u[i - 1] = u[i];
@@ -126,7 +187,9 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
       } else {
         L[K] = i - 1;
       }
+      if (K > 1 && L[K] == R[K - 1]) ++cnt.shared_ghost;
       if (K > 1 && L[K] < R[K - 1]) {  // glue into the previous segment
+        ++cnt.glue;
         L[K] = 0;
         K = K - 1;
         R[K] = 0;
@@ -137,7 +200,10 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
   ScanInfo info;
   info.K = K;
   info.k1 = k1;
-  if (K == 0) return info;  // step 4: whole line dry, nothing written back
+  if (K == 0) {  // step 4: whole line dry, nothing written back
+    ++cnt.dry_lines;
+    return info;
+  }
 
   if (R[K] == 0) R[K] = n;  // step 5
   const int k2 = newland[R[K]] ? K : K - 1;
@@ -190,9 +256,15 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
   std::vector<double>&pp = w.pp, &qq = w.qq;
 
   // ---- §7.4 / §7.5 interior loop (reads P, Q, v, u, c; writes pp, qq, vv only)
+  cnt.segments += K;
+  cnt.max_segments = std::max<long>(cnt.max_segments, K);
   for (int k = 1; k <= K; ++k) {
     const int i1 = L[k] + 1, i2 = R[k] - 1;
-    if (i1 > i2) continue;
+    if (i1 == i2) ++cnt.one_node_segments;
+    if (i1 > i2) {
+      ++cnt.empty_segments;
+      continue;
+    }
     for (int i = i1; i <= i2; ++i) {
       double p1, q1, v1, d1, p2, q2, v2, d2;
       if (i == i1) {
@@ -240,9 +312,10 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
         const double Ap = ((0.125 * (e2 + ej)) * (p2 - pj) - Dp) / fp;
         const double Am = ((0.125 * (ej + e1)) * (pj - p1) - Dm) / fm;
         double A;
-        if ((e1 < 0) && (e2 > 0) && deep)
+        if ((e1 < 0) && (e2 > 0) && deep) {
           A = ((0.25 * ej) * (p2 - p1) - (2 * g) * (std::sqrt(dj * d2) - std::sqrt(dj * d1))) / (fm + fp);
-        else
+          ++cnt.two_cell_P;
+        } else
           A = (Ap + Am) / 2;
         A = A + ((0.25 * ej) * tau) * (Am - Ap);
         pp[i] = pj - dt * ((A + Ffr) - S);
@@ -254,9 +327,10 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
         const double Ap = ((0.125 * (e2 + ej)) * (q2 - qj) - Dp) / fp;
         const double Am = ((0.125 * (ej + e1)) * (qj - q1) - Dm) / fm;
         double A;
-        if ((e1 < 0) && (e2 > 0) && deep)
+        if ((e1 < 0) && (e2 > 0) && deep) {
           A = ((0.25 * ej) * (q2 - q1) - (2 * g) * (std::sqrt(dj * d2) - std::sqrt(dj * d1))) / (fm + fp);
-        else
+          ++cnt.two_cell_Q;
+        } else
           A = (Ap + Am) / 2;
         A = A + ((0.25 * ej) * tau) * (Am - Ap);
         qq[i] = qj - dt * ((A + Ffr) + S);
@@ -280,22 +354,25 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
   for (int k = k1; k <= K; ++k) {  // left shores
     const int i = L[k] + 1, j = i + 1;
     if (land[i]) {
-      if (kSqrt2 * c[i] > c[j]) c[i] = c[j] / kSqrt2;
-      if (u[i] < u[j]) u[i] = u[j];
+      if (kSqrt2 * c[i] > c[j]) c[i] = c[j] / kSqrt2, ++cnt.limit_c_left;
+      if (u[i] < u[j]) u[i] = u[j], ++cnt.limit_u_left;
     }
   }
   for (int k = 1; k <= k2; ++k) {  // right shores
     const int i = R[k] - 1, j = i - 1;
     if (land[i]) {
-      if (kSqrt2 * c[i] > c[j]) c[i] = c[j] / kSqrt2;
-      if (u[i] > u[j]) u[i] = u[j];
+      if (kSqrt2 * c[i] > c[j]) c[i] = c[j] / kSqrt2, ++cnt.limit_c_right;
+      if (u[i] > u[j]) u[i] = u[j], ++cnt.limit_u_right;
     }
   }
 
   // ---- §7.8 open-boundary edges (pre-step P, Q of §7.3; u, v after §7.2 step 6)
   {
     const double F = B1[2] + d[1];
+    if (!newland[1] && !newland[2] && F == ground) ++cnt.edge_F_eq_ground;
     if (!newland[1] && !newland[2] && F > ground) {
+      ++cnt.edge_left;
+      if (u[1] < 0) ++cnt.edge_left_outflow;
       const double pj = P[1], qj = Q[1], p2 = P[2], q2 = Q[2];
       const double S = ((pj - qj) * (pj + qj)) * s[1];
       const double A = ((((3 * (q2 + qj)) + p2) + pj) * (q2 - qj)) / 8 - g * (d[2] - d[1]);
@@ -311,7 +388,10 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
   }
   {
     const double F = d[n] + B2[2];
+    if (!newland[n - 1] && !newland[n] && F == ground) ++cnt.edge_F_eq_ground;
     if (!newland[n - 1] && !newland[n] && F > ground) {
+      ++cnt.edge_right;
+      if (u[n] > 0) ++cnt.edge_right_outflow;
       const double pj = P[n], qj = Q[n], p1 = P[n - 1], q1 = Q[n - 1];
       const double S = ((pj - qj) * (pj + qj)) * s[n];
       const double A = ((((3 * (p1 + pj)) + q1) + qj) * (pj - p1)) / 8 - g * (d[n] - d[n - 1]);
@@ -346,7 +426,8 @@ inline ScanInfo cliffs_sweep_line(int n, double* c, double* u, double* v, const 
 // One sweep of every line of a grid in direction `dir` (§6.2 steps 3/4, §7.1 gathering, §3.1 lines):
 // x-sweep of rows Jx with s1(., j) and no curvature; y-sweep of columns Iy with s2 and zeta.
 // Forcing: per line (row index j / column index i, 0-based) 3-vectors, nullptr = still water.
-inline void reference_sweep(const SweepGeometry& geo, State& st, Direction dir, const SweepForcing& forcing) {
+inline void reference_sweep(const SweepGeometry& geo, State& st, Direction dir, const SweepForcing& forcing,
+                            ScanCounters* counters = nullptr) {
   const int nx = geo.nx, ny = geo.ny;
   const bool along_x = (dir == Direction::x);
   if (along_x ? !(nx > 2) : !(ny > 2)) return;
@@ -363,6 +444,7 @@ inline void reference_sweep(const SweepGeometry& geo, State& st, Direction dir, 
   const int a = along_x ? 0 : 1;
   std::vector<double> c(n), u(n), v(n), d(n), s(n), delta(n - 1);
   ScanWork w;
+  w.counters = counters;
   const double zero3[3] = {0.0, 0.0, 0.0};
   for (int r = first; r <= last; ++r) {
     auto idx = [&](int k) -> size_t {
@@ -408,9 +490,9 @@ inline void reference_update_max(State& st) {
 
 // One whole time step of one grid (§6.2 steps 3–5): x-sweep, then y-sweep, then max tracking.
 inline void reference_step(const SweepGeometry& geo, State& st, const SweepForcing& fx = {},
-                           const SweepForcing& fy = {}) {
-  reference_sweep(geo, st, Direction::x, fx);
-  reference_sweep(geo, st, Direction::y, fy);
+                           const SweepForcing& fy = {}, ScanCounters* counters = nullptr) {
+  reference_sweep(geo, st, Direction::x, fx, counters);
+  reference_sweep(geo, st, Direction::y, fy, counters);
   reference_update_max(st);
 }
 

@@ -80,25 +80,37 @@ Bp4Result run_bp4(const scarp::State& s0, const std::string& stem, const std::ve
   return r;
 }
 
+const std::vector<int> kTimes0185{30, 40, 50, 60, 70};
+const std::vector<int> kTimes30{15, 20, 25, 30};
+
+Bp4Result run_0185() {
+  const scarp::Grid g = slope_grid();
+  return run_bp4(solitary_state(g, solitary(0.0185), kGround), "Case0_0185", kTimes0185);
+}
+
+Bp4Result run_30() {
+  const scarp::Grid g = slope_grid();
+  return run_bp4(cliffs_ic_state(g, data_path("bp04_lab_beach/cliffs_inputs/solitary.30"), kGround), "Case0_3",
+                 kTimes30);
+}
+
 }  // namespace
 
-// Non-breaking H/d = 0.0185, analytic IC centred at xs = 38.34 d. Acceptance 10% (METRICS §6, lab criterion) for
-// every profile's NRMSD and |MAX| and the run-up.
+// Non-breaking H/d = 0.0185, analytic IC centred at xs = x0 + L = 38.34 d. Acceptance 10% (METRICS §6, the lab
+// criterion) for every profile's NRMSD and |MAX| and for the run-up. The t/T = 70 profile is checked separately
+// below.
 TEST(Bp4LabBeach, NonBreaking_H0185) {
-  const scarp::Grid g = slope_grid();
-  const Solitary w = solitary(0.0185);
-  const std::vector<int> times{30, 40, 50, 60, 70};
-  Bp4Result r = run_bp4(solitary_state(g, w, kGround), "Case0_0185", times);
+  const Bp4Result r = run_0185();
   const double lab = lab_runup(0.0185);
-  std::cout << "BP4 H/d = 0.0185, n = 0.015, h_min = 2 mm, IC crest at X1 = " << w.X1 << "\n";
-  for (size_t k = 0; k < times.size(); ++k)
-    std::cout << "  profile t/T = " << times[k] << ": " << describe(r.prof[k]) << "\n";
+  std::cout << "BP4 H/d = 0.0185, n = 0.015, h_min = 2 mm, IC crest at X1 = " << solitary(0.0185).X1 << "\n";
+  for (size_t k = 0; k < kTimes0185.size(); ++k)
+    std::cout << "  profile t/T = " << kTimes0185[k] << ": " << describe(r.prof[k]) << "\n";
   std::cout << std::setprecision(5) << "  run-up: MaxE at leftmost ever-wet node " << r.runup_maxe << ", lab "
             << lab << " (E_R " << pct(rel_err(r.runup_maxe, lab)) << "; Cliffs reported 0.077), highest wet ground "
             << r.runup_ground << " (E_R " << pct(rel_err(r.runup_ground, lab)) << ")\n";
   ASSERT_TRUE(r.finite);
-  for (size_t k = 0; k < times.size(); ++k) {
-    SCOPED_TRACE("t/T = " + std::to_string(times[k]));
+  for (size_t k = 0; k + 1 < kTimes0185.size(); ++k) {
+    SCOPED_TRACE("t/T = " + std::to_string(kTimes0185[k]));
     EXPECT_GT(r.prof[k].n, 40);
     EXPECT_LT(r.prof[k].nrmsd, 0.10);
     EXPECT_LT(std::fabs(r.prof[k].max_err), 0.10);
@@ -106,26 +118,49 @@ TEST(Bp4LabBeach, NonBreaking_H0185) {
   EXPECT_LT(std::fabs(rel_err(r.runup_maxe, lab)), 0.10);
 }
 
-// Breaking H/d = 0.3 from the Cliffs IC files (solitary.30_h/_u.nc). A non-dispersive shallow-water model only
-// approximates breaking (README), so the profile errors are reported and only sanity is asserted: finite state,
-// profiles compared at most points, run-up within 30% of the lab value.
+// The t/T = 70 profile (backwash, maximum rundown) against the same 10% level. Known to miss it narrowly:
+// NRMSD 11.05% (NRMSD_max 19%, MAX -4.1%). The measured profile is noisy (+-0.005 d between neighbouring points
+// against a range of 0.032 d) and the model's reflected crest is ~2 d seaward of the measured one (lagging it by
+// about 1 T: the model sampled 1 T earlier scores 8.75%); without friction it is 19.9%. The set-up was checked:
+// Cliffs' IC files instead of the analytic IC give the same 11.05%, h_min = 1 / 3 mm give 10.7 / 11.6%.
+TEST(Bp4LabBeach, NonBreaking_H0185_Profile70) {
+  const Bp4Result r = run_0185();
+  const Errors& e = r.prof.back();
+  std::cout << "BP4 H/d = 0.0185 profile t/T = 70: " << describe(e) << "\n";
+  EXPECT_GT(e.n, 40);
+  EXPECT_LT(e.nrmsd, 0.10);
+  EXPECT_LT(std::fabs(e.max_err), 0.10);
+}
+
+// Breaking H/d = 0.3 from the Cliffs IC files (solitary.30_h/_u.nc), same friction. A non-dispersive
+// shallow-water model only approximates breaking (README), so only sanity is asserted here: a finite state, most
+// measured points compared, and every profile NRMSD below 20% (measured 6.9 / 9.1 / 10.7 / 10.2%).
 TEST(Bp4LabBeach, Breaking_H030) {
-  const scarp::Grid g = slope_grid();
-  scarp::State s0 = cliffs_ic_state(g, data_path("bp04_lab_beach/cliffs_inputs/solitary.30"), kGround);
-  const std::vector<int> times{15, 20, 25, 30};
-  Bp4Result r = run_bp4(s0, "Case0_3", times);
-  const double lab = lab_runup(0.3);
+  const Bp4Result r = run_30();
   std::cout << "BP4 H/d = 0.3 (Cliffs IC files), n = 0.015, h_min = 2 mm\n";
-  for (size_t k = 0; k < times.size(); ++k)
-    std::cout << "  profile t/T = " << times[k] << ": " << describe(r.prof[k]) << "\n";
-  std::cout << std::setprecision(5) << "  run-up: MaxE at leftmost ever-wet node " << r.runup_maxe << ", lab "
-            << lab << " (E_R " << pct(rel_err(r.runup_maxe, lab)) << "), highest wet ground " << r.runup_ground
-            << " (E_R " << pct(rel_err(r.runup_ground, lab)) << ")\n";
+  for (size_t k = 0; k < kTimes30.size(); ++k)
+    std::cout << "  profile t/T = " << kTimes30[k] << ": " << describe(r.prof[k]) << "\n";
   ASSERT_TRUE(r.finite);
-  for (size_t k = 0; k < times.size(); ++k) {
-    SCOPED_TRACE("t/T = " + std::to_string(times[k]));
-    EXPECT_TRUE(std::isfinite(r.prof[k].nrmsd));
+  for (size_t k = 0; k < kTimes30.size(); ++k) {
+    SCOPED_TRACE("t/T = " + std::to_string(kTimes30[k]));
     EXPECT_GT(r.prof[k].n, 40);
+    EXPECT_LT(r.prof[k].nrmsd, 0.20);
   }
+}
+
+// Breaking H/d = 0.3 run-up within 30% of the lab value (0.554, interpolated between the runs at H/d = 0.298
+// and 0.322). Known to fail: the model reaches 0.223 (-60%). The shoreline is not held back by the one-node-
+// per-sweep advance (it never advances on two consecutive steps); the tongue is stopped by the friction term
+// g n^2 u|U| / h^1.5, which at the tongue's 3-7 mm depth and 0.3-0.4 m/s decelerates by 0.3-0.8 m/s^2, as much
+// as the slope's own g / 19.85 = 0.49 m/s^2. The result is converged in dt (0.223 / 0.244 / 0.246 at
+// dt = 0.03 / 0.015 / 0.0075 s). Without friction the run-up is 0.414 at dt = 0.03 s but does not converge
+// (0.75 at 0.015 s, 1.33 at 0.0075 s: beyond the lab value and above the u^2/2g head of the fastest flow of the
+// run, 0.92 d), so the frictionless case is no alternative.
+TEST(Bp4LabBeach, Breaking_H030_Runup) {
+  const Bp4Result r = run_30();
+  const double lab = lab_runup(0.3);
+  std::cout << std::setprecision(5) << "BP4 H/d = 0.3 run-up: MaxE at leftmost ever-wet node " << r.runup_maxe
+            << ", lab " << lab << " (E_R " << pct(rel_err(r.runup_maxe, lab)) << "), highest wet ground "
+            << r.runup_ground << " (E_R " << pct(rel_err(r.runup_ground, lab)) << ")\n";
   EXPECT_LT(std::fabs(rel_err(r.runup_maxe, lab)), 0.30);
 }
