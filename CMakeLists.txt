@@ -88,3 +88,8 @@ if(SCARP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Throughput benchmark runner (perf/README.md).
+add_executable(scarp_bench perf/scarp_bench.cpp)
+target_link_libraries(scarp_bench PRIVATE scarp_core CLI11::CLI11)
+target_include_directories(scarp_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,162 @@
+// scarp_bench — BabelStream-style throughput runner for the sweep backends.
+//
+// For each backend and grid, one warm-up run is dropped, then `--reps` timed runs of `--steps` time steps
+// (x-sweep, y-sweep, max-wave tracking) report min / median / max node-steps per second and the effective
+// memory bandwidth at kBytesPerNodeStep bytes per node-step: in each of the two sweeps every node's h, u, v
+// and depth are read and h, u, v written (7 doubles = 56 bytes per sweep, 112 per step). Scratch traffic,
+// the metric arrays and the max-wave update are not counted, so the figure is a lower bound on the traffic.
+//
+// Grids: "wetN" is an N x N basin, entirely wet (depth 10..50 m) with a hump; "beachN" is N x N with a
+// beach and an island (wet/dry fronts moving); "file:PATH" reads a Cliffs grid (x, y, depth by ID).
+//
+//   scarp_bench [--backends openmp,kokkos,opencl] [--grids wet256,wet1024,beach1024] [--steps 20] [--reps 5]
+//               [--csv out.csv] [--device SPEC]
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "backends/backend.hpp"
+#include "host/grid.hpp"
+#include "host/solver.hpp"
+#ifdef SCARP_HAVE_KOKKOS
+#include "backends/kokkos/kokkos_backend.hpp"
+#endif
+#ifdef SCARP_HAVE_OPENCL
+#include "backends/opencl/opencl_backend.hpp"
+#endif
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace {
+
+constexpr double kBytesPerNodeStep = 112.0;
+
+scarp::Grid synthetic(int n, bool beach) {
+  scarp::Grid g;
+  g.nx = g.ny = n;
+  for (int i = 0; i < n; ++i) {
+    g.x.push_back(10.0 * i);
+    g.y.push_back(10.0 * i);
+  }
+  g.dep.resize(g.size());
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      double d = 10.0 + 40.0 * i / (n - 1.0);
+      if (beach) {
+        d = -5.0 + 55.0 * i / (n - 1.0);
+        const double r = std::hypot(i - 0.6 * n, j - 0.5 * n) / (0.1 * n);
+        if (r < 1) d -= 45.0 * (1 - r);
+      }
+      g.dep[g.at(i, j)] = d;
+    }
+  return g;
+}
+
+scarp::State initial(const scarp::Grid& g, double ground) {
+  std::vector<double> eta(g.size(), 0.0), zero(g.size(), 0.0);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const double di = (i - 0.8 * g.nx) / (0.05 * g.nx + 1), dj = (j - 0.5 * g.ny) / (0.05 * g.ny + 1);
+      const size_t k = g.at(i, j);
+      if (g.dep[k] > 0) eta[k] = 1.0 * std::exp(-(di * di + dj * dj));
+    }
+  return scarp::make_state(g, eta, zero, zero, ground);
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string t;
+  while (std::getline(ss, t, ',')) out.push_back(t);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"scarp_bench: node-steps/s and effective GB/s of the sweep backends"};
+  std::string backends, grids = "wet256,wet1024,wet2048,beach1024", csv, device;
+  int steps = 20, reps = 5;
+  for (auto& b : scarp::available_backends()) backends += (backends.empty() ? "" : ",") + b;
+  app.add_option("--backends", backends, "comma-separated backends")->capture_default_str();
+  app.add_option("--grids", grids, "wetN, beachN or file:PATH (Cliffs grid), comma-separated")->capture_default_str();
+  app.add_option("--steps", steps, "time steps per timed run")->capture_default_str();
+  app.add_option("--reps", reps, "timed runs (after one warm-up)")->capture_default_str();
+  app.add_option("--csv", csv, "also write the results as CSV to this file");
+  app.add_option("--device", device, "OpenCL device (P:D or name part)");
+  CLI11_PARSE(app, argc, argv);
+#ifdef SCARP_HAVE_KOKKOS
+  scarp::KokkosRuntime kokkos(argc, argv);
+#endif
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_max_threads();
+#endif
+  fmt::print("# scarp_bench: {} steps x {} reps (+1 warm-up), {} bytes/node-step, OpenMP threads {}\n", steps, reps,
+             kBytesPerNodeStep, threads);
+  fmt::print("# compiler {}; flags {}\n", SCARP_COMPILER, SCARP_BUILD_FLAGS);
+#ifdef SCARP_HAVE_OPENCL
+  for (auto& d : scarp::opencl_device_list()) fmt::print("# opencl {}\n", d);
+#endif
+  std::ofstream out;
+  if (!csv.empty()) {
+    out.open(csv);
+    out << "backend,grid,nx,ny,threads,steps,reps,min_nodesteps_per_s,median_nodesteps_per_s,max_nodesteps_per_s,"
+           "median_GBps\n";
+  }
+  fmt::print("{:<8} {:<14} {:>6} {:>6} {:>12} {:>12} {:>12} {:>9}\n", "backend", "grid", "nx", "ny", "min Mns/s",
+             "median Mns/s", "max Mns/s", "GB/s");
+  for (const auto& gname : split(grids)) {
+    scarp::Grid g;
+    double ground = 0.01, dt;
+    if (gname.rfind("file:", 0) == 0) {
+      g = scarp::read_cliffs_grid(gname.substr(5), true);
+      ground = 0.5;
+    } else {
+      const bool beach = gname.rfind("beach", 0) == 0;
+      g = synthetic(std::stoi(gname.substr(beach ? 5 : 3)), beach);
+    }
+    // dt for Courant ~0.5 on the deepest node
+    double dmax = 1, dmin_space = 1e30;
+    for (double d : g.dep) dmax = std::max(dmax, d);
+    auto geo0 = scarp::make_geometry(g, 1.0, ground, 0.0);
+    for (double s : geo0.s1) dmin_space = std::min(dmin_space, s);
+    for (double s : geo0.s2) dmin_space = std::min(dmin_space, s);
+    dt = 0.5 * dmin_space / std::sqrt(9.8 * (dmax + 2));
+    const scarp::State start = initial(g, ground);
+    for (const auto& bname : split(backends)) {
+      scarp::BackendOptions bo;
+      bo.opencl_device = device;
+      scarp::Solver solver(g, dt, ground, 0.0, bname, bo);
+      std::vector<double> rates;
+      for (int r = 0; r <= reps; ++r) {
+        solver.set_state(start);
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int s = 0; s < steps; ++s) solver.step();
+        solver.state();  // includes the final download (blocking)
+        const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (r > 0) rates.push_back(static_cast<double>(g.size()) * steps / sec);
+      }
+      std::sort(rates.begin(), rates.end());
+      const double med = rates[rates.size() / 2];
+      fmt::print("{:<8} {:<14} {:>6} {:>6} {:>12.2f} {:>12.2f} {:>12.2f} {:>9.2f}\n", bname,
+                 gname.size() > 14 ? gname.substr(gname.size() - 14) : gname, g.nx, g.ny, rates.front() / 1e6, med / 1e6,
+                 rates.back() / 1e6, med * kBytesPerNodeStep / 1e9);
+      std::fflush(stdout);
+      if (out)
+        out << fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.4g}\n", bname, gname, g.nx, g.ny, threads, steps,
+                           reps, rates.front(), med, rates.back(), med * kBytesPerNodeStep / 1e9);
+    }
+  }
+  return 0;
+}
