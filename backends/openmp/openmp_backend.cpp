@@ -41,10 +41,10 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
   zeros_.assign(longest, 0.0);
   scratch_.resize(static_cast<size_t>(max_threads()));
   for (auto& b : scratch_) {
-    b.c.assign(longest, 0.0);
-    b.u.assign(longest, 0.0);
-    b.v.assign(longest, 0.0);
-    b.flags.assign(longest, 0);
+    b.c.assign(kLineBlock * longest, 0.0);
+    b.u.assign(kLineBlock * longest, 0.0);
+    b.v.assign(kLineBlock * longest, 0.0);
+    b.flags.assign(kLineBlock * longest, 0);
   }
 }
 
@@ -108,32 +108,57 @@ scarp_forcing end_forcing(const double* f, int line, int along) {
 
 }  // namespace
 
+// All passes of a block of `count` adjacent lines (count <= kLineBlock), node index outermost: in the y-sweep
+// the block's columns are then read as contiguous runs of the rows. The scratch interleaves the block's
+// lines (node k of the block's c-th wet line at k*count + c). Dry lines are skipped (§14.1).
+void OpenMPBackend::sweep_block(const void* setup, int line0, int count, const SweepForcing& forcing,
+                                LineScratch& b) {
+  const SweepSetup& S = *static_cast<const SweepSetup*>(setup);
+  const scarp_sweep_params sp = S.sp;
+  scarp_line L[kLineBlock];
+  int line_of[kLineBlock];
+  int nwet = 0;
+  for (int c = 0; c < count; ++c) {
+    scarp_line l = S.grid_line(line0 + c, geo_);
+    if (!scarp_line_is_wet(S.cel, l, sp.celmin)) continue;
+    l.sbase = nwet;
+    l.sstride = count;
+    line_of[nwet] = line0 + c;
+    L[nwet++] = l;
+  }
+  if (nwet == 0) return;
+  double *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
+  unsigned char* flg = b.flags.data();
+  const int n = L[0].n;
+  for (int k = 0; k < n; ++k)
+    for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);
+  for (int k = 0; k < n; ++k)
+    for (int w = 0; w < nwet; ++w)
+      scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, k);
+  for (int k = 1; k < n - 1; ++k)
+    for (int w = 0; w < nwet; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k);
+  for (int w = 0; w < nwet; ++w) {
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0,
+                    end_forcing(forcing.low, line_of[w], S.along));
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1,
+                    end_forcing(forcing.high, line_of[w], S.along));
+  }
+}
+
 void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
   if (observer_) return sweep_pass_by_pass(dir, forcing);
   const SweepSetup S = make_setup(dir, geo_, s_, zeros_);
-  const scarp_sweep_params sp = S.sp;
-
-  // Fused: all passes of one line while it is in cache, the line's scratch in a per-thread buffer.
+  // Rows are contiguous: one row at a time. Columns are strided: kLineBlock adjacent columns at a time.
+  const int block = S.along_x ? 1 : kLineBlock;
+  const int nblocks = (S.last - S.first + block) / block;
   // Small grids run on one thread: waking a team costs more than the work (and far more when the cores are
   // oversubscribed, as under a parallel ctest).
   const bool parallel = static_cast<long>(geo_.nx) * geo_.ny >= kMinNodesForThreads;
 #pragma omp parallel for schedule(static) if (parallel)
-  for (int line = S.first; line <= S.last; ++line) {
-    scarp_line L = S.grid_line(line, geo_);
-    if (!scarp_line_is_wet(S.cel, L, sp.celmin)) continue;  // a dry line is not written back (§14.1)
-    L.sbase = 0;
-    L.sstride = 1;
-    LineScratch& b = scratch_[static_cast<size_t>(thread_id())];
-    double *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
-    unsigned char* flg = b.flags.data();
-    for (int k = 0; k < L.n; ++k) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L, sp, k);
-    for (int k = 0; k < L.n; ++k) scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, k);
-    for (int k = 1; k < L.n - 1; ++k) scarp_shore_node(flg, S.cel, S.un, L, k);
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, 0,
-                    end_forcing(forcing.low, line, S.along));
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, L.n - 1,
-                    end_forcing(forcing.high, line, S.along));
+  for (int blk = 0; blk < nblocks; ++blk) {
+    const int line0 = S.first + blk * block;
+    sweep_block(&S, line0, std::min(block, S.last - line0 + 1), forcing, scratch_[static_cast<size_t>(thread_id())]);
   }
 }
 

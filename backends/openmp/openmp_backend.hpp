@@ -17,7 +17,8 @@ class OpenMPBackend final : public Backend {
   void set_pass_observer(PassObserver* observer) override;
 
  private:
-  // Scratch of one line for one thread: post-front state and flag bytes, max(nx, ny) entries each.
+  static constexpr int kLineBlock = 8;  // columns swept together in the y-sweep (one cache line of doubles)
+  // Scratch of one block of lines for one thread: post-front state and flag bytes, kLineBlock*max(nx, ny) each.
   struct LineScratch {
     std::vector<double> c, u, v;
     std::vector<unsigned char> flags;
@@ -31,6 +32,7 @@ class OpenMPBackend final : public Backend {
   LineScratch grid_scratch_;
   std::vector<unsigned char> line_wet_;
   void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing);
+  void sweep_block(const void* setup, int line0, int count, const SweepForcing& forcing, LineScratch& scratch);
 };
 
 }  // namespace scarp
