@@ -117,7 +117,7 @@ TEST(Bp1AnalyticBeach, ProfilesGaugesRunup_H0190) {
   // The dry period at x/d = 0.25: it must start with the analytic one (66.7 tau). It ends later than the
   // analytic 81.8 tau because of h_min, not of the dynamics: the analytic flow depth there is 0.0005 d at
   // 82 tau and the model's left bracketing node (x = 0.153, depth 0.0077) needs eta > -0.0057 to hold
-  // more than 2 mm, which the analytic curve reaches only at ~91.5 tau.
+  // more than 2 mm, which the analytic curve at x/d = 0.25 reaches only at ~91 tau (model: wet again at 91.6).
   EXPECT_NEAR(r.dry_from, 66.7, 1.0);
   EXPECT_GE(r.dry_to, 81.8);
   EXPECT_LE(r.dry_to, 93.0);
