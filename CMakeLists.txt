@@ -25,7 +25,8 @@ find_package(tomlplusplus CONFIG REQUIRED)
 
 # Flags every scarp target gets: warnings, and the floating-point discipline of numerics.md.
 add_library(scarp_flags INTERFACE)
-target_compile_options(scarp_flags INTERFACE -Wall -Wextra -ffp-contract=off -fno-fast-math)
+# -fno-math-errno only stops sqrt from setting errno (same results, and lets it be inlined and vectorised).
+target_compile_options(scarp_flags INTERFACE -Wall -Wextra -ffp-contract=off -fno-fast-math -fno-math-errno)
 
 # The numerics (kernels/), the backends and the backend-neutral host code, in one library that the
 # program and the tests link.
