@@ -9,7 +9,8 @@
 // Everything around the child is always wet, so the feed's static land mask and the screenshots' wet mask agree.
 // The two inputs then differ only by the float32 rounding of the screenshot values: each boundary value differs
 // by at most eps32 * (max |field| over the parent), eps32 = 2^-24, and so, after the child's time stepping,
-// does its solution, up to a small factor (stated below).
+// does its solution: the test asserts |difference| <= eps32 x peak for the child's gauges (eta, u, v) and
+// <= eps32 x peak + 2 eps32 x |value| for its float32 max-wave fields.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -188,13 +189,14 @@ TEST_F(SeaBoundaryChild, ChildRunsAgreeToFloat32Precision) {
   std::printf("[ measured ] gauges: peak |eta| %.4f m, peak speed %.4f m/s; max |difference| eta %.3e m = %.3f "
               "eps32 x peak, velocity %.3e m/s = %.3f eps32 x peak\n",
               amplitude, speed, d_eta, d_eta / (kEps32 * amplitude), d_vel, d_vel / (kEps32 * speed));
-  // Bound: 4 eps32 x the peak value (the forcing differs by up to 1 eps32 x peak; the child's scheme carries it
-  // through with a small amplification).
-  EXPECT_LE(d_eta, 4 * kEps32 * amplitude);
-  EXPECT_LE(d_vel, 4 * kEps32 * speed);
+  // Bound: eps32 x the peak value, the size of the forcing's difference (measured: about 0.22 for eta, 0.15 for
+  // velocity: the child's scheme does not amplify it).
+  EXPECT_LE(d_eta, kEps32 * amplitude);
+  EXPECT_LE(d_vel, kEps32 * speed);
   EXPECT_GT(d_eta, 0.0);  // the two inputs do differ (float32 vs float64), so the agreement is not a tautology
 
-  // Max wave (float32 fields): within the same bound plus one float32 rounding of the value itself.
+  // Max wave (float32 fields): within the same bound plus one float32 ulp of the value (the two double results
+  // may round to neighbouring floats); measured about 0.64 (MaxE) and 0.54 (MaxV) of that.
   NcFile fa(out("child_feed_maxwave.nc"), NcFile::Mode::read), fb(out("child_sea_maxwave.nc"), NcFile::Mode::read);
   for (const char* name : {"MaxE", "MaxV"}) {
     const auto ea = fa.read_double(fa.find_var(name)), eb = fb.read_double(fb.find_var(name));
@@ -204,6 +206,6 @@ TEST_F(SeaBoundaryChild, ChildRunsAgreeToFloat32Precision) {
     for (size_t k = 0; k < ea.size(); ++k)
       worst = std::max(worst, std::fabs(ea[k] - eb[k]) / (kEps32 * peak + 2 * kEps32 * std::fabs(ea[k])));
     std::printf("[ measured ] %s: max |difference| = %.3f x (eps32 x peak + 2 eps32 x |value|)\n", name, worst);
-    EXPECT_LE(worst, 4.0) << name;
+    EXPECT_LE(worst, 1.0) << name;
   }
 }
