@@ -57,13 +57,11 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
   scarp_real e1 = 3.0 * w1 + o1;
   scarp_real Ap = ((0.125 * (e2 + ej)) * (w2 - wj) - Dp) / fp;
   scarp_real Am = ((0.125 * (ej + e1)) * (wj - w1) - Dm) / fm;
-  scarp_real A;
-  if ((e1 < 0.0) && (e2 > 0.0) && deep) {
-    /* two-cell (sonic) branch: centred difference over both cells */
-    A = ((0.25 * ej) * (w2 - w1) - (2.0 * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
-  } else {
-    A = (Ap + Am) / 2.0;
-  }
+  /* two-cell (sonic) branch: centred difference over both cells. Both candidates are evaluated and one is
+   * selected, so that the node loop has no branches (vectorisable; a failed sqrt only feeds the unused one). */
+  scarp_real A_two = ((0.25 * ej) * (w2 - w1) - (2.0 * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
+  scarp_real A_avg = (Ap + Am) / 2.0;
+  scarp_real A = ((e1 < 0.0) & (e2 > 0.0) & deep) ? A_two : A_avg;
   A = A + ((0.25 * ej) * tau) * (Am - Ap);
   return A;
 }
@@ -85,7 +83,7 @@ SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, sca
   scarp_real tau = dt / (fm + fp);
   scarp_real Dp = SCARP_G * (right.d - dj);
   scarp_real Dm = SCARP_G * (dj - left.d);
-  int deep = (dj > ground) && (left.d > ground) && (right.d > ground);
+  int deep = (dj > ground) & (left.d > ground) & (right.d > ground); /* & not &&: no branches */
   scarp_real A;
   scarp_real B;
 
