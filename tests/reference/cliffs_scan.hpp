@@ -43,6 +43,7 @@ inline constexpr double kSqrt2 = static_cast<double>(1.41421356f);
   X(one_node_segments) /* i1 == i2 */                                                               \
   X(two_cell_P)        /* sonic branch of §7.5 */                                                   \
   X(two_cell_Q)                                                                                     \
+  X(sonic_tie)         /* deep, and e1 == 0 or e2 == 0 exactly (the strict tests of the branch) */   \
   X(limit_c_left)      /* §7.7 */                                                                   \
   X(limit_u_left)                                                                                   \
   X(limit_c_right)                                                                                  \
@@ -311,6 +312,7 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
         const double e1 = 3 * p1 + q1;
         const double Ap = ((0.125 * (e2 + ej)) * (p2 - pj) - Dp) / fp;
         const double Am = ((0.125 * (ej + e1)) * (pj - p1) - Dm) / fm;
+        if (deep && (e1 == 0 || e2 == 0)) ++cnt.sonic_tie;
         double A;
         if ((e1 < 0) && (e2 > 0) && deep) {
           A = ((0.25 * ej) * (p2 - p1) - (2 * g) * (std::sqrt(dj * d2) - std::sqrt(dj * d1))) / (fm + fp);
@@ -326,6 +328,7 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
         const double e1 = 3 * q1 + p1;
         const double Ap = ((0.125 * (e2 + ej)) * (q2 - qj) - Dp) / fp;
         const double Am = ((0.125 * (ej + e1)) * (qj - q1) - Dm) / fm;
+        if (deep && (e1 == 0 || e2 == 0)) ++cnt.sonic_tie;
         double A;
         if ((e1 < 0) && (e2 > 0) && deep) {
           A = ((0.25 * ej) * (q2 - q1) - (2 * g) * (std::sqrt(dj * d2) - std::sqrt(dj * d1))) / (fm + fp);
