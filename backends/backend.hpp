@@ -76,6 +76,16 @@ class PassObserver {
   virtual void pass(Direction dir, const char* pass, const PassFields& fields) = 0;
 };
 
+// Wall time spent in each pass, accumulated over sweeps (`--profile`). With a timer set, backends run every
+// pass over the whole grid and wait for it to finish before the next (so the OpenMP backend gives up its
+// fused, cache-resident line loop: totals are then a little higher than in a normal run).
+struct PassTimes {
+  static constexpr int count = 6;
+  enum { line_flag, front, update, shore, edge, max };
+  static constexpr const char* names[count] = {"line flag", "front", "update", "shore", "edge", "max"};
+  double seconds[count] = {};
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -91,6 +101,8 @@ class Backend {
   // With an observer, sweeps run pass by pass over the whole grid and report every field after every pass
   // (slow; for tracing a divergence between backends). Null switches it off.
   virtual void set_pass_observer(PassObserver* observer) = 0;
+  // With a timer, every pass's wall time is added to it (see PassTimes). Null switches it off.
+  virtual void set_pass_timer(PassTimes* timer) = 0;
 };
 
 // Options of backend construction.

@@ -5,6 +5,7 @@
 #include <Kokkos_Core.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #include "../../host/error.hpp"
@@ -172,35 +173,43 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
   unsigned char *flg = m.flg.data(), *wet = m.line_wet.data();
   const double *flow = m.force_low.data(), *fhigh = m.force_high.data();
   const long total = static_cast<long>(nlines) * n;
+  auto clock_start = std::chrono::steady_clock::now();
+  auto finished = [&](int pass) {  // after a pass: its time (with a timer) and its fields (with an observer)
+    Kokkos::fence();
+    if (timer_) {
+      const auto now = std::chrono::steady_clock::now();
+      timer_->seconds[pass] += std::chrono::duration<double>(now - clock_start).count();
+      clock_start = now;
+    }
+    if (observer_ && pass != PassTimes::line_flag) report(m, geo_, observer_, dir, PassTimes::names[pass]);
+  };
 
   Kokkos::parallel_for("scarp_line_flag", Kokkos::RangePolicy<>(0, nlines), KOKKOS_LAMBDA(const int l) {
     scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
     wet[l] = static_cast<unsigned char>(scarp_line_is_wet(cel, L, sp.celmin));
   });
+  finished(PassTimes::line_flag);
   Kokkos::parallel_for("scarp_front", Kokkos::RangePolicy<>(0, total), KOKKOS_LAMBDA(const long i) {
     const int l = static_cast<int>(i / n), k = static_cast<int>(i % n);
     if (!wet[l]) return;
     scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
     scarp_front_node(cel, un, ut, dep, fc, fu, fv, flg, L, sp, k);
   });
-  Kokkos::fence();
-  if (observer_) report(m, geo_, observer_, dir, "front");
+  finished(PassTimes::front);
   Kokkos::parallel_for("scarp_update", Kokkos::RangePolicy<>(0, total), KOKKOS_LAMBDA(const long i) {
     const int l = static_cast<int>(i / n), k = static_cast<int>(i % n);
     if (!wet[l]) return;
     scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
     scarp_update_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, k);
   });
-  Kokkos::fence();
-  if (observer_) report(m, geo_, observer_, dir, "update");
+  finished(PassTimes::update);
   Kokkos::parallel_for("scarp_shore", Kokkos::RangePolicy<>(0, total), KOKKOS_LAMBDA(const long i) {
     const int l = static_cast<int>(i / n), k = static_cast<int>(i % n);
     if (!wet[l]) return;
     scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
     scarp_shore_node(flg, cel, un, L, k);
   });
-  Kokkos::fence();
-  if (observer_) report(m, geo_, observer_, dir, "shore");
+  finished(PassTimes::shore);
   Kokkos::parallel_for("scarp_edge", Kokkos::RangePolicy<>(0, 2 * nlines), KOKKOS_LAMBDA(const int i) {
     const int l = i / 2, end = i % 2;
     if (!wet[l]) return;
@@ -209,8 +218,7 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
     if (has_forcing) b = scarp_line_forcing(end ? fhigh : flow, first + l, along);
     scarp_edge_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, end ? n - 1 : 0, b);
   });
-  Kokkos::fence();
-  if (observer_) report(m, geo_, observer_, dir, "edge");
+  finished(PassTimes::edge);
 }
 
 void KokkosBackend::update_max() {
@@ -218,9 +226,11 @@ void KokkosBackend::update_max() {
   const long nodes = static_cast<long>(geo_.nx) * geo_.ny;
   const double *cel = m.cel.data(), *xv = m.xvel.data(), *yv = m.yvel.data();
   double *hmax = m.hmax.data(), *vmax = m.velmax.data();
+  const auto t0 = std::chrono::steady_clock::now();
   Kokkos::parallel_for("scarp_max", Kokkos::RangePolicy<>(0, nodes),
                        KOKKOS_LAMBDA(const long i) { scarp_max_node(cel, xv, yv, hmax, vmax, i); });
   Kokkos::fence();
+  if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (observer_) report(m, geo_, observer_, Direction::y, "max");
 }
 

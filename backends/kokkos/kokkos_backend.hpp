@@ -35,12 +35,14 @@ class KokkosBackend final : public Backend {
   void sweep(Direction dir, const SweepForcing& forcing) override;
   void update_max() override;
   void set_pass_observer(PassObserver* observer) override { observer_ = observer; }
+  void set_pass_timer(PassTimes* timer) override { timer_ = timer; }
   struct Impl;  // Views (kokkos_backend.cpp)
 
  private:
   std::unique_ptr<Impl> impl_;
   SweepGeometry geo_;
   PassObserver* observer_ = nullptr;
+  PassTimes* timer_ = nullptr;
 };
 
 }  // namespace scarp

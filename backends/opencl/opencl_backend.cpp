@@ -5,6 +5,7 @@
 #include <CL/cl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -330,34 +331,47 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
     m.write(m.force_high, forcing.high, 3 * lines * sizeof(double));
   }
   const int along = along_x ? 0 : 1;
+  auto clock_start = std::chrono::steady_clock::now();
+  auto finished = [&](int pass) {  // after a pass: its time (with a timer) and its fields (with an observer)
+    if (timer_) {
+      check(clFinish(m.queue), std::string("clFinish after ") + PassTimes::names[pass]);
+      const auto now = std::chrono::steady_clock::now();
+      timer_->seconds[pass] += std::chrono::duration<double>(now - clock_start).count();
+      clock_start = now;
+    }
+    if (observer_ && pass != PassTimes::line_flag) report(m, geo_, observer_, dir, PassTimes::names[pass]);
+  };
 
   set_args(m.k_flag, "scarp_cl_line_flag", m.cel, m.line_wet, first, nlines, line_step, stride, ds_line_step, n, celmin);
   launch(m.queue, m.k_flag, "scarp_cl_line_flag", static_cast<size_t>(nlines));
+  finished(PassTimes::line_flag);
   set_args(m.k_front, "scarp_cl_front", m.cel, un, ut, m.dep, m.fc, m.fu, m.fv, m.flg, m.line_wet, first, nlines,
            line_step, stride, ds_line_step, n, dt, celmin, ground, crough);
   launch(m.queue, m.k_front, "scarp_cl_front", static_cast<size_t>(nlines), static_cast<size_t>(n));
-  if (observer_) report(m, geo_, observer_, dir, "front");
+  finished(PassTimes::front);
   set_args(m.k_update, "scarp_cl_update", m.fc, m.fu, m.fv, m.flg, m.dep, ds, curv, m.cel, un, ut, m.line_wet, first,
            nlines, line_step, stride, ds_line_step, n, dt, celmin, ground, crough);
   launch(m.queue, m.k_update, "scarp_cl_update", static_cast<size_t>(nlines), static_cast<size_t>(n));
-  if (observer_) report(m, geo_, observer_, dir, "update");
+  finished(PassTimes::update);
   set_args(m.k_shore, "scarp_cl_shore", m.flg, m.cel, un, m.line_wet, first, nlines, line_step, stride, ds_line_step, n);
   launch(m.queue, m.k_shore, "scarp_cl_shore", static_cast<size_t>(nlines), static_cast<size_t>(n));
-  if (observer_) report(m, geo_, observer_, dir, "shore");
+  finished(PassTimes::shore);
   set_args(m.k_edge, "scarp_cl_edge", m.fc, m.fu, m.fv, m.flg, m.dep, ds, curv, m.cel, un, ut, m.line_wet, m.force_low,
            m.force_high, has_forcing, along, first, nlines, line_step, stride, ds_line_step, n, dt, celmin, ground,
            crough);
   launch(m.queue, m.k_edge, "scarp_cl_edge", static_cast<size_t>(nlines), 2);
   check(clFinish(m.queue), "clFinish after the sweep");
-  if (observer_) report(m, geo_, observer_, dir, "edge");
+  finished(PassTimes::edge);
 }
 
 void OpenCLBackend::update_max() {
   Impl& m = *impl_;
   const cl_long nodes = static_cast<cl_long>(geo_.nx) * geo_.ny;
+  const auto t0 = std::chrono::steady_clock::now();
   set_args(m.k_max, "scarp_cl_max", m.cel, m.xvel, m.yvel, m.hmax, m.velmax, nodes);
   launch(m.queue, m.k_max, "scarp_cl_max", static_cast<size_t>(nodes));
   check(clFinish(m.queue), "clFinish after max");
+  if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (observer_) report(m, geo_, observer_, Direction::y, "max");
 }
 

@@ -26,6 +26,7 @@ class OpenCLBackend final : public Backend {
   void sweep(Direction dir, const SweepForcing& forcing) override;
   void update_max() override;
   void set_pass_observer(PassObserver* observer) override { observer_ = observer; }
+  void set_pass_timer(PassTimes* timer) override { timer_ = timer; }
 
   struct Impl;  // OpenCL objects and buffers (opencl_backend.cpp)
 
@@ -33,6 +34,7 @@ class OpenCLBackend final : public Backend {
   std::unique_ptr<Impl> impl_;
   SweepGeometry geo_;
   PassObserver* observer_ = nullptr;
+  PassTimes* timer_ = nullptr;
 };
 
 }  // namespace scarp

@@ -2,6 +2,7 @@
 #include "openmp_backend.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 
 #ifdef _OPENMP
@@ -147,7 +148,7 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, const S
 
 void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
-  if (observer_) return sweep_pass_by_pass(dir, forcing);
+  if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing);
   const SweepSetup S = make_setup(dir, geo_, s_, zeros_);
   // Rows are contiguous: one row at a time. Columns are strided: kLineBlock adjacent columns at a time.
   const int block = S.along_x ? 1 : kLineBlock;
@@ -164,8 +165,17 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
 
 void OpenMPBackend::set_pass_observer(PassObserver* observer) {
   observer_ = observer;
+  if (observer_) ensure_grid_scratch();
+}
+
+void OpenMPBackend::set_pass_timer(PassTimes* timer) {
+  timer_ = timer;
+  if (timer_) ensure_grid_scratch();
+}
+
+void OpenMPBackend::ensure_grid_scratch() {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
-  if (observer_ && grid_scratch_.c.size() != n) {
+  if (grid_scratch_.c.size() != n) {
     grid_scratch_.c.assign(n, 0.0);
     grid_scratch_.u.assign(n, 0.0);
     grid_scratch_.v.assign(n, 0.0);
@@ -174,42 +184,55 @@ void OpenMPBackend::set_pass_observer(PassObserver* observer) {
   }
 }
 
+// Grid-wide passes one after the other, for an observer (serial, fields reported after every pass) or a pass
+// timer (parallel over lines within each pass).
 void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcing) {
   const SweepSetup S = make_setup(dir, geo_, s_, zeros_);
   const scarp_sweep_params sp = S.sp;
   double *fc = grid_scratch_.c.data(), *fu = grid_scratch_.u.data(), *fv = grid_scratch_.v.data();
   unsigned char* flg = grid_scratch_.flags.data();
-  auto report = [&](const char* pass) {
-    observer_->pass(dir, pass,
-                    PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,
-                               grid_scratch_.v, grid_scratch_.flags, line_wet_});
+  unsigned char* wet = line_wet_.data();
+  const bool parallel = !observer_ && static_cast<long>(geo_.nx) * geo_.ny >= kMinNodesForThreads;
+  auto clock_start = std::chrono::steady_clock::now();
+  auto done = [&](int pass) {
+    if (timer_) {
+      const auto now = std::chrono::steady_clock::now();
+      timer_->seconds[pass] += std::chrono::duration<double>(now - clock_start).count();
+      clock_start = now;
+    }
+    if (observer_ && pass != PassTimes::line_flag)
+      observer_->pass(dir, PassTimes::names[pass],
+                      PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,
+                                 grid_scratch_.v, grid_scratch_.flags, line_wet_});
+  };
+  // Runs body(line, L) for every line (wet ones only unless all_lines), in parallel when allowed.
+  auto each_line = [&](bool all_lines, auto body) {
+#pragma omp parallel for schedule(static) if (parallel)
+    for (int line = S.first; line <= S.last; ++line)
+      if (all_lines || wet[line]) body(line, S.grid_line(line, geo_));
   };
   std::fill(line_wet_.begin(), line_wet_.end(), 0);
-  for (int line = S.first; line <= S.last; ++line)
-    line_wet_[static_cast<size_t>(line)] = static_cast<unsigned char>(scarp_line_is_wet(S.cel, S.grid_line(line, geo_), sp.celmin));
-  auto each_wet_line = [&](auto body) {
-    for (int line = S.first; line <= S.last; ++line)
-      if (line_wet_[static_cast<size_t>(line)]) body(line, S.grid_line(line, geo_));
-  };
-  each_wet_line([&](int, scarp_line L) {
+  each_line(true, [&](int line, scarp_line L) { wet[line] = static_cast<unsigned char>(scarp_line_is_wet(S.cel, L, sp.celmin)); });
+  done(PassTimes::line_flag);
+  each_line(false, [&](int, scarp_line L) {
     for (int k = 0; k < L.n; ++k) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L, sp, k);
   });
-  report("front");
-  each_wet_line([&](int, scarp_line L) {
+  done(PassTimes::front);
+  each_line(false, [&](int, scarp_line L) {
     for (int k = 0; k < L.n; ++k) scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, k);
   });
-  report("update");
-  each_wet_line([&](int, scarp_line L) {
+  done(PassTimes::update);
+  each_line(false, [&](int, scarp_line L) {
     for (int k = 1; k < L.n - 1; ++k) scarp_shore_node(flg, S.cel, S.un, L, k);
   });
-  report("shore");
-  each_wet_line([&](int line, scarp_line L) {
+  done(PassTimes::shore);
+  each_line(false, [&](int line, scarp_line L) {
     scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, 0,
                     end_forcing(forcing.low, line, S.along));
     scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, L.n - 1,
                     end_forcing(forcing.high, line, S.along));
   });
-  report("edge");
+  done(PassTimes::edge);
 }
 
 void OpenMPBackend::update_max() {
@@ -219,8 +242,10 @@ void OpenMPBackend::update_max() {
   const double* yv = s_.yvel.data();
   double* hmax = s_.hmax.data();
   double* vmax = s_.velmax.data();
+  const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(static) if (n >= kMinNodesForThreads)
   for (scarp_index i = 0; i < n; ++i) scarp_max_node(cel, xv, yv, hmax, vmax, i);
+  if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (observer_)
     observer_->pass(Direction::y, "max",
                     PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,

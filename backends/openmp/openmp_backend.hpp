@@ -15,6 +15,7 @@ class OpenMPBackend final : public Backend {
   void sweep(Direction dir, const SweepForcing& forcing) override;
   void update_max() override;
   void set_pass_observer(PassObserver* observer) override;
+  void set_pass_timer(PassTimes* timer) override;
 
  private:
   static constexpr int kLineBlock = 8;  // columns swept together in the y-sweep (one cache line of doubles)
@@ -29,6 +30,8 @@ class OpenMPBackend final : public Backend {
   std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once
   // Observer mode only: grid-wide scratch (grid layout) and per-line flags, so passes can run one at a time.
   PassObserver* observer_ = nullptr;
+  PassTimes* timer_ = nullptr;
+  void ensure_grid_scratch();
   LineScratch grid_scratch_;
   std::vector<unsigned char> line_wet_;
   void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing);

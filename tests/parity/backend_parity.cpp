@@ -241,3 +241,35 @@ TEST(OpenCLProgram, BuildsOnTheDeviceAndRunsAStep) {
 }
 
 }  // namespace
+
+namespace {
+
+// With a pass timer set, every backend runs its passes one at a time and times them: the results must not
+// change by a bit, and every pass must have been timed.
+TEST(PassTimer, SameBitsAndEveryPassTimed) {
+  const Grid g = scarp_test::island_basin(160, 120);  // large enough for the OpenMP threads to be used
+  const State start = scarp_test::hump_state(g, 0.01, 1.0);
+  auto geo = scarp::make_geometry(g, 0.2, 0.01, 0.000225);
+  for (const auto& name : scarp::available_backends()) {
+    auto plain = scarp::make_backend("openmp", geo);
+    auto timed = scarp::make_backend(name, geo);
+    scarp::PassTimes times;
+    timed->set_pass_timer(&times);
+    plain->upload(start);
+    timed->upload(start);
+    for (int s = 0; s < 20; ++s)
+      for (auto* b : {plain.get(), timed.get()}) {
+        b->sweep(Direction::x, {});
+        b->sweep(Direction::y, {});
+        b->update_max();
+      }
+    State a = start, b = start;
+    plain->download(a);
+    timed->download(b);
+    expect_states_identical(g, a, b, geo.celmin(), name + " with a pass timer");
+    for (int p = 0; p < scarp::PassTimes::count; ++p)
+      EXPECT_GT(times.seconds[p], 0.0) << name << ": pass '" << scarp::PassTimes::names[p] << "' not timed";
+  }
+}
+
+}  // namespace
