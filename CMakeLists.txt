@@ -47,6 +47,7 @@ add_library(scarp_core STATIC
   host/solver.cpp
   host/demo.cpp
   host/pass_dump.cpp
+  host/nesting.cpp
 )
 target_include_directories(scarp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scarp_core PUBLIC scarp_flags OpenMP::OpenMP_CXX PkgConfig::NETCDF fmt::fmt CLI11::CLI11 tomlplusplus::tomlplusplus)

@@ -248,24 +248,91 @@ BoundaryInput::BoundaryInput(const std::array<std::string, 4>& side_files, const
   records_ = static_cast<int>(time_.size());
   // Start record: the first one whose max |eta| over all active sides reaches the still-sea threshold.
   int start = -1;
-  for (int k = 0; k < records_ && start < 0; ++k) {
-    double m = 0;
-    for (const auto* s : {&west_, &east_, &south_, &north_}) {
-      if (!*s) continue;
-      for (int p = 0; p < (*s)->points; ++p) m = std::max(m, std::fabs((*s)->at(k, 2, p)));
-    }
-    if (m >= cuke) start = k;
-  }
+  for (int k = 0; k < records_ && start < 0; ++k)
+    if (max_abs_eta(k) >= cuke) start = k;
   if (start < 0 || start == records_ - 1)
     throw Error(label + ": boundary signal below the still-sea threshold " + std::to_string(cuke) +
                 (start < 0 ? " in every record" : " until the last record"));
   start_record_ = start;
+  start_time_ = time_[static_cast<size_t>(start)];
   irec_ = start;
+}
+
+double BoundaryInput::max_abs_eta(int rec) const {
+  double m = 0;
+  for (const auto* s : {&west_, &east_, &south_, &north_}) {
+    if (!*s) continue;
+    for (int p = 0; p < (*s)->points; ++p) m = std::max(m, std::fabs((*s)->at(rec, 2, p)));
+  }
+  return m;
+}
+
+BoundaryInput::BoundaryInput(const Grid& grid, double cuke) : cuke_(cuke), streaming_(true) {
+  auto side = [](int points) {
+    BoundarySide s;
+    s.points = points;
+    return s;
+  };
+  if (grid.nx > 2) {
+    west_ = side(grid.ny);
+    east_ = side(grid.ny);
+  }
+  if (grid.ny > 2) {
+    south_ = side(grid.nx);
+    north_ = side(grid.nx);
+  }
+  if (!west_ && !south_) throw Error("boundary input: the grid has no open side to force (nx and ny <= 2)");
+}
+
+void BoundaryInput::append(double t, const std::vector<double>& west, const std::vector<double>& east,
+                           const std::vector<double>& south, const std::vector<double>& north) {
+  const std::vector<double>* data[4] = {&west, &east, &south, &north};
+  std::optional<BoundarySide>* sides[4] = {&west_, &east_, &south_, &north_};
+  for (int k = 0; k < 4; ++k) {
+    if (!*sides[k]) continue;
+    BoundarySide& s = **sides[k];
+    const size_t np = static_cast<size_t>(s.points);
+    if (data[k]->size() < 3 * np) throw Error("boundary input: a side record has too few points");
+    const size_t at = s.vals.size();
+    s.vals.resize(at + 3 * np);
+    for (size_t p = 0; p < np; ++p)
+      for (int c = 0; c < 3; ++c) s.vals[at + static_cast<size_t>(c) * np + p] = (*data[k])[p * 3 + c];  // [rec][c][p]
+    s.time.push_back(t);
+  }
+  time_.push_back(t);
+  ++records_;
+  if (!found_start_) {
+    // Records below the still-sea threshold before the start are never used: keep none of them.
+    if (max_abs_eta(records_ - 1) >= cuke_) {
+      found_start_ = true;
+      start_record_ = irec_ = records_ - 1;
+      start_time_ = t;
+    } else {
+      drop_records_before(records_);
+    }
+    return;
+  }
+  drop_records_before(irec_ - 1);  // interpolation needs records irec-1 and later only
+}
+
+void BoundaryInput::drop_records_before(int rec) {
+  if (rec <= 0) return;
+  for (auto* s : {&west_, &east_, &south_, &north_}) {
+    if (!*s) continue;
+    BoundarySide& b = **s;
+    b.vals.erase(b.vals.begin(), b.vals.begin() + static_cast<std::ptrdiff_t>(rec) * 3 * b.points);
+    b.time.erase(b.time.begin(), b.time.begin() + rec);
+  }
+  time_.erase(time_.begin(), time_.begin() + rec);
+  records_ -= rec;
+  irec_ -= rec;
+  start_record_ -= rec;
 }
 
 bool BoundaryInput::advance(double t) {
   while (active_ && t >= time_[static_cast<size_t>(irec_)]) {
     if (irec_ == records_ - 1) {
+      if (streaming_) throw Error("boundary input: a step past the last record received (covers() was not checked)");
       active_ = false;
       return true;
     }

@@ -65,7 +65,19 @@ class BoundaryInput {
   // set in the below-threshold error.
   BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double cuke, const std::string& label);
 
-  double start_time() const { return time_[static_cast<size_t>(start_record_)]; }
+  // In-memory input fed record by record: a nested grid's boundary from its parent in the same run
+  // (numerics.md §15). The start record is found as the records arrive; records older than needed are dropped.
+  BoundaryInput(const Grid& grid, double cuke);
+  // Appends the record of time t (after every record so far); sides as ChildFeed::sides gives them:
+  // west/east [j*3 + c] for every row j, south/north [i*3 + c] for every column i; c = (u east, v north, eta).
+  void append(double t, const std::vector<double>& west, const std::vector<double>& east,
+              const std::vector<double>& south, const std::vector<double>& north);
+  // In-memory input: the start record has been found and a later record exists, so the grid can start.
+  bool started() const { return found_start_ && records_ > start_record_ + 1; }
+  // The records reach past time t: a step to t can be interpolated in time (some record has T > t).
+  bool covers(double t) const { return records_ > 0 && time_.back() > t; }
+
+  double start_time() const { return start_time_; }
   int start_record() const { return start_record_; }  // 0-based
   int records() const { return records_; }
   bool active() const { return active_; }
@@ -86,6 +98,12 @@ class BoundaryInput {
   int start_record_ = 0;
   int irec_ = 0;  // 0-based current upper record
   bool active_ = true;
+  double start_time_ = 0;      // time of the start record, s
+  double cuke_ = 0;            // still-sea threshold of the start record, m (in-memory input)
+  bool streaming_ = false;     // in-memory input
+  bool found_start_ = false;   // in-memory input: a record reached the threshold
+  double max_abs_eta(int rec) const;  // over all active sides
+  void drop_records_before(int rec);  // in-memory input: forget records that no step needs any more
 };
 
 }  // namespace scarp

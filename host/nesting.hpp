@@ -1,0 +1,87 @@
+// nesting.hpp — a tree of one-way nested grids run together in one process (numerics.md §10, §15).
+//
+// Each time a grid completes a step (and once at its start time), every child of it runs the §10.1 arrival
+// test on the parent's state; once the wave has arrived, the child receives the parent's values interpolated
+// onto its four boundary sides, as one more record of its in-memory boundary input. A child starts at the first
+// record whose max |eta| reaches its still-sea threshold, and then takes its own (smaller) steps as far as the
+// records reach, with the forcing interpolated linearly in time between records (§5.3). This is exactly what
+// Cliffs' two-stage workflow does with feed files written every parent step: the numbers are the same.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../backends/backend.hpp"
+#include "cliffs_inputs.hpp"
+#include "cliffs_outputs.hpp"
+#include "grid.hpp"
+#include "solver.hpp"
+
+namespace scarp {
+
+class NestTree {
+ public:
+  // What the tree needs to know about one grid. The root comes first; every parent before its children.
+  struct GridSetup {
+    std::string name;                 // for messages and output names
+    Grid grid;                        // coordinates and (final) depth
+    int parent = -1;                  // index of the parent grid in the list, -1 for the root
+    double dt = 0;                    // time step, s; a child's must divide its parent's
+    double ground = 0;                // h_min, m
+    double crough = 0;                // n^2
+    double cuke = 0;                  // still-sea threshold of the start of this grid's boundary input, m
+    std::string backend = "openmp";
+    BackendOptions backend_options;
+    // The initial state (dep included) at start time t: the root's at the run start, a child's when it starts.
+    std::function<State(double t)> initial_state;
+    // Boundary input read from files (the root only); null = still water outside.
+    std::shared_ptr<BoundaryInput> file_input;
+  };
+
+  // Called after a grid starts (step 0) and after each of its steps, with the grid's index, step and time.
+  using StepHook = std::function<void(int grid, long step, double t)>;
+
+  NestTree(std::vector<GridSetup> grids, double t_start);
+
+  int size() const { return static_cast<int>(nodes_.size()); }
+  const std::string& name(int g) const { return nodes_[static_cast<size_t>(g)].setup.name; }
+  const Grid& grid(int g) const { return nodes_[static_cast<size_t>(g)].setup.grid; }
+  bool started(int g) const { return nodes_[static_cast<size_t>(g)].started; }
+  double time(int g) const { return nodes_[static_cast<size_t>(g)].t; }
+  long steps(int g) const { return nodes_[static_cast<size_t>(g)].steps; }
+  Solver& solver(int g) { return *nodes_[static_cast<size_t>(g)].solver; }
+  // Substeps of grid g per step of its parent.
+  int ratio(int g) const { return nodes_[static_cast<size_t>(g)].ratio; }
+
+  void set_step_hook(StepHook hook) { hook_ = std::move(hook); }
+  // Starts the root (and feeds its children at the start time).
+  void start();
+  // One step of the root and, recursively, every child as far as its parent's records reach. Returns false if
+  // the root's boundary input ended and the run stops there (Cliffs' freeze).
+  bool step_root(bool stop_when_forcing_ends);
+
+ private:
+  struct Node {
+    GridSetup setup;
+    std::unique_ptr<Solver> solver;
+    std::unique_ptr<ChildFeed> feed;             // parent grid -> this grid's boundary (children only)
+    std::shared_ptr<BoundaryInput> input;        // file input (root) or in-memory records (children)
+    std::vector<int> children;
+    int ratio = 1;
+    bool started = false;
+    double t = 0;
+    long steps = 0;
+    std::vector<double> west, east, south, north;  // forcing of the current step, 3 per line
+    std::vector<double> fw, fe, fs, fn;            // a record being fed to this grid
+  };
+  void feed_children(int g);
+  void advance_child(int c);
+  bool step_grid(int g, bool stop_when_forcing_ends);
+  std::vector<Node> nodes_;
+  StepHook hook_;
+  double t_start_;
+};
+
+}  // namespace scarp
