@@ -4,6 +4,7 @@
 // its nodes do not align with the parent's, so the space and time interpolation are both exercised.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -179,6 +180,137 @@ TEST(Nesting, RejectsAChildOutsideItsParentAndABadTimeStep) {
   } catch (const scarp::Error& e) {
     EXPECT_NE(std::string(e.what()).find("does not divide"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+
+namespace {
+
+// A nest of the test basin: the parent on a 100 m lattice, a child covering [x0, x0 + (m-1) dxc] x [y0, ...]
+// with spacing dxc and time step dt_parent / ratio; the same hump starts in both (the child starts at once:
+// still-sea threshold 0).
+struct TwoLevel {
+  scarp::Grid parent, child;
+  std::unique_ptr<scarp::NestTree> tree;
+  TwoLevel(double dxc, int m, int l, double x0, double y0, int ratio) {
+    auto make = [](const std::vector<double>& x, const std::vector<double>& y) {
+      scarp::Grid g;
+      g.nx = static_cast<int>(x.size());
+      g.ny = static_cast<int>(y.size());
+      g.x = x;
+      g.y = y;
+      for (double yy : y)
+        for (double xx : x) g.dep.push_back(basin_depth(xx, yy));
+      return g;
+    };
+    parent = make(scarp_test::linspace(0, 100, 61), scarp_test::linspace(0, 100, 51));
+    child = make(scarp_test::linspace(x0, dxc, m), scarp_test::linspace(y0, dxc, l));
+    auto hump_state = [](const scarp::Grid& g) {
+      std::vector<double> eta(g.size()), zero(g.size(), 0.0);
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i)
+          eta[g.at(i, j)] = 0.5 * std::exp(-(std::pow(g.x[i] - 2800, 2) + std::pow(g.y[j] - 2500, 2)) / 1.2e5);
+      return scarp::make_state(g, eta, zero, zero, 0.1);
+    };
+    std::vector<scarp::NestTree::GridSetup> s(2);
+    for (auto& e : s) {
+      e.ground = 0.1;
+      e.crough = 0.0004;
+      e.cuke = 0.0;
+    }
+    s[0].grid = parent;
+    s[0].dt = 1.0;
+    s[0].initial_state = [this, hump_state](double) { return hump_state(parent); };
+    s[1].grid = child;
+    s[1].parent = 0;
+    s[1].dt = 1.0 / ratio;
+    s[1].name = "child";
+    s[1].initial_state = [this, hump_state](double) { return hump_state(child); };
+    tree = std::make_unique<scarp::NestTree>(s, 0.0);
+    tree->start();
+  }
+};
+
+// A child at the parent's own resolution, on the parent's nodes, reproduces the parent's solution bit for
+// bit wherever its boundary cannot have reached yet: the stencil reaches one node per sweep, so after n steps
+// every child node more than n nodes from the child's boundary depends only on the same initial data. Nearer the
+// boundary the child's open-boundary edge update (forced by the parent's values) replaces the parent's interior
+// update, a first-order difference that is bounded below.
+TEST(Nesting, ChildAtParentResolutionReproducesTheParent) {
+  TwoLevel t(100.0, 31, 31, 1300.0, 1000.0, 1);
+  const int steps = 4;
+  // A child steps once its parent's records reach past its next time, so it lags its parent by one parent
+  // step: keep the parent's state of time `steps` and compare after the child has got there too.
+  for (int k = 0; k < steps; ++k) ASSERT_TRUE(t.tree->step_root(false));
+  const scarp::State p = t.tree->solver(0).state();
+  ASSERT_TRUE(t.tree->step_root(false));
+  ASSERT_EQ(t.tree->time(1), t.tree->time(0) - 1.0);
+  const scarp::State& c = t.tree->solver(1).state();
+  int identical = 0, compared = 0;
+  double max_diff = 0, peak = 0;
+  for (int j = 0; j < t.child.ny; ++j)
+    for (int i = 0; i < t.child.nx; ++i) {
+      const size_t kc = t.child.at(i, j), kp = t.parent.at(13 + i, 10 + j);
+      const double ec = scarp::elevation(c, kc), ep = scarp::elevation(p, kp);
+      const int from_edge = std::min({i, j, t.child.nx - 1 - i, t.child.ny - 1 - j});
+      if (p.cel[kp] > t.tree->solver(0).celmin()) peak = std::max(peak, std::fabs(ep));
+      // Within one sweep the front pass reads k-1 and k+1, the update the front of k-1 and k+1, the limiter the
+      // updated k+-1: three nodes per sweep at most.
+      if (from_edge > 3 * steps) {
+        ++compared;
+        identical += std::memcmp(&c.cel[kc], &p.cel[kp], 8) == 0 && std::memcmp(&c.xvel[kc], &p.xvel[kp], 8) == 0 &&
+                     std::memcmp(&c.yvel[kc], &p.yvel[kp], 8) == 0;
+      } else if (p.cel[kp] > t.tree->solver(0).celmin()) {
+        max_diff = std::max(max_diff, std::fabs(ec - ep));
+      }
+    }
+  EXPECT_GT(compared, 0);
+  EXPECT_EQ(identical, compared) << "nodes out of reach of the child's boundary must be bitwise equal";
+  std::cout << "child = parent resolution, " << steps << " steps: " << identical << "/" << compared
+            << " interior nodes bitwise equal; near the boundary max |d eta| = " << max_diff << " m (peak " << peak
+            << " m)\n";
+  EXPECT_LT(max_diff, 0.05 * peak);
+}
+
+// A child refined 2x in space and time agrees with the parent where their nodes coincide, to the order of the
+// interpolation and of the discretisation: the RMS surface difference over the child stays a small fraction of
+// the wave height as the wave crosses it (measured 1.6%). The largest single difference (20% of the peak) is at
+// the moving shoreline, where the two resolutions flood different nodes.
+TEST(Nesting, RefinedChildAgreesWithTheParent) {
+  TwoLevel t(50.0, 41, 41, 1300.0, 1000.0, 2);
+  double max_diff = 0, peak = 0, sum2 = 0;
+  long count = 0;
+  // The child lags its parent (it steps once the parent's records reach past its next time): compare the
+  // parent's state of time tp with the child's when the child reaches tp.
+  double target = -1;
+  scarp::State c;
+  t.tree->set_step_hook([&](int g, long, double time) {
+    if (g == 1 && time == target) c = t.tree->solver(1).state();
+  });
+  for (int k = 0; k < 120; ++k) {
+    const bool check = (k % 10 == 9);
+    const scarp::State p = t.tree->solver(0).state();
+    target = check ? t.tree->time(0) : -1;
+    c.cel.clear();
+    ASSERT_TRUE(t.tree->step_root(false));
+    if (!check) continue;
+    ASSERT_FALSE(c.cel.empty()) << "the child did not reach t = " << target;
+    for (int j = 0; j < t.child.ny; j += 2)
+      for (int i = 0; i < t.child.nx; i += 2) {
+        const size_t kc = t.child.at(i, j), kp = t.parent.at(13 + i / 2, 10 + j / 2);
+        if (!(p.cel[kp] > t.tree->solver(0).celmin() && c.cel[kc] > t.tree->solver(1).celmin())) continue;
+        const double d = scarp::elevation(c, kc) - scarp::elevation(p, kp);
+        max_diff = std::max(max_diff, std::fabs(d));
+        sum2 += d * d;
+        ++count;
+        peak = std::max(peak, std::fabs(scarp::elevation(p, kp)));
+      }
+  }
+  const double rms = std::sqrt(sum2 / count);
+  std::cout << "child refined 2x: at coincident wet nodes RMS |d eta| " << rms << " m, max " << max_diff
+            << " m, parent peak " << peak << " m\n";
+  EXPECT_GT(peak, 0.05);
+  EXPECT_LT(rms, 0.05 * peak);
 }
 
 }  // namespace
