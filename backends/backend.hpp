@@ -30,6 +30,23 @@ struct SweepGeometry {
   int last_column() const { return nx > 2 ? nx - 2 : 0; }
 };
 
+enum class Direction;
+
+// The lines of one sweep in the grid-wide addressing of kernels/sweep.h (scarp_grid_line): line l of the sweep
+// is grid row/column first + l; its node k is at (first + l)*line_step + k*stride.
+struct SweepLines {
+  int first = 0;               // first line swept (row in the x-sweep, column in the y-sweep), 0-based
+  int count = 0;               // lines swept
+  int n = 0;                   // nodes per line
+  long long line_step = 0, stride = 0, ds_line_step = 0;
+  bool along_x = true;
+};
+SweepLines sweep_lines(const SweepGeometry& g, Direction dir);
+
+// Per-line flags of the swept lines (index 0 = first swept line) as a vector over all line indices (nx lines
+// in the y-sweep, ny in the x-sweep), 0 for lines not swept: PassFields::line_wet.
+std::vector<unsigned char> line_flags_by_index(const SweepGeometry& g, Direction dir, const unsigned char* swept);
+
 // The model state of one grid on the host. Every array has nx*ny values, node (i,j) at j*nx + i.
 struct State {
   std::vector<double> dep;     // still-water depth, m: positive below datum, negative = land elevation

@@ -1,4 +1,5 @@
 // factory.cpp — backend selection by name.
+#include <algorithm>
 #include <stdexcept>
 
 #include "backend.hpp"
@@ -11,6 +12,25 @@
 #endif
 
 namespace scarp {
+
+SweepLines sweep_lines(const SweepGeometry& g, Direction dir) {
+  SweepLines L;
+  L.along_x = (dir == Direction::x);
+  L.first = L.along_x ? g.first_row() : g.first_column();
+  L.count = (L.along_x ? g.last_row() : g.last_column()) - L.first + 1;
+  L.n = L.along_x ? g.nx : g.ny;
+  L.line_step = L.along_x ? g.nx : 1;
+  L.stride = L.along_x ? 1 : g.nx;
+  L.ds_line_step = L.along_x ? g.nx - 1 : 0;
+  return L;
+}
+
+std::vector<unsigned char> line_flags_by_index(const SweepGeometry& g, Direction dir, const unsigned char* swept) {
+  const SweepLines L = sweep_lines(g, dir);
+  std::vector<unsigned char> wet(static_cast<size_t>(std::max(g.nx, g.ny)), 0);
+  for (int l = 0; l < L.count; ++l) wet[static_cast<size_t>(L.first + l)] = swept[l];
+  return wet;
+}
 
 std::vector<std::string> available_backends() {
   std::vector<std::string> b = {"openmp"};

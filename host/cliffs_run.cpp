@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "../kernels/portable.h"
+#include "case_setup.hpp"
 #include "cliffs_inputs.hpp"
 #include "cliffs_outputs.hpp"
 #include "cliffs_params.hpp"
@@ -26,35 +27,11 @@
 
 namespace scarp {
 
-namespace {
-
-std::string now_text() {
-  std::time_t t = std::time(nullptr);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&t));
-  return buf;
-}
-
-// Split at the last '/': (directory including '/', rest).
-std::pair<std::string, std::string> split_last_slash(const std::string& s) {
-  size_t k = s.find_last_of('/');
-  if (k == std::string::npos) return {"", s};
-  return {s.substr(0, k + 1), s.substr(k + 1)};
-}
-
-std::pair<double, double> spacing_range(const std::vector<double>& s) {
-  if (s.empty()) return {0, 0};
-  auto [lo, hi] = std::minmax_element(s.begin(), s.end());
-  return {*lo, *hi};
-}
-
-}  // namespace
-
 CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   const auto& a = opt.args;
   if (a.size() < 5)
     throw Error("usage: scarp cliffs OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]");
-  auto [outdir, casetitle] = split_last_slash(a[0]);
+  auto [outdir, casetitle] = split_at_last_slash(a[0]);
   if (casetitle.empty()) throw Error("argument 1 '" + a[0] + "': the case title after the last '/' is empty");
   const std::string srcdir = a[1], bprefix = a[2], aprefix = a[3];
   std::string notes;
@@ -65,6 +42,10 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   // Inputs first: every check that can fail does so before an output file exists.
   CliffsParams P = read_cliffs_params(a[4]);
   Grid grid = read_cliffs_grid(P.indir + P.master_grid, P.spherical());
+  {
+    NcFile grid_file(grid.path, NcFile::Mode::read);
+    reject_fill_values_in_depth(grid, grid_file.var_name(2), declared_fill_values(grid_file, 2));
+  }
   if (!P.children.empty() && (grid.nx < 3 || grid.ny < 3))
     throw Error(P.file + ": nested grids need a 2-D master grid (nesting in 1-D is not permitted)");
   for (auto [I, J] : P.gauges)
@@ -78,9 +59,7 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     children.emplace_back(cliffs_child_name(line), xc, yc, grid, P.cuke, P.ground);
   }
   // Walls (§3.3): before the initial conditions.
-  if (P.itopo == 0)
-    for (double& d : grid.dep)
-      if (d <= P.dwall) d = -999.0;
+  if (P.itopo == 0) apply_walls(grid, P.dwall);
 
   std::optional<BoundaryInput> bnd;
   if (bprefix != "0") bnd.emplace(srcdir + bprefix, P.master_stem(), grid, P.cuke);
@@ -91,23 +70,10 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     if (!ic && !bnd)
       throw Error(srcdir + aprefix + "_{h,u,v}.nc: no initial-condition file found and no boundary input");
   }
-  const bool freeze = bnd && P.freeze_flag == 0 && bnd->records() >= 2;
   double t = bnd ? bnd->start_time() : (ic ? ic->ts.front() : 0.0);
 
   // Initial state (§4.2).
-  State s;
-  s.resize(grid.size());
-  s.cel = grid.dep;
-  if (ic && ic->u) add_interpolated(*ic, ic->u->values, grid, s.xvel);
-  if (ic && ic->v) add_interpolated(*ic, ic->v->values, grid, s.yvel);
-  if (ic && ic->h) {
-    if (P.quake == 1)
-      add_interpolated(*ic, ic->h->values, grid, grid.dep, -1.0);  // bottom deformation: dep + I[-eta0]
-    else
-      add_interpolated(*ic, ic->h->values, grid, s.cel);  // surface deformation: cel + I[eta0]
-  }
-  for (double& c : s.cel) c = celerity_of_depth(c, P.ground);
-  s.dep = grid.dep;
+  const State s = initial_state(grid, ic ? cliffs_initial_fields(*ic, P.quake == 1) : InitialFields{}, P.ground);
 
   Solver solver(grid, P.dt, P.ground, P.crough, opt.backend, opt.backend_options);
   std::unique_ptr<PassDumper> dumper;
@@ -116,6 +82,8 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     solver.backend().set_pass_observer(dumper.get());
   }
   const double celmin = solver.celmin();
+  require_courant_at_most_one(max_courant_number(grid, solver.geometry(), s, celmin), grid, P.dt,
+                              P.file + ": 'time step'");
   solver.set_state(s);
 
   // Outputs. On any failure from here on, every file created is removed.
@@ -126,7 +94,7 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   std::printf("*%s_log.txt*\n", out.c_str());
   created.push_back(out + "_log.txt");
   try {
-    log << "scarp " << SCARP_VERSION << " (Cliffs mode), started " << now_text() << "\n" << notes << "\n";
+    log << "scarp " << SCARP_VERSION << " (Cliffs mode), started " << local_time_text() << "\n" << notes << "\n";
     log << "backend " << solver.backend().name() << ", threads " << omp_get_max_threads() << "\n";
     log << fmt::format("parameters {}: {} grid {}, {} nested; cuke {} ground {} crough {} itopo {} dwall {} dt {} "
                        "steps {} quake {} freeze-flag {} seaout {} lonsub {} latsub {} bndout {} maxout {} gauges {}\n",
@@ -134,8 +102,8 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
                        P.ground, P.crough, P.itopo, P.dwall, P.dt, P.steps_total, P.quake, P.freeze_flag, P.seaout,
                        P.lonsub, P.latsub, P.bndout, P.maxout, P.gauges.size());
     log << fmt::format("grid {} x {}\n", grid.nx, grid.ny);
-    auto [s1lo, s1hi] = spacing_range(solver.geometry().s1);
-    auto [s2lo, s2hi] = spacing_range(solver.geometry().s2);
+    auto [s1lo, s1hi] = value_range(solver.geometry().s1);
+    auto [s2lo, s2hi] = value_range(solver.geometry().s2);
     log << fmt::format("x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m\n", s1lo, s1hi, s2lo, s2hi);
     if (bnd) {
       for (auto& f : bnd->files()) log << "boundary input " << f << "\n";
@@ -187,30 +155,16 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     };
     if (!children.empty()) feed_children(t);
 
-    // Forcing buffers: per row (west/east) and per column (south/north), 3 values each.
-    std::vector<double> west(3 * static_cast<size_t>(grid.ny)), east(west.size());
-    std::vector<double> south(3 * static_cast<size_t>(grid.nx)), north(south.size());
+    TimeStepper stepper(solver, bnd ? &*bnd : nullptr, P.freeze_flag == 0, P.dt, t);
     summary.volume_start = water_volume(grid, solver.state(), celmin);
     Progress progress(opt.quiet, P.steps_total, t, P.dt);
     const auto t_begin = std::chrono::steady_clock::now();
     long istep = 0;
     for (istep = 1; istep <= P.steps_total; ++istep) {
-      t = t + P.dt;  // accumulated, never recomputed (§6.2)
-      bool forcing_on = false;
-      if (bnd) {
-        if (bnd->advance(t)) {
-          log << "bndr feed ended at step " << istep << "\n";
-          if (freeze) break;  // the rest of this step is skipped (quirk 9)
-        }
-        forcing_on = bnd->active();
-        if (forcing_on) bnd->fill(t, west, east, south, north);
-      }
-      SweepForcing fx, fy;
-      if (forcing_on) {
-        fx = {west.data(), east.data()};
-        fy = {south.data(), north.data()};
-      }
-      solver.step(fx, fy);
+      const TimeStepper::Step step = stepper.advance();  // t + dt (accumulated, §6.2), forcing, sweeps, max wave
+      t = stepper.time();
+      if (step.forcing_ended) log << "bndr feed ended at step " << istep << "\n";
+      if (step.stopped) break;  // the rest of this step is skipped (quirk 9)
       if (!children.empty() && istep % P.bndout == 0) feed_children(t);
       if (shots && istep % P.seaout == 0) {
         shots->write(t, solver.state(), celmin);
@@ -234,7 +188,7 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     log << fmt::format("water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", summary.volume_start,
                        summary.volume_end,
                        summary.volume_start > 0 ? (summary.volume_end - summary.volume_start) / summary.volume_start : 0.0);
-    log << "finished " << now_text() << "\n";
+    log << "finished " << local_time_text() << "\n";
   } catch (const std::exception& e) {
     log << "error: " << e.what() << "\n";
     log.close();

@@ -1,5 +1,7 @@
-// progress.hpp — the progress line of long runs: simulated time, steps/s and ETA, at most every 2 s on
-// stderr, only when the run has lasted more than a few seconds. Checks the clock once per step.
+// progress.hpp — the progress line of long runs, on stderr, rewritten in place at most every 2 s once the run
+// has lasted 3 s (short runs print nothing):
+//   t = 2878.4 of 3000000 s (0.1%), step 95946/100000000, 31971 steps/s (1.23e+07 node-steps/s), ETA 52:03
+// Checks the clock once per step.
 #pragma once
 
 #include <chrono>
@@ -9,23 +11,29 @@ namespace scarp {
 
 class Progress {
  public:
+  // quiet: print nothing. total_steps: steps of the run; t0 (s), dt (s): its start time and time step.
   Progress(bool quiet, long total_steps, double t0, double dt)
-      : quiet_(quiet), total_(total_steps), t0_(t0), dt_(dt), start_(clock::now()), last_(start_) {}
+      : quiet_(quiet), total_(total_steps), t_end_(t0 + total_steps * dt), start_(clock::now()), last_(start_) {}
 
+  // After step `step` (1-based), at model time t (s), on a grid of `nodes` nodes.
   void update(long step, double t, double nodes) {
     if (quiet_) return;
     const auto now = clock::now();
     if (now - last_ < std::chrono::seconds(2) || now - start_ < std::chrono::seconds(3)) return;
     last_ = now;
-    const double el = std::chrono::duration<double>(now - start_).count();
-    const double rate = step / el;
-    const double eta = rate > 0 ? (total_ - step) / rate : 0;
-    std::fprintf(stderr, "\r  t = %.2f s (step %ld/%ld)  %.1f steps/s  %.3g node-steps/s  ETA %.0f s   ", t, step,
-                 total_, rate, rate * nodes, eta);
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = step / elapsed;  // steps per wall-clock second
+    const long eta = static_cast<long>(rate > 0 ? (total_ - step) / rate + 0.5 : 0);
+    char eta_text[32];
+    if (eta >= 3600)
+      std::snprintf(eta_text, sizeof eta_text, "%ld:%02ld:%02ld", eta / 3600, eta / 60 % 60, eta % 60);
+    else
+      std::snprintf(eta_text, sizeof eta_text, "%ld:%02ld", eta / 60, eta % 60);
+    std::fprintf(stderr, "\r  t = %.6g of %.6g s (%.1f%%), step %ld/%ld, %.0f steps/s (%.3g node-steps/s), ETA %s   ",
+                 t, t_end_, total_ > 0 ? 100.0 * step / total_ : 100.0, step, total_, rate, rate * nodes, eta_text);
     shown_ = true;
-    (void)t0_;
-    (void)dt_;
   }
+  // Ends the line (if one was shown).
   void finish() {
     if (shown_) std::fprintf(stderr, "\n");
   }
@@ -34,7 +42,7 @@ class Progress {
   using clock = std::chrono::steady_clock;
   bool quiet_;
   long total_;
-  double t0_, dt_;
+  double t_end_;  // model time at the last step, s
   clock::time_point start_, last_;
   bool shown_ = false;
 };

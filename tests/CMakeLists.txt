@@ -44,3 +44,10 @@ foreach(src ${regression_tests})
   get_filename_component(stem ${src} NAME_WE)
   scarp_test(regression_${stem} regression ${src})
 endforeach()
+
+# Python checks of the native-mode NetCDF outputs: they open in xarray and match the Cliffs-mode outputs
+# (Debian's python3-xarray and python3-netcdf4 through /usr/bin/python3, installed by scripts/setup).
+add_test(NAME python_native_outputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_native_outputs.py $<TARGET_FILE:scarp>
+                 ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(python_native_outputs PROPERTIES LABELS regression)

@@ -121,7 +121,7 @@ namespace {
 void report(KokkosBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, Direction dir, const char* pass) {
   const size_t n = static_cast<size_t>(g.nx) * g.ny, longest = static_cast<size_t>(std::max(g.nx, g.ny));
   std::vector<double> cel, xv, yv, hm, vm, c, u, v;
-  std::vector<unsigned char> flags, raw, wet(longest, 0);
+  std::vector<unsigned char> flags, raw;
   to_host(cel, m.cel, n);
   to_host(xv, m.xvel, n);
   to_host(yv, m.yvel, n);
@@ -132,9 +132,7 @@ void report(KokkosBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, D
   to_host(v, m.fv, n);
   to_host(flags, m.flg, n);
   to_host(raw, m.line_wet, longest);
-  const int first = dir == Direction::x ? g.first_row() : g.first_column();
-  const int last = dir == Direction::x ? g.last_row() : g.last_column();
-  for (int l = first; l <= last; ++l) wet[static_cast<size_t>(l)] = raw[static_cast<size_t>(l - first)];
+  const auto wet = line_flags_by_index(g, dir, raw.data());
   obs->pass(dir, pass, PassFields{cel, xv, yv, hm, vm, c, u, v, flags, wet});
 }
 }  // namespace
@@ -144,8 +142,8 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
   if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
   Impl& m = *impl_;
   const int nx = geo_.nx, ny = geo_.ny;
-  const int first = along_x ? geo_.first_row() : geo_.first_column();
-  const int nlines = (along_x ? geo_.last_row() : geo_.last_column()) - first + 1;
+  const SweepLines lines = sweep_lines(geo_, dir);
+  const int first = lines.first, nlines = lines.count;
   const scarp_index line_step = along_x ? nx : 1, stride = along_x ? 1 : nx, ds_line_step = along_x ? nx - 1 : 0;
   const int n = along_x ? nx : ny;
   scarp_sweep_params sp;

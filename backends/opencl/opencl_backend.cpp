@@ -292,7 +292,7 @@ namespace {
 void report(OpenCLBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, Direction dir, const char* pass) {
   const size_t n = static_cast<size_t>(g.nx) * g.ny, longest = static_cast<size_t>(std::max(g.nx, g.ny));
   std::vector<double> cel(n), xv(n), yv(n), hm(n), vm(n), c(n), u(n), v(n);
-  std::vector<unsigned char> flags(n), wet(longest);
+  std::vector<unsigned char> flags(n);
   m.read(m.cel, cel.data(), n * 8);
   m.read(m.xvel, xv.data(), n * 8);
   m.read(m.yvel, yv.data(), n * 8);
@@ -305,9 +305,7 @@ void report(OpenCLBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, D
   // line_wet holds lines from the first swept one; shift it to line indices
   std::vector<unsigned char> raw(longest);
   m.read(m.line_wet, raw.data(), longest);
-  const int first = dir == Direction::x ? g.first_row() : g.first_column();
-  const int last = dir == Direction::x ? g.last_row() : g.last_column();
-  for (int l = first; l <= last; ++l) wet[static_cast<size_t>(l)] = raw[static_cast<size_t>(l - first)];
+  const auto wet = line_flags_by_index(g, dir, raw.data());
   obs->pass(dir, pass, PassFields{cel, xv, yv, hm, vm, c, u, v, flags, wet});
 }
 }  // namespace
@@ -317,8 +315,8 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
   if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
   Impl& m = *impl_;
   const int nx = geo_.nx, ny = geo_.ny;
-  const int first = along_x ? geo_.first_row() : geo_.first_column();
-  const int nlines = (along_x ? geo_.last_row() : geo_.last_column()) - first + 1;
+  const SweepLines lines = sweep_lines(geo_, dir);
+  const int first = lines.first, nlines = lines.count;
   const cl_long line_step = along_x ? nx : 1, stride = along_x ? 1 : nx, ds_line_step = along_x ? nx - 1 : 0;
   const int n = along_x ? nx : ny;
   const double dt = geo_.dt, ground = geo_.ground, celmin = geo_.celmin(), crough = geo_.crough;

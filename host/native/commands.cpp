@@ -1,8 +1,47 @@
-// commands.cpp — native-mode subcommands (run, convert-cliffs).
+// commands.cpp — native-mode subcommands:
+//   scarp run [--backend B] [--device D] [--quiet] [--out DIR] CASE.toml
+//   scarp convert-cliffs [-o CASE.toml] OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMS [notes...]
+#include <fmt/format.h>
+
+#include <memory>
+
 #include "../cli.hpp"
+#include "convert_cliffs.hpp"
+#include "native_run.hpp"
 
 namespace scarp {
 
-void register_native_commands(CLI::App& /*app*/, CommandRegistry& /*reg*/, CommonOptions& /*common*/) {}
+void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions& common) {
+  // The parsed values must outlive this function: the actions run after parsing.
+  auto run_options = std::make_shared<native::RunOptions>();
+  auto* run = app.add_subcommand("run", "Run a TOML case (docs/case-file.md): CF-1.8 NetCDF-4 outputs, progress, "
+                                        "mass balance");
+  add_common_options(run, common);
+  run->add_option("case", run_options->case_path, "the case file")->required();
+  run->add_option("--out", run_options->out_dir,
+                  "output directory (default: output.directory of the case, else <case name>-output)");
+  reg.add(run, [run_options, &common] {
+    run_options->backend = common.backend;
+    run_options->backend_options = common.backend_options;
+    run_options->quiet = common.quiet;
+    const native::RunSummary s = native::run_case(*run_options);
+    native::print_summary(s);
+    return s.interrupted ? 130 : 0;  // 128 + SIGINT, as a shell reports a program ended by Ctrl-C
+  });
+
+  auto convert_options = std::make_shared<native::ConvertOptions>();
+  auto* convert = app.add_subcommand("convert-cliffs",
+                                     "Write the TOML case of a Cliffs run (the arguments of `scarp cliffs`)");
+  convert->add_option("-o,--output", convert_options->case_path, "the case file to write (default: CASETITLE.toml)");
+  convert->add_option("args", convert_options->cliffs_args,
+                      "OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]")
+      ->required();
+  convert->positionals_at_end();
+  reg.add(convert, [convert_options] {
+    const std::string path = native::convert_cliffs(*convert_options);
+    fmt::print("wrote {}; run it with: scarp run {}\n", path, path);
+    return 0;
+  });
+}
 
 }  // namespace scarp

@@ -1,0 +1,273 @@
+// case_file.cpp — reading and validating a `scarp run` case file (docs/case-file.md).
+#include "case_file.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "../error.hpp"
+
+namespace scarp::native {
+
+const std::array<const char*, 4> kBoundarySides = {"west", "east", "south", "north"};
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A path of the case file, relative to the case file's directory unless absolute.
+std::string resolve(const std::string& dir, const std::string& path) {
+  if (path.empty() || fs::path(path).is_absolute() || dir.empty()) return path;
+  return (fs::path(dir) / path).lexically_normal().string();
+}
+
+// A cadence table's every_steps / every_s, in steps of dt; `fallback` when neither is given.
+long read_cadence(TableReader& t, double dt, long fallback) {
+  const auto steps = t.integer("every_steps");
+  const auto seconds = t.number("every_s");
+  if (steps && seconds) t.fail("every_s", "and 'every_steps' are both given: give one of them");
+  if (steps) {
+    if (*steps < 1) t.fail("every_steps", fmt::format("must be >= 1 (a cadence in time steps), found {}", *steps));
+    return *steps;
+  }
+  if (seconds) {
+    const double n = std::round(*seconds / dt);
+    if (!(*seconds > 0) || n < 1)
+      t.fail("every_s", fmt::format("must be at least one time step ({} s), found {}", dt, *seconds));
+    if (std::fabs(n * dt - *seconds) > 1e-9 * *seconds)
+      t.fail("every_s", fmt::format("= {} s is not a whole number of time steps of {} s", *seconds, dt));
+    return static_cast<long>(n);
+  }
+  return fallback;
+}
+
+// "YYYY-MM-DD hh:mm:ss" in UTC of a TOML date-time (an offset is converted; a local date-time is taken as UTC).
+std::string utc_text(TableReader& t, const std::string& key, const toml::date_time& d) {
+  std::tm tm{};
+  tm.tm_year = d.date.year - 1900;
+  tm.tm_mon = d.date.month - 1;
+  tm.tm_mday = d.date.day;
+  tm.tm_hour = d.time.hour;
+  tm.tm_min = d.time.minute;
+  tm.tm_sec = d.time.second;
+  std::time_t epoch = timegm(&tm);
+  if (d.offset) epoch -= static_cast<std::time_t>(d.offset->minutes) * 60;
+  std::tm utc{};
+  if (!gmtime_r(&epoch, &utc)) t.fail(key, "is not a representable date-time");
+  std::string text = fmt::format("{:04d}-{:02d}-{:02d} {:02d}:{:02d}:{:02d}", utc.tm_year + 1900, utc.tm_mon + 1,
+                                 utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec);
+  if (d.time.nanosecond != 0) text += fmt::format(".{:09d}", d.time.nanosecond);
+  return text;
+}
+
+double non_negative(TableReader& t, const std::string& key, double fallback) {
+  const double v = t.number(key).value_or(fallback);
+  if (!(v >= 0)) t.fail(key, fmt::format("must be >= 0, found {}", v));
+  return v;
+}
+
+long at_least_one(TableReader& t, const std::string& key, long fallback) {
+  const long v = t.integer(key).value_or(fallback);
+  if (v < 1) t.fail(key, fmt::format("must be >= 1, found {}", v));
+  return v;
+}
+
+std::string one_of(TableReader& t, const std::string& key, const std::vector<std::string>& choices) {
+  const auto v = t.text(key);
+  if (!v) return "";
+  for (const auto& c : choices)
+    if (*v == c) return *v;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
+  t.fail(key, fmt::format("must be one of {}, found \"{}\"", list, *v));
+}
+
+GridSpec read_grid(TableReader& t, const std::string& dir) {
+  GridSpec g;
+  g.key = t.prefix();
+  g.file = resolve(dir, t.required_text("file"));
+  g.name = t.text("name").value_or(fs::path(g.file).stem().string());
+  if (g.name.empty() || g.name.find_first_of("/\\ ") != std::string::npos)
+    t.fail("name", fmt::format("= \"{}\" must be a non-empty name without '/' or blanks (it names output files)",
+                               g.name));
+  g.parent = t.text("parent").value_or("");
+  g.time_step_s = t.required_number("time_step_s");
+  if (!(g.time_step_s > 0)) t.fail("time_step_s", fmt::format("must be > 0, found {}", g.time_step_s));
+  g.coordinates = one_of(t, "coordinates", {"cartesian", "spherical"});
+  g.depth_variable = t.text("depth_variable").value_or("");
+  g.depth_positive = one_of(t, "depth_positive", {"down", "up"});
+  g.x_variable = t.text("x_variable").value_or("");
+  g.y_variable = t.text("y_variable").value_or("");
+  g.zeta_variable = t.text("zeta_variable").value_or("");
+  g.walls_at_depth_m = t.number("walls_at_depth_m");
+  t.finish();
+  return g;
+}
+
+std::optional<FieldSource> read_field(TableReader& initial, const std::string& key, const std::string& dir) {
+  auto t = initial.table(key);
+  if (!t) return std::nullopt;
+  FieldSource f;
+  f.key = t->prefix();
+  f.file = resolve(dir, t->required_text("file"));
+  f.variable = t->text("variable").value_or("");
+  f.x_variable = t->text("x_variable").value_or("");
+  f.y_variable = t->text("y_variable").value_or("");
+  f.time_variable = t->text("time_variable").value_or("");
+  t->finish();
+  return f;
+}
+
+GaugeSpec read_gauge(TableReader& t, int number) {
+  GaugeSpec g;
+  g.key = t.prefix();
+  g.name = t.text("name").value_or(fmt::format("gauge{}", number));
+  g.x = t.number("x");
+  g.y = t.number("y");
+  g.i = t.integer("i");
+  g.j = t.integer("j");
+  if ((g.x || g.y) && (g.i || g.j))
+    t.fail(g.x ? "x" : "y", "and node indices i, j are both given: place a gauge by coordinates or by indices");
+  if (!g.x && !g.i) t.fail("x", "is missing: a gauge needs coordinates x (and y) or node indices i (and j)");
+  t.finish();
+  return g;
+}
+
+OutputSpec read_output(std::optional<TableReader> t, const std::string& dir, double dt, long steps) {
+  OutputSpec o;
+  o.frames_every_steps = std::max(1L, steps / 100);  // about 100 frames per run
+  o.maxima_every_steps = std::max(1L, steps / 10);   // and 10 rewrites of the maxima
+  if (!t) return o;
+  o.directory = resolve(dir, t->text("directory").value_or(""));
+  o.deflate_level = static_cast<int>(t->integer("deflate_level").value_or(o.deflate_level));
+  if (o.deflate_level < 0 || o.deflate_level > 9)
+    t->fail("deflate_level", fmt::format("must be 0 (off) .. 9, found {}", o.deflate_level));
+  if (auto f = t->table("frames")) {
+    o.frames_every_steps = read_cadence(*f, dt, o.frames_every_steps);
+    o.frame_variables = f->texts("variables");
+    if (o.frame_variables) {
+      std::set<std::string> seen;
+      for (const auto& v : *o.frame_variables) {
+        if (v != "eta" && v != "u" && v != "v")
+          f->fail("variables", fmt::format("may hold \"eta\", \"u\" and \"v\", found \"{}\"", v));
+        if (!seen.insert(v).second) f->fail("variables", fmt::format("names \"{}\" twice", v));
+      }
+    }
+    o.subsample_x = at_least_one(*f, "subsample_x", 1);
+    o.subsample_y = at_least_one(*f, "subsample_y", 1);
+    f->finish();
+  }
+  if (auto m = t->table("maxima")) {
+    o.maxima_every_steps = read_cadence(*m, dt, o.maxima_every_steps);
+    o.arrival_threshold_m = m->number("arrival_threshold_m").value_or(o.arrival_threshold_m);
+    if (!(o.arrival_threshold_m > 0))
+      m->fail("arrival_threshold_m", fmt::format("must be > 0, found {}", o.arrival_threshold_m));
+    o.arrival_every_steps = at_least_one(*m, "arrival_every_steps", 1);
+    m->finish();
+  }
+  if (auto g = t->table("gauges")) {
+    o.gauges_every_steps = read_cadence(*g, dt, 1);
+    g->finish();
+  }
+  t->finish();
+  return o;
+}
+
+}  // namespace
+
+Case read_case(const std::string& path) {
+  Case c;
+  c.path = path;
+  c.dir = fs::path(path).parent_path().string();
+  c.keys = KeyIndex(path);
+  const toml::table doc = parse_toml_file(path);
+  TableReader top(doc, "", c.keys, 1);
+  c.title = top.text("title").value_or("");
+
+  // Grids first: the root grid's time step turns durations and cadences into steps.
+  std::vector<TableReader> grid_tables = top.tables("grid");
+  if (grid_tables.empty()) throw Error(path + ": no [[grid]] table: a case needs a grid (docs/case-file.md)");
+  std::set<std::string> names;
+  for (auto& g : grid_tables) {
+    c.grids.push_back(read_grid(g, c.dir));
+    if (!names.insert(c.grids.back().name).second)
+      g.fail("name", fmt::format("= \"{}\" is the name of an earlier grid too", c.grids.back().name));
+  }
+  if (!c.grids.front().parent.empty())
+    grid_tables.front().fail("parent", "is set on the first grid, which is the root grid of the case");
+  if (c.grids.size() > 1)
+    grid_tables[1].fail("", "is a second grid: nested grids ([[grid]] tables with a parent) come with issue 5; "
+                            "for now a case has one grid");
+  const double dt = c.grids.front().time_step_s;
+
+  auto run = top.table("run");
+  if (!run) throw Error(path + ": no [run] table: give [run] steps or duration_s");
+  {
+    const auto steps = run->integer("steps");
+    const auto duration = run->number("duration_s");
+    if (steps && duration) run->fail("duration_s", "and 'steps' are both given: give one of them");
+    if (!steps && !duration) run->fail("steps", "is missing: give 'steps' or 'duration_s'");
+    if (steps) {
+      if (*steps < 0) run->fail("steps", fmt::format("must be >= 0, found {}", *steps));
+      c.steps = *steps;
+    } else {
+      if (!(*duration >= 0)) run->fail("duration_s", fmt::format("must be >= 0, found {}", *duration));
+      c.steps = static_cast<long>(std::ceil(*duration / dt - 1e-9));  // whole steps, rounded up
+    }
+    c.event_start = "1970-01-01 00:00:00";
+    if (auto d = run->date_time("event_start")) c.event_start = utc_text(*run, "event_start", *d);
+    run->finish();
+  }
+
+  auto physics = top.table("physics");
+  if (!physics) throw Error(path + ": no [physics] table: give [physics] min_flow_depth_m (h_min)");
+  c.min_flow_depth_m = physics->required_number("min_flow_depth_m");
+  if (!(c.min_flow_depth_m > 0))
+    physics->fail("min_flow_depth_m", fmt::format("(h_min) must be > 0, found {}", c.min_flow_depth_m));
+  c.manning_n_squared = non_negative(*physics, "manning_n_squared", 0.0);
+  c.still_sea_threshold_m = non_negative(*physics, "still_sea_threshold_m", 0.0);
+  physics->finish();
+
+  if (auto initial = top.table("initial")) {
+    c.surface_deformation = read_field(*initial, "surface_deformation", c.dir);
+    c.bottom_deformation = read_field(*initial, "bottom_deformation", c.dir);
+    c.u_velocity = read_field(*initial, "u_velocity", c.dir);
+    c.v_velocity = read_field(*initial, "v_velocity", c.dir);
+    if (c.surface_deformation && c.bottom_deformation)
+      initial->fail("bottom_deformation", "and 'initial.surface_deformation' are both given: give one of them");
+    initial->finish();
+  }
+
+  if (auto b = top.table("boundary")) {
+    c.has_boundary = true;
+    for (size_t s = 0; s < kBoundarySides.size(); ++s)
+      c.boundary_files[s] = resolve(c.dir, b->text(kBoundarySides[s]).value_or(""));
+    c.stop_when_input_ends = b->flag("stop_when_input_ends").value_or(false);
+    b->finish();
+  }
+  if (!c.has_boundary && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity)
+    throw Error(path + ": the case has no input: give [initial] fields or [boundary] files (docs/case-file.md)");
+
+  c.output = read_output(top.table("output"), c.dir, dt, c.steps);
+
+  std::vector<TableReader> gauge_tables = top.tables("gauge");
+  names.clear();
+  for (size_t k = 0; k < gauge_tables.size(); ++k) {
+    c.gauges.push_back(read_gauge(gauge_tables[k], static_cast<int>(k + 1)));
+    if (!names.insert(c.gauges.back().name).second)
+      gauge_tables[k].fail("name", fmt::format("= \"{}\" is the name of an earlier gauge too", c.gauges.back().name));
+  }
+
+  if (auto r = top.table("reference")) {
+    c.reference_max_runup_m = r->number("max_runup_m");
+    c.reference_description = r->text("description").value_or("");
+    r->finish();
+  }
+  top.finish();
+  return c;
+}
+
+}  // namespace scarp::native

@@ -1,0 +1,97 @@
+// case_file.hpp — the TOML case of `scarp run` (docs/case-file.md is its reference, with every key and default):
+// read with every key validated, paths resolved against the case file's directory, cadences turned into steps.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "../error.hpp"
+#include "toml_reader.hpp"
+
+namespace scarp::native {
+
+// An error whose message already names the case file, the line and the key (so it is not prefixed again).
+struct CaseError : Error {
+  using Error::Error;
+};
+
+// A field read from a NetCDF file: an initial condition.
+struct FieldSource {
+  std::string key;            // its case key, e.g. "initial.surface_deformation" (for messages)
+  std::string file;           // path, resolved against the case file's directory
+  std::string variable;       // data variable; "" = the file's only data variable
+  std::string x_variable;     // x / longitude coordinate variable; "" = the one of the variable's last dimension
+  std::string y_variable;     // y / latitude coordinate; "" = the one of its second-to-last dimension
+  std::string time_variable;  // time coordinate (3-D variables); "" = the one of its first dimension
+};
+
+// One [[grid]] table.
+struct GridSpec {
+  std::string key;                          // "grid[1]"
+  std::string name;                         // used in output file names; default: the grid file's stem
+  std::string file;                         // NetCDF grid file, resolved
+  std::string parent;                       // "" for the root grid (nested grids: a later issue)
+  double time_step_s = 0;                   // time step, s (> 0)
+  std::string coordinates;                  // "cartesian", "spherical", or "" = from the x coordinate's units
+  std::string depth_variable;               // "" = found by standard_name, then by name
+  std::string depth_positive;               // "down" (depth), "up" (elevation), or "" = from the variable
+  std::string x_variable, y_variable;       // "" = the coordinate variables of the depth's dimensions
+  std::string zeta_variable;                // optional metric override per row (Cliffs' 4th grid variable)
+  std::optional<double> walls_at_depth_m;   // set: no inundation, nodes with depth <= this become walls (§3.3)
+};
+
+// One [[gauge]] table: by coordinates (x, y) or by 1-based node indices (i, j).
+struct GaugeSpec {
+  std::string key;             // "gauge[2]"
+  std::string name;            // default: "gauge<N>"
+  std::optional<double> x, y;  // m or degrees (as the grid); y may be left out on a grid of one row
+  std::optional<long> i, j;    // 1-based node indices; j may be left out on a grid of one row
+};
+
+struct OutputSpec {
+  std::string directory;                     // resolved; "" = "<case file stem>-output" in the current directory
+  long frames_every_steps = 0;               // sea-state frames: at the start and every N steps
+  std::optional<std::vector<std::string>> frame_variables;  // of "eta", "u", "v"; unset = eta + swept velocities
+  long subsample_x = 1, subsample_y = 1;     // frames keep every N-th node along x and y
+  long maxima_every_steps = 0;               // the maxima file is rewritten every N steps (and at the end)
+  double arrival_threshold_m = 0.01;         // first arrival: the first time |eta| > this on a wet node, m
+  long arrival_every_steps = 1;              // steps between arrival checks (the time's resolution)
+  long gauges_every_steps = 1;               // gauge records: at the start and every N steps
+  int deflate_level = 4;                     // NetCDF-4 zlib level, 0 (off) .. 9
+};
+
+struct Case {
+  std::string path;                 // the case file as given
+  std::string dir;                  // its directory: relative paths in it are relative to this
+  KeyIndex keys;                    // where each key is, for messages
+  std::string title;                // free text (NetCDF global attribute, log)
+  long steps = 0;                   // time steps of the root grid
+  std::string event_start;          // model time 0 as "YYYY-MM-DD hh:mm:ss" (UTC), the "seconds since" of outputs
+  double min_flow_depth_m = 0;      // h_min, m (> 0): dry at or below, and the flooding cushion
+  double manning_n_squared = 0;     // friction coefficient n^2 of g n^2 u|U| / h^(3/2), s^2 m^(-2/3) (>= 0)
+  double still_sea_threshold_m = 0; // boundary input starts at the first record with max |eta| >= this, m
+  std::vector<GridSpec> grids;      // [[grid]]: exactly one for now
+  std::optional<FieldSource> surface_deformation;  // eta0 added to the sea surface, m
+  std::optional<FieldSource> bottom_deformation;   // bottom uplift eta0 (the surface moves with it), m
+  std::optional<FieldSource> u_velocity;           // initial velocity along x / east, m/s
+  std::optional<FieldSource> v_velocity;           // initial velocity along y / north, m/s
+  bool has_boundary = false;                       // [boundary] given
+  std::array<std::string, 4> boundary_files;       // west, east, south, north (resolved; "" = not given)
+  bool stop_when_input_ends = false;               // end the run when the boundary input ends
+  OutputSpec output;
+  std::vector<GaugeSpec> gauges;                   // [[gauge]]
+  std::optional<double> reference_max_runup_m;     // [reference]: printed beside the computed runup
+  std::string reference_description;
+
+  std::string where(const std::string& key) const { return keys.where(key); }
+};
+
+// Reads and validates a case file. Throws Error naming the file, the line and the key.
+Case read_case(const std::string& path);
+
+// Side names in the order of Case::boundary_files.
+extern const std::array<const char*, 4> kBoundarySides;
+
+}  // namespace scarp::native

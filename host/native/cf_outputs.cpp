@@ -1,0 +1,331 @@
+// cf_outputs.cpp — CF-1.8 NetCDF-4 writers of `scarp run`.
+#include "cf_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "../../kernels/portable.h"
+
+namespace scarp::native {
+
+namespace {
+
+constexpr size_t kMaxChunkValues = size_t{1} << 22;  // at most 4 Mi values (16 MiB of float) per chunk
+constexpr size_t kTimeChunk = 1024;                   // records per chunk of a time series
+
+// A new NetCDF-4 file with the global attributes every scarp output has.
+NcFile create_cf_file(const std::string& path, const CfContext& cf, const std::string& what) {
+  NcFile f(path, NcFile::Mode::create_netcdf4);
+  f.put_att(NC_GLOBAL, "Conventions", "CF-1.8");
+  f.put_att(NC_GLOBAL, "title", cf.title.empty() ? what : cf.title + ": " + what);
+  f.put_att(NC_GLOBAL, "source", std::string("scarp ") + SCARP_VERSION +
+                                     " (the Cliffs tsunami model: VTCS-2 on Riemann invariants, moving shoreline)");
+  f.put_att(NC_GLOBAL, "history", cf.history);
+  f.put_att(NC_GLOBAL, "scarp_case_file", cf.case_file);
+  f.put_att(NC_GLOBAL, "references", "E. Tolkova (2014), Cliffs; scarp numerics.md");
+  f.put_att(NC_GLOBAL, "comment", "NaN (the _FillValue) marks dry nodes, or nodes never wet in the maxima");
+  return f;
+}
+
+// Standard attributes of a data variable.
+struct FieldAttributes {
+  const char* standard_name;  // nullptr: none fits
+  const char* long_name;
+  const char* units;
+  const char* cell_methods;   // nullptr: none
+};
+
+// A compressed variable with a NaN _FillValue and its attributes.
+int define_field(NcFile& f, const std::string& name, nc_type type, const std::vector<int>& dims,
+                 const std::vector<size_t>& chunks, const FieldAttributes& a, const CfContext& cf,
+                 const std::string& coordinates = "") {
+  const int id = f.def_var(name, type, dims);
+  f.def_var_chunking(id, chunks);
+  if (cf.deflate_level > 0) f.def_var_deflate(id, cf.deflate_level);
+  f.def_var_fill(id, NAN);
+  if (a.standard_name) f.put_att(id, "standard_name", a.standard_name);
+  f.put_att(id, "long_name", a.long_name);
+  f.put_att(id, "units", a.units);
+  if (a.cell_methods) f.put_att(id, "cell_methods", a.cell_methods);
+  if (!coordinates.empty()) f.put_att(id, "coordinates", coordinates);
+  return id;
+}
+
+// The x and y coordinate variables of a (subsampled) lattice: x, y in metres or lon, lat in degrees.
+struct Axes {
+  int xdim = -1, ydim = -1, xvar = -1, yvar = -1;
+  std::vector<double> xs, ys;  // values kept
+  void write(NcFile& f) const {
+    f.write_double(xvar, {0}, {xs.size()}, xs.data());
+    f.write_double(yvar, {0}, {ys.size()}, ys.data());
+  }
+};
+
+void describe_coordinate(NcFile& f, int var, bool spherical, bool is_x) {
+  if (spherical) {
+    f.put_att(var, "standard_name", is_x ? "longitude" : "latitude");
+    f.put_att(var, "long_name", is_x ? "longitude" : "latitude");
+    f.put_att(var, "units", is_x ? "degrees_east" : "degrees_north");
+  } else {
+    f.put_att(var, "standard_name", is_x ? "projection_x_coordinate" : "projection_y_coordinate");
+    f.put_att(var, "long_name", is_x ? "x (Cartesian)" : "y (Cartesian)");
+    f.put_att(var, "units", "m");
+  }
+}
+
+const char* x_name(const Grid& g) { return g.spherical ? "lon" : "x"; }
+const char* y_name(const Grid& g) { return g.spherical ? "lat" : "y"; }
+
+Axes define_axes(NcFile& f, const Grid& g, const std::vector<int>& is, const std::vector<int>& js) {
+  Axes a;
+  for (int i : is) a.xs.push_back(g.x[static_cast<size_t>(i)]);
+  for (int j : js) a.ys.push_back(g.y[static_cast<size_t>(j)]);
+  a.xdim = f.def_dim(x_name(g), a.xs.size());
+  a.ydim = f.def_dim(y_name(g), a.ys.size());
+  a.xvar = f.def_var(x_name(g), NC_DOUBLE, {a.xdim});
+  a.yvar = f.def_var(y_name(g), NC_DOUBLE, {a.ydim});
+  describe_coordinate(f, a.xvar, g.spherical, true);
+  describe_coordinate(f, a.yvar, g.spherical, false);
+  f.put_att(a.xvar, "axis", "X");
+  f.put_att(a.yvar, "axis", "Y");
+  return a;
+}
+
+int define_time(NcFile& f, int dim, const CfContext& cf) {
+  const int t = f.def_var("time", NC_DOUBLE, {dim});
+  f.def_var_chunking(t, {kTimeChunk});
+  f.put_att(t, "standard_name", "time");
+  f.put_att(t, "long_name", "model time");
+  f.put_att(t, "units", cf.time_units());
+  f.put_att(t, "calendar", "standard");
+  f.put_att(t, "axis", "T");
+  return t;
+}
+
+std::vector<int> every(int n, long step) {
+  std::vector<int> k;
+  for (int i = 0; i < n; i += static_cast<int>(step)) k.push_back(i);
+  return k;
+}
+
+double eta_of(const State& s, size_t k) { return (s.cel[k] * s.cel[k]) / SCARP_G - s.dep[k]; }
+
+const FieldAttributes kEta = {"sea_surface_height_above_geoid",
+                              "water surface elevation eta above the still-water datum", "m", nullptr};
+FieldAttributes velocity(const Grid& g, bool is_u) {
+  if (g.spherical)
+    return {is_u ? "eastward_sea_water_velocity" : "northward_sea_water_velocity",
+            is_u ? "depth-averaged eastward velocity" : "depth-averaged northward velocity", "m s-1", nullptr};
+  return {is_u ? "sea_water_x_velocity" : "sea_water_y_velocity",
+          is_u ? "depth-averaged velocity along x" : "depth-averaged velocity along y", "m s-1", nullptr};
+}
+
+}  // namespace
+
+// ---- Frames ---------------------------------------------------------------------------------------------
+
+FramesWriter::FramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,
+                           long subsample_x, long subsample_y, const CfContext& cf)
+    : grid_(grid), is_(every(grid.nx, grid.nx <= 2 ? 1 : subsample_x)),
+      js_(every(grid.ny, grid.ny <= 2 ? 1 : subsample_y)), file_(create_cf_file(path, cf, "sea-state frames")) {
+  const Axes axes = define_axes(file_, grid, is_, js_);
+  const int tdim = file_.def_dim("time", 0);
+  time_var_ = define_time(file_, tdim, cf);
+  const size_t nxs = is_.size(), nys = js_.size();
+  const std::vector<size_t> chunks = {1, std::max<size_t>(1, std::min(nys, kMaxChunkValues / nxs)), nxs};
+  const std::vector<int> dims = {tdim, axes.ydim, axes.xdim};
+  for (const auto& v : variables) {
+    if (v == "eta") eta_var_ = define_field(file_, "eta", NC_FLOAT, dims, chunks, kEta, cf);
+    if (v == "u") u_var_ = define_field(file_, "u", NC_FLOAT, dims, chunks, velocity(grid, true), cf);
+    if (v == "v") v_var_ = define_field(file_, "v", NC_FLOAT, dims, chunks, velocity(grid, false), cf);
+  }
+  const bool one_line = grid.nx == 1 || grid.ny == 1;
+  volume_var_ = define_field(file_, "water_volume", NC_DOUBLE, {tdim}, {kTimeChunk},
+                             {nullptr, "total water volume: sum of flow depth times node area over wet nodes",
+                              one_line ? "m2" : "m3", nullptr},
+                             cf);
+  if (one_line) file_.put_att(volume_var_, "comment", "per metre of width: the grid has one row or column");
+  file_.enddef();
+  axes.write(file_);
+  buf_.resize(nxs * nys);
+}
+
+void FramesWriter::write(double t, const State& s, double celmin, double water_volume) {
+  const std::vector<size_t> start = {record_, 0, 0}, count = {1, js_.size(), is_.size()};
+  auto put = [&](int var, auto value_at) {
+    if (var < 0) return;
+    size_t n = 0;
+    for (int j : js_)
+      for (int i : is_) {
+        const size_t k = grid_.at(i, j);
+        buf_[n++] = s.cel[k] > celmin ? static_cast<float>(value_at(k)) : NAN;
+      }
+    file_.write_float(var, start, count, buf_.data());
+  };
+  file_.write_double(time_var_, {record_}, {1}, &t);
+  put(eta_var_, [&](size_t k) { return eta_of(s, k); });
+  put(u_var_, [&](size_t k) { return s.xvel[k]; });
+  put(v_var_, [&](size_t k) { return s.yvel[k]; });
+  file_.write_double(volume_var_, {record_}, {1}, &water_volume);
+  ++record_;
+}
+
+// ---- Arrival and maxima ---------------------------------------------------------------------------------
+
+void ArrivalTracker::update(double t, const State& s, double celmin) {
+  for (size_t k = 0; k < time_.size(); ++k)
+    if (std::isnan(time_[k]) && s.cel[k] > celmin && std::fabs(eta_of(s, k)) > threshold_) time_[k] = t;
+}
+
+MaximaWriter::MaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m,
+                           const CfContext& cf)
+    : grid_(grid), file_(create_cf_file(path, cf, "maxima and first arrival")) {
+  const Axes axes = define_axes(file_, grid, every(grid.nx, 1), every(grid.ny, 1));
+  const std::vector<int> dims = {axes.ydim, axes.xdim};
+  const size_t nx = static_cast<size_t>(grid.nx), ny = static_cast<size_t>(grid.ny);
+  const std::vector<size_t> chunks = {std::max<size_t>(1, std::min(ny, kMaxChunkValues / nx)), nx};
+  const int depth_var = define_field(
+      file_, "depth", NC_FLOAT, dims, chunks,
+      {"sea_floor_depth_below_geoid", "still-water depth (negative: land elevation), walls and deformation applied",
+       "m", nullptr},
+      cf);
+  elevation_var_ = define_field(file_, "max_elevation", NC_FLOAT, dims, chunks,
+                                {"sea_surface_height_above_geoid",
+                                 "maximum water surface elevation (on land: ground elevation + flow depth)", "m",
+                                 "time: maximum"},
+                                cf);
+  inundation_var_ = define_field(file_, "max_inundation_depth", NC_FLOAT, dims, chunks,
+                                 {"sea_floor_depth_below_sea_surface",
+                                  "maximum flow depth on land (nodes of depth <= 0), NaN elsewhere", "m",
+                                  "time: maximum"},
+                                 cf);
+  speed_var_ = define_field(file_, "max_speed", NC_FLOAT, dims, chunks,
+                            {"sea_water_speed", "maximum speed sqrt(u^2 + v^2)", "m s-1", "time: maximum"}, cf);
+  // Seconds after the event start (the time coordinate's origin), as a plain duration: "seconds since" units
+  // would make readers decode it as dates, with NaT warnings for the nodes the wave never reached.
+  arrival_var_ = define_field(file_, "arrival_time", NC_DOUBLE, dims, chunks,
+                              {nullptr, "first arrival: first time |eta| exceeds the threshold on a wet node", "s",
+                               nullptr},
+                              cf);
+  file_.put_att(arrival_var_, "comment", "seconds after " + cf.event_start + " (the event start); NaN: not reached");
+  file_.put_att(arrival_var_, "threshold_m", NC_DOUBLE, {arrival_threshold_m});
+  file_.enddef();
+  axes.write(file_);
+  buf_.resize(grid.size());
+  for (size_t k = 0; k < grid.size(); ++k) buf_[k] = static_cast<float>(grid.dep[k]);
+  file_.write_float(depth_var, {0, 0}, {ny, nx}, buf_.data());
+}
+
+void MaximaWriter::write(const State& s, double celmin, const ArrivalTracker& arrival) {
+  const std::vector<size_t> start = {0, 0};
+  const std::vector<size_t> count = {static_cast<size_t>(grid_.ny), static_cast<size_t>(grid_.nx)};
+  auto put = [&](int var, auto value_at) {
+    for (size_t k = 0; k < grid_.size(); ++k) {
+      const bool ever_wet = s.hmax[k] > celmin;  // as Cliffs' MaxE / MaxV mask (§8)
+      buf_[k] = ever_wet ? value_at(k) : NAN;
+    }
+    file_.write_float(var, start, count, buf_.data());
+  };
+  put(elevation_var_, [&](size_t k) { return static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G - s.dep[k]); });
+  put(inundation_var_, [&](size_t k) {
+    return s.dep[k] <= 0 ? static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G) : NAN;
+  });
+  put(speed_var_, [&](size_t k) { return static_cast<float>(std::sqrt(s.velmax[k])); });
+  file_.write_double(arrival_var_, start, count, arrival.times().data());
+}
+
+// ---- Gauges ---------------------------------------------------------------------------------------------
+
+GaugesWriter::GaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges,
+                           const CfContext& cf)
+    : grid_(grid), file_(create_cf_file(path, cf, "gauge time series")) {
+  file_.put_att(NC_GLOBAL, "featureType", "timeSeries");
+  const size_t n = gauges.size();
+  const int sdim = file_.def_dim("station", n);
+  const int tdim = file_.def_dim("time", 0);
+  time_var_ = define_time(file_, tdim, cf);
+  const int name_var = file_.def_var("station_name", NC_STRING, {sdim});
+  file_.put_att(name_var, "cf_role", "timeseries_id");
+  file_.put_att(name_var, "long_name", "gauge name");
+  const int xvar = file_.def_var(x_name(grid), NC_DOUBLE, {sdim});
+  const int yvar = file_.def_var(y_name(grid), NC_DOUBLE, {sdim});
+  describe_coordinate(file_, xvar, grid.spherical, true);
+  describe_coordinate(file_, yvar, grid.spherical, false);
+  file_.put_att(xvar, "comment", "the grid node the gauge records");
+  file_.put_att(yvar, "comment", "the grid node the gauge records");
+  const int rx = file_.def_var(std::string("requested_") + x_name(grid), NC_DOUBLE, {sdim});
+  const int ry = file_.def_var(std::string("requested_") + y_name(grid), NC_DOUBLE, {sdim});
+  for (int v : {rx, ry}) {
+    file_.def_var_fill(v, NAN);
+    file_.put_att(v, "long_name", "where the case placed the gauge (NaN: placed by node indices)");
+    file_.put_att(v, "units", grid.spherical ? (v == rx ? "degrees_east" : "degrees_north") : "m");
+  }
+  const int ivar = file_.def_var("node_i", NC_INT, {sdim});
+  const int jvar = file_.def_var("node_j", NC_INT, {sdim});
+  file_.put_att(ivar, "long_name", "node index along x, 1-based");
+  file_.put_att(jvar, "long_name", "node index along y, 1-based");
+  const int dvar = file_.def_var("depth", NC_DOUBLE, {sdim});
+  file_.put_att(dvar, "standard_name", "sea_floor_depth_below_geoid");
+  file_.put_att(dvar, "long_name", "still-water depth at the node (negative: land elevation)");
+  file_.put_att(dvar, "units", "m");
+  const std::vector<size_t> chunks = {n, std::max<size_t>(1, std::min(kTimeChunk, kMaxChunkValues / 16 / n))};
+  const std::string coords = std::string("time ") + y_name(grid) + " " + x_name(grid) + " station_name";
+  eta_var_ = define_field(file_, "eta", NC_DOUBLE, {sdim, tdim}, chunks, kEta, cf, coords);
+  if (grid.nx > 2) u_var_ = define_field(file_, "u", NC_DOUBLE, {sdim, tdim}, chunks, velocity(grid, true), cf, coords);
+  if (grid.ny > 2) v_var_ = define_field(file_, "v", NC_DOUBLE, {sdim, tdim}, chunks, velocity(grid, false), cf, coords);
+  file_.enddef();
+
+  std::vector<std::string> names;
+  std::vector<double> x, y, req_x, req_y, depth;
+  std::vector<int> ii, jj;
+  for (const auto& g : gauges) {
+    names.push_back(g.name);
+    nodes_.push_back(grid.at(g.i, g.j));
+    x.push_back(grid.x[static_cast<size_t>(g.i)]);
+    y.push_back(grid.y[static_cast<size_t>(g.j)]);
+    req_x.push_back(g.requested_x);
+    req_y.push_back(g.requested_y);
+    depth.push_back(grid.dep[nodes_.back()]);
+    ii.push_back(g.i + 1);
+    jj.push_back(g.j + 1);
+  }
+  file_.write_strings(name_var, 0, names);
+  file_.write_double(xvar, {0}, {n}, x.data());
+  file_.write_double(yvar, {0}, {n}, y.data());
+  file_.write_double(rx, {0}, {n}, req_x.data());
+  file_.write_double(ry, {0}, {n}, req_y.data());
+  file_.write_int(ivar, {0}, {n}, ii.data());
+  file_.write_int(jvar, {0}, {n}, jj.data());
+  file_.write_double(dvar, {0}, {n}, depth.data());
+}
+
+void GaugesWriter::write(double t, const State& s, double celmin) {
+  pending_time_.push_back(t);
+  for (size_t g = 0; g < nodes_.size(); ++g) {
+    const size_t k = nodes_[g];
+    const bool wet = s.cel[k] > celmin;
+    pending_[0].push_back(wet ? eta_of(s, k) : NAN);
+    pending_[1].push_back(wet ? s.xvel[k] : NAN);
+    pending_[2].push_back(wet ? s.yvel[k] : NAN);
+  }
+  if (pending_time_.size() >= kTimeChunk) flush();
+}
+
+void GaugesWriter::flush() {
+  const size_t m = pending_time_.size(), n = nodes_.size();
+  if (m == 0) return;
+  file_.write_double(time_var_, {written_}, {m}, pending_time_.data());
+  const int vars[3] = {eta_var_, u_var_, v_var_};
+  block_.resize(n * m);
+  for (int c = 0; c < 3; ++c) {
+    if (vars[c] < 0) continue;
+    for (size_t r = 0; r < m; ++r)
+      for (size_t g = 0; g < n; ++g) block_[g * m + r] = pending_[c][r * n + g];
+    file_.write_double(vars[c], {0, written_}, {n, m}, block_.data());
+  }
+  written_ += m;
+  pending_time_.clear();
+  for (auto& p : pending_) p.clear();
+}
+
+}  // namespace scarp::native

@@ -1,0 +1,114 @@
+// cf_outputs.hpp — the outputs of `scarp run`: CF-1.8 NetCDF-4 files (zlib-compressed) that open in xarray,
+// ncview, QGIS and Panoply without options. Per grid <name>:
+//   <name>_frames.nc   sea-state frames eta, u, v (time, y, x) and the mass balance water_volume(time)
+//   <name>_maxima.nc   max_elevation, max_inundation_depth (on land), max_speed, arrival_time, depth (y, x)
+//   <name>_gauges.nc   gauge time series eta, u, v (station, time), CF discrete sampling geometry "timeSeries"
+// Values where the node is dry (frames, gauges) or was never wet (maxima) are NaN, declared as _FillValue.
+// Time is a coordinate in "seconds since <event start>".
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "../../backends/backend.hpp"
+#include "../grid.hpp"
+#include "../netcdf.hpp"
+
+namespace scarp::native {
+
+// What every output file of a run shares.
+struct CfContext {
+  std::string event_start;  // model time 0, "YYYY-MM-DD hh:mm:ss" UTC
+  std::string title;        // the case's title
+  std::string history;      // "<date> scarp run <case>"
+  std::string case_file;    // the case file
+  int deflate_level = 4;    // 0 = off
+  std::string time_units() const { return "seconds since " + event_start; }
+};
+
+// Sea-state frames of one grid, subsampled; one record at the start and at every frame step.
+class FramesWriter {
+ public:
+  // variables: of "eta", "u", "v". subsample_x/y >= 1 (forced to 1 along an axis of <= 2 nodes).
+  FramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,
+               long subsample_x, long subsample_y, const CfContext& cf);
+  // One record: the fields at model time t (s) masked where cel <= celmin, and the water volume (m^3, or m^2
+  // per metre of width on a grid of one row or column).
+  void write(double t, const State& s, double celmin, double water_volume);
+  void sync() { file_.sync(); }
+  void close() { file_.close(); }
+  size_t records() const { return record_; }
+
+ private:
+  const Grid& grid_;
+  std::vector<int> is_, js_;  // node indices kept along x and y, 0-based
+  NcFile file_;
+  int time_var_ = -1, volume_var_ = -1;
+  int eta_var_ = -1, u_var_ = -1, v_var_ = -1;  // -1 when not written
+  size_t record_ = 0;
+  std::vector<float> buf_;  // one frame, (js_.size() x is_.size()), x fastest
+};
+
+// First arrival per node: the first model time at which |eta| > threshold on a wet node.
+class ArrivalTracker {
+ public:
+  ArrivalTracker(size_t nodes, double threshold_m) : time_(nodes, NAN), threshold_(threshold_m) {}
+  void update(double t, const State& s, double celmin);
+  const std::vector<double>& times() const { return time_; }  // s, NaN where not (yet) arrived
+  double threshold() const { return threshold_; }
+
+ private:
+  std::vector<double> time_;
+  double threshold_;
+};
+
+// The maxima of one grid (numerics.md §8), rewritten whole at each call.
+class MaximaWriter {
+ public:
+  MaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m, const CfContext& cf);
+  void write(const State& s, double celmin, const ArrivalTracker& arrival);
+  void sync() { file_.sync(); }
+  void close() { file_.close(); }
+
+ private:
+  const Grid& grid_;
+  NcFile file_;
+  int elevation_var_ = -1, inundation_var_ = -1, speed_var_ = -1, arrival_var_ = -1;
+  std::vector<float> buf_;  // one field (ny x nx)
+};
+
+// A gauge placed at a node of the grid.
+struct GaugeNode {
+  std::string name;
+  int i = 0, j = 0;                  // node, 0-based
+  double requested_x = NAN, requested_y = NAN;  // where the case asked for it (NaN: placed by indices)
+};
+
+// Gauge time series of one grid. Records are kept in memory and written in blocks (a record every step would
+// cost a NetCDF call per variable per step): at every kTimeChunk records, sync() and close().
+class GaugesWriter {
+ public:
+  GaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges, const CfContext& cf);
+  void write(double t, const State& s, double celmin);
+  void sync() {
+    flush();
+    file_.sync();
+  }
+  void close() {
+    flush();
+    file_.close();
+  }
+
+ private:
+  void flush();  // writes the pending records
+  const Grid& grid_;
+  std::vector<size_t> nodes_;  // node index j*nx + i of each gauge
+  NcFile file_;
+  int time_var_ = -1, eta_var_ = -1, u_var_ = -1, v_var_ = -1;
+  size_t written_ = 0;                 // records in the file
+  std::vector<double> pending_time_;   // model times of the records not yet written, s
+  std::vector<double> pending_[3];     // eta, u, v of those records: [record * stations + gauge], NaN where dry
+  std::vector<double> block_;          // one variable's pending records as (station, time), time fastest
+};
+
+}  // namespace scarp::native
