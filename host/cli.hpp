@@ -24,6 +24,7 @@ struct CommonOptions {
   BackendOptions backend_options;  // --device (OpenCL), or SCARP_OPENCL_DEVICE
   std::string dump_dir;            // --dump-dir: every field after every pass, for tracing divergences
   bool quiet = false;              // --quiet: no progress line
+  bool profile = false;            // --profile: per-phase timer table at the end
 };
 
 // Adds --backend and --quiet to a subcommand.

@@ -22,6 +22,7 @@
 #include "error.hpp"
 #include "grid.hpp"
 #include "pass_dump.hpp"
+#include "profile.hpp"
 #include "progress.hpp"
 #include "solver.hpp"
 
@@ -155,6 +156,8 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     };
     if (!children.empty()) feed_children(t);
 
+    PhaseProfile profile;
+    if (opt.profile) solver.backend().set_pass_timer(&profile.passes);
     TimeStepper stepper(solver, bnd ? &*bnd : nullptr, P.freeze_flag == 0, P.dt, t);
     summary.volume_start = water_volume(grid, solver.state(), celmin);
     Progress progress(opt.quiet, P.steps_total, t, P.dt);
@@ -165,14 +168,16 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
       t = stepper.time();
       if (step.forcing_ended) log << "bndr feed ended at step " << istep << "\n";
       if (step.stopped) break;  // the rest of this step is skipped (quirk 9)
-      if (!children.empty() && istep % P.bndout == 0) feed_children(t);
-      if (shots && istep % P.seaout == 0) {
-        shots->write(t, solver.state(), celmin);
-        log << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots->records(), t,
-                           shots->last_max_elevation());
-      }
-      if (gauges && istep % P.gout == 0) gauges->write(t, solver.state(), celmin);
-      if (istep % P.maxout == 0) maxwave.write(solver.state(), solver.state().dep, celmin);
+      if (!children.empty() && istep % P.bndout == 0) PhaseProfile::time(profile.nesting, [&] { feed_children(t); });
+      PhaseProfile::time(profile.io, [&] {
+        if (shots && istep % P.seaout == 0) {
+          shots->write(t, solver.state(), celmin);
+          log << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots->records(), t,
+                             shots->last_max_elevation());
+        }
+        if (gauges && istep % P.gout == 0) gauges->write(t, solver.state(), celmin);
+        if (istep % P.maxout == 0) maxwave.write(solver.state(), solver.state().dep, celmin);
+      });
       progress.update(istep, t, static_cast<double>(grid.size()));
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
@@ -188,6 +193,11 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     log << fmt::format("water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", summary.volume_start,
                        summary.volume_end,
                        summary.volume_start > 0 ? (summary.volume_end - summary.volume_start) / summary.volume_start : 0.0);
+    if (opt.profile) {
+      const std::string table = profile.table(wall);
+      log << "profile (passes run one at a time over the grid while profiling):\n" << table;
+      if (!opt.quiet) fmt::print("profile of the time loop (passes run one at a time over the grid):\n{}", table);
+    }
     log << "finished " << local_time_text() << "\n";
   } catch (const std::exception& e) {
     log << "error: " << e.what() << "\n";

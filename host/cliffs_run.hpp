@@ -15,6 +15,7 @@ struct CliffsRunOptions {
   BackendOptions backend_options;  // OpenCL device choice
   std::string dump_dir;            // if set: every field after every pass is written there (pass_dump.hpp)
   bool quiet = false;              // no progress line
+  bool profile = false;            // time every phase of the time loop and print the table
 };
 
 struct CliffsRunSummary {

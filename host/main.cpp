@@ -35,6 +35,7 @@ void add_common_options(CLI::App* sub, CommonOptions& common) {
   sub->add_option("--device", common.backend_options.opencl_device,
                   "OpenCL device: P:D indices or part of its name (or SCARP_OPENCL_DEVICE); see `scarp info`");
   sub->add_flag("--quiet", common.quiet, "no progress line");
+  sub->add_flag("--profile", common.profile, "print a per-phase timer table (front, update, shore, edge, max, nesting, I/O)");
 }
 
 namespace {
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
     o.backend_options = common.backend_options;
     o.dump_dir = common.dump_dir;
     o.quiet = common.quiet;
+    o.profile = common.profile;
     auto s = run_cliffs(o);
     if (!common.quiet)
       fmt::print("scarp cliffs: {} steps to t = {} s in {:.2f} s ({:.3g} node-steps/s); water volume change {:.3e}\n",
