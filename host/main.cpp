@@ -75,7 +75,13 @@ int main(int argc, char** argv) {
   if (const char* env = std::getenv("SCARP_BACKEND")) common.backend = env;
   if (const char* env = std::getenv("SCARP_OPENCL_DEVICE")) common.backend_options.opencl_device = env;
 #ifdef SCARP_HAVE_KOKKOS
-  KokkosRuntime kokkos(argc, argv);  // once per process, for the whole run
+  // Once per process, for the whole run. Kokkos sees only its own --kokkos-* options (it would print its
+  // banner on scarp's --help), and scarp's parser does not see them.
+  std::vector<char*> kokkos_args = {argv[0]}, scarp_args = {argv[0]};
+  for (int k = 1; k < argc; ++k)
+    (std::string(argv[k]).rfind("--kokkos-", 0) == 0 ? kokkos_args : scarp_args).push_back(argv[k]);
+  int kokkos_argc = static_cast<int>(kokkos_args.size());
+  KokkosRuntime kokkos(kokkos_argc, kokkos_args.data());
 #endif
 
   std::vector<std::string> cliffs_args;
@@ -126,7 +132,11 @@ int main(int argc, char** argv) {
   reg.add(app.add_subcommand("info", "Print version, backends and build options"), [] { return print_info(); });
 
   try {
+#ifdef SCARP_HAVE_KOKKOS
+    app.parse(static_cast<int>(scarp_args.size()), scarp_args.data());
+#else
     app.parse(argc, argv);
+#endif
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
