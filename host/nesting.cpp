@@ -1,6 +1,7 @@
 // nesting.cpp — the nest tree's time loop.
 #include "nesting.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -31,8 +32,9 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
       if (!(s.dt > 0) || n.ratio < 1 || std::fabs(r - n.ratio) > 1e-9 * r)
         throw Error(fmt::format("grid '{}': its time step {} s does not divide its parent's {} s", s.name, s.dt,
                                 p.setup.dt));
-      // Throws if the child is not inside its parent.
-      n.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, s.cuke, p.setup.ground);
+      // Throws if the child is not inside its parent. The arrival test uses the parent's threshold and h_min, as
+      // a Cliffs parent run writing the child's feed files does.
+      n.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, p.setup.cuke, p.setup.ground);
       n.input = std::make_shared<BoundaryInput>(s.grid, s.cuke);
       p.children.push_back(static_cast<int>(g));
     } else {
@@ -84,10 +86,14 @@ void NestTree::advance_child(int c) {
 
 bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
   Node& n = nodes_[static_cast<size_t>(g)];
+  const auto clock_start = std::chrono::steady_clock::now();
   const double t = n.t + n.setup.dt;  // accumulated, never recomputed (§6.2)
   bool forcing = false;
   if (n.input) {
-    if (n.input->advance(t) && stop_when_forcing_ends) return false;
+    if (n.input->advance(t)) {
+      n.input_ended_at = n.steps + 1;
+      if (stop_when_forcing_ends) return false;
+    }
     forcing = n.input->active();
     if (forcing) n.input->fill(t, n.west, n.east, n.south, n.north);
   }
@@ -97,6 +103,7 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
     fy = {n.south.data(), n.north.data()};
   }
   n.solver->step(fx, fy);
+  n.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   n.t = t;
   ++n.steps;
   if (hook_) hook_(g, n.steps, n.t);

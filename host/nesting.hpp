@@ -31,7 +31,9 @@ class NestTree {
     double dt = 0;                    // time step, s; a child's must divide its parent's
     double ground = 0;                // h_min, m
     double crough = 0;                // n^2
-    double cuke = 0;                  // still-sea threshold of the start of this grid's boundary input, m
+    // Still-sea threshold, m: the start of this grid's boundary input, and (as Cliffs' parent `cuke`) the arrival
+    // test of its children's feeds.
+    double cuke = 0;
     std::string backend = "openmp";
     BackendOptions backend_options;
     // The initial state (dep included) at start time t: the root's at the run start, a child's when it starts.
@@ -54,6 +56,12 @@ class NestTree {
   Solver& solver(int g) { return *nodes_[static_cast<size_t>(g)].solver; }
   // Substeps of grid g per step of its parent.
   int ratio(int g) const { return nodes_[static_cast<size_t>(g)].ratio; }
+  int parent(int g) const { return nodes_[static_cast<size_t>(g)].setup.parent; }
+  // Wall-clock seconds grid g has spent in its steps (forcing and sweeps), s.
+  double step_seconds(int g) const { return nodes_[static_cast<size_t>(g)].step_seconds; }
+  // The step (1-based) in which grid g's boundary input ended, -1 while it goes on. The input of a stopped run
+  // (step_root returned false) ended in step steps(0) + 1, which was not taken.
+  long input_ended_at(int g) const { return nodes_[static_cast<size_t>(g)].input_ended_at; }
 
   void set_step_hook(StepHook hook) { hook_ = std::move(hook); }
   // Starts the root (and feeds its children at the start time).
@@ -73,6 +81,8 @@ class NestTree {
     bool started = false;
     double t = 0;
     long steps = 0;
+    double step_seconds = 0;
+    long input_ended_at = -1;
     std::vector<double> west, east, south, north;  // forcing of the current step, 3 per line
     std::vector<double> fw, fe, fs, fn;            // a record being fed to this grid
   };

@@ -46,6 +46,14 @@ SCARP_FN scarp_real scarp_friction(scarp_real crough, scarp_real uj, scarp_real 
   return (((SCARP_G * crough) * uj) * sqrt((uj * uj + vj * vj) / H)) / H;
 }
 
+/* The friction term of a node with celerity cj. Without friction (crough = +0) the formula's value is a zero
+ * with the sign of uj, bit for bit, whenever it is finite (H >= h_min > 0): that zero is returned without
+ * evaluating the square root and the three divisions. */
+SCARP_FN scarp_real scarp_friction_of(scarp_real crough, scarp_real uj, scarp_real vj, scarp_real cj) {
+  if (crough == 0.0 && !signbit(crough)) return copysign((scarp_real)0.0, uj);
+  return scarp_friction(crough, uj, vj, (cj * cj) / SCARP_G);
+}
+
 /* One invariant's flux term A of §7.5. `w` is the invariant being updated (P or Q) and `o` the other one,
  * at the node (wj, oj) and its left (w1, o1) and right (w2, o2) neighbours. Dp/Dm are the bottom-slope
  * terms, fm/fp the left/right spacings, tau = dt/(fm+fp), deep the depth condition of the two-cell branch. */
@@ -57,11 +65,13 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
   scarp_real e1 = 3.0 * w1 + o1;
   scarp_real Ap = ((0.125 * (e2 + ej)) * (w2 - wj) - Dp) / fp;
   scarp_real Am = ((0.125 * (ej + e1)) * (wj - w1) - Dm) / fm;
-  /* two-cell (sonic) branch: centred difference over both cells. Both candidates are evaluated and one is
-   * selected, so that the node loop has no branches (vectorisable; a failed sqrt only feeds the unused one). */
-  scarp_real A_two = ((0.25 * ej) * (w2 - w1) - (2.0 * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
-  scarp_real A_avg = (Ap + Am) / 2.0;
-  scarp_real A = ((e1 < 0.0) & (e2 > 0.0) & deep) ? A_two : A_avg;
+  scarp_real A;
+  if ((e1 < 0.0) && (e2 > 0.0) && deep) {
+    /* two-cell (sonic) branch: centred difference over both cells */
+    A = ((0.25 * ej) * (w2 - w1) - (2.0 * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
+  } else {
+    A = (Ap + Am) / 2.0;
+  }
   A = A + ((0.25 * ej) * tau) * (Am - Ap);
   return A;
 }
@@ -77,13 +87,12 @@ SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, sca
                                                scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
                                                scarp_real crough, scarp_real ground) {
   scarp_pq_update r;
-  scarp_real H = (cj * cj) / SCARP_G;
-  scarp_real Ffr = scarp_friction(crough, uj, vj, H);
+  scarp_real Ffr = scarp_friction_of(crough, uj, vj, cj);
   scarp_real S = ((pj - qj) * (pj + qj)) * s;
   scarp_real tau = dt / (fm + fp);
   scarp_real Dp = SCARP_G * (right.d - dj);
   scarp_real Dm = SCARP_G * (dj - left.d);
-  int deep = (dj > ground) & (left.d > ground) & (right.d > ground); /* & not &&: no branches */
+  int deep = (dj > ground) && (left.d > ground) && (right.d > ground);
   scarp_real A;
   scarp_real B;
 

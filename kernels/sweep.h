@@ -98,45 +98,22 @@ SCARP_FN void scarp_front_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL 
   flg[o] = (unsigned char)s.flags;
 }
 
-/* The (P, Q, v, d) a neighbour contributes to the update of a node: its own (from its post-front c, u, v)
- * if it is wet after the front, else the mirror (mp, mq, mv, md) of the node itself. Branch-free. */
-SCARP_FN scarp_pqvd scarp_neighbour(int wet, scarp_real c, scarp_real u, scarp_real v, scarp_real d,
-                                    scarp_pqvd mirror) {
-  scarp_pqvd w;
-  w.p = wet ? scarp_invariant_p(u, c) : mirror.p;
-  w.q = wet ? scarp_invariant_q(u, c) : mirror.q;
-  w.v = wet ? v : mirror.v;
-  w.d = wet ? d : mirror.d;
-  return w;
-}
-
-/* Pass 2 for an interior node (1 <= k <= n-2): the VTCS-2 update if the node is wet after the front, else its
- * post-front state carried forward. Written without branches (every load unconditional, results selected) so
- * that a loop over k vectorises; the selected values are exactly those of the branching form. */
-SCARP_FN void scarp_update_interior_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
-                                         SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
-                                         SCARP_GLOBAL const scarp_real* dep, SCARP_GLOBAL const scarp_real* ds,
-                                         SCARP_GLOBAL const scarp_real* curv, SCARP_GLOBAL scarp_real* cel,
-                                         SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_line L,
-                                         scarp_sweep_params sp, int k) {
-  scarp_index o = scarp_at(L.sbase, L.sstride, k);
-  scarp_index ol = o - L.sstride, orr = o + L.sstride;
-  scarp_index i = scarp_at(L.base, L.stride, k);
-  scarp_real cj = fc[o], uj = fu[o], vj = fv[o], dj = dep[i];
-  int wet = (flg[o] & SCARP_FLAG_WET) != 0;
-  scarp_real pj = scarp_invariant_p(uj, cj);
-  scarp_real qj = scarp_invariant_q(uj, cj);
-  scarp_pqvd mirror = scarp_mirror(pj, qj, vj, dj);
-  scarp_pqvd left = scarp_neighbour((flg[ol] & SCARP_FLAG_WET) != 0, fc[ol], fu[ol], fv[ol], dep[i - L.stride], mirror);
-  scarp_pqvd right = scarp_neighbour((flg[orr] & SCARP_FLAG_WET) != 0, fc[orr], fu[orr], fv[orr], dep[i + L.stride], mirror);
-  scarp_real fm = ds[scarp_at(L.dsbase, L.dsstride, k - 1)];
-  scarp_real fp = ds[scarp_at(L.dsbase, L.dsstride, k)];
-  scarp_real s = curv[scarp_at(L.cvbase, L.cvstride, k)];
-  scarp_pq_update r = scarp_interior_update(pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, sp.dt, sp.crough,
-                                            sp.ground);
-  cel[i] = wet ? scarp_celerity_from_pq(r.pp, r.qq) : cj; /* no positivity clip (§7.6) */
-  un[i] = wet ? scarp_velocity_from_pq(r.pp, r.qq) : uj;
-  ut[i] = wet ? r.vv : vj;
+/* The (P, Q, v, d) a neighbour contributes to the update of node k: its own if it is wet after the front,
+ * else the mirror of node k. */
+SCARP_FN scarp_pqvd scarp_neighbour(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
+                                    SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
+                                    SCARP_GLOBAL const scarp_real* dep, scarp_line L, int kn, scarp_real pj,
+                                    scarp_real qj, scarp_real vj, scarp_real dj) {
+  scarp_index o = scarp_at(L.sbase, L.sstride, kn);
+  if (flg[o] & SCARP_FLAG_WET) {
+    scarp_pqvd w;
+    w.p = scarp_invariant_p(fu[o], fc[o]);
+    w.q = scarp_invariant_q(fu[o], fc[o]);
+    w.v = fv[o];
+    w.d = dep[scarp_at(L.base, L.stride, kn)];
+    return w;
+  }
+  return scarp_mirror(pj, qj, vj, dj);
 }
 
 /* Pass 2. Node k's new state: the VTCS-2 update if 1 <= k <= n-2 and wet after the front, otherwise its
@@ -147,14 +124,27 @@ SCARP_FN void scarp_update_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL 
                                 SCARP_GLOBAL const scarp_real* curv, SCARP_GLOBAL scarp_real* cel,
                                 SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_line L,
                                 scarp_sweep_params sp, int k) {
-  if (k >= 1 && k <= L.n - 2) {
-    scarp_update_interior_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, k);
+  scarp_index o = scarp_at(L.sbase, L.sstride, k);
+  scarp_index i = scarp_at(L.base, L.stride, k);
+  scarp_real cj = fc[o], uj = fu[o], vj = fv[o];
+  if (k >= 1 && k <= L.n - 2 && (flg[o] & SCARP_FLAG_WET)) {
+    scarp_real dj = dep[i];
+    scarp_real pj = scarp_invariant_p(uj, cj);
+    scarp_real qj = scarp_invariant_q(uj, cj);
+    scarp_pqvd left = scarp_neighbour(fc, fu, fv, flg, dep, L, k - 1, pj, qj, vj, dj);
+    scarp_pqvd right = scarp_neighbour(fc, fu, fv, flg, dep, L, k + 1, pj, qj, vj, dj);
+    scarp_real fm = ds[scarp_at(L.dsbase, L.dsstride, k - 1)];
+    scarp_real fp = ds[scarp_at(L.dsbase, L.dsstride, k)];
+    scarp_real s = curv[scarp_at(L.cvbase, L.cvstride, k)];
+    scarp_pq_update r = scarp_interior_update(pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, sp.dt, sp.crough,
+                                              sp.ground);
+    cel[i] = scarp_celerity_from_pq(r.pp, r.qq); /* no positivity clip (§7.6) */
+    un[i] = scarp_velocity_from_pq(r.pp, r.qq);
+    ut[i] = r.vv;
   } else {
-    scarp_index o = scarp_at(L.sbase, L.sstride, k);
-    scarp_index i = scarp_at(L.base, L.stride, k);
-    cel[i] = fc[o];
-    un[i] = fu[o];
-    ut[i] = fv[o];
+    cel[i] = cj;
+    un[i] = uj;
+    ut[i] = vj;
   }
 }
 

@@ -1,6 +1,7 @@
 // case_file.cpp — reading and validating a `scarp run` case file (docs/case-file.md).
 #include "case_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -103,8 +104,95 @@ GridSpec read_grid(TableReader& t, const std::string& dir) {
   g.y_variable = t.text("y_variable").value_or("");
   g.zeta_variable = t.text("zeta_variable").value_or("");
   g.walls_at_depth_m = t.number("walls_at_depth_m");
+  // Overrides of [physics] for this grid (checked as [physics] checks them, once that is read).
+  g.min_flow_depth_m = t.number("min_flow_depth_m");
+  g.manning_n_squared = t.number("manning_n_squared");
+  g.still_sea_threshold_m = t.number("still_sea_threshold_m");
+  if (g.min_flow_depth_m && !(*g.min_flow_depth_m > 0))
+    t.fail("min_flow_depth_m", fmt::format("(h_min) must be > 0, found {}", *g.min_flow_depth_m));
+  if (g.manning_n_squared && !(*g.manning_n_squared >= 0))
+    t.fail("manning_n_squared", fmt::format("must be >= 0, found {}", *g.manning_n_squared));
+  if (g.still_sea_threshold_m && !(*g.still_sea_threshold_m >= 0))
+    t.fail("still_sea_threshold_m", fmt::format("must be >= 0, found {}", *g.still_sea_threshold_m));
   t.finish();
   return g;
+}
+
+[[noreturn]] void fail_at(const Case& c, const std::string& key, const std::string& message) {
+  throw Error(c.where(key) + " " + message);
+}
+
+// The names of the grids, for messages: "a", "b", "c".
+std::string grid_names(const std::vector<GridSpec>& grids) {
+  std::string list;
+  for (const auto& g : grids) list += (list.empty() ? "\"" : ", \"") + g.name + "\"";
+  return list;
+}
+
+// Puts c.grids in tree order (the root first, then every grid after its parent, otherwise in the file's order)
+// and resolves parent_index and the step ratios. Errors: no root or two roots, an unknown parent, a cycle, a
+// time step that does not divide the parent's.
+void resolve_nest_tree(Case& c) {
+  std::vector<GridSpec> in = std::move(c.grids), out;
+  const GridSpec* root = nullptr;
+  for (const auto& g : in) {
+    if (!g.parent.empty()) continue;
+    if (root)
+      fail_at(c, g.key + ".parent",
+              fmt::format("is missing, as on {} (\"{}\"): a case has one root grid; name the parent of each nested "
+                          "grid",
+                          root->key, root->name));
+    root = &g;
+  }
+  for (const auto& g : in) {
+    if (g.parent.empty()) continue;
+    if (g.parent == g.name) fail_at(c, g.key + ".parent", fmt::format("= \"{}\" is the grid itself", g.parent));
+    const bool known = std::any_of(in.begin(), in.end(), [&](const GridSpec& p) { return p.name == g.parent; });
+    if (!known)
+      fail_at(c, g.key + ".parent", fmt::format("= \"{}\" names no grid (the grids are {})", g.parent, grid_names(in)));
+  }
+  if (!root) {  // every grid has a known parent: they form cycles
+    const GridSpec& g = in.front();
+    fail_at(c, g.key + ".parent",
+            fmt::format("= \"{}\": the parents form a cycle and no grid is the root (the one without 'parent')",
+                        g.parent));
+  }
+  auto index_of = [&](const std::string& name) {
+    for (size_t k = 0; k < out.size(); ++k)
+      if (out[k].name == name) return static_cast<int>(k);
+    return -1;
+  };
+  std::vector<bool> placed(in.size(), false);
+  for (bool progress = true; progress;) {  // each pass places the grids whose parent is placed
+    progress = false;
+    for (size_t k = 0; k < in.size(); ++k) {
+      if (placed[k]) continue;
+      const int parent = in[k].parent.empty() ? -1 : index_of(in[k].parent);
+      if (!in[k].parent.empty() && parent < 0) continue;
+      out.push_back(in[k]);
+      out.back().parent_index = parent;
+      placed[k] = progress = true;
+    }
+  }
+  for (size_t k = 0; k < in.size(); ++k)
+    if (!placed[k])  // its chain of parents never reaches the root
+      fail_at(c, in[k].key + ".parent",
+              fmt::format("= \"{}\": the parents form a cycle that does not reach the root grid \"{}\"",
+                          in[k].parent, root->name));
+  for (auto& g : out) {
+    if (g.parent_index < 0) continue;
+    const GridSpec& p = out[static_cast<size_t>(g.parent_index)];
+    const double r = p.time_step_s / g.time_step_s;  // the test of NestTree
+    const long n = std::lround(r);
+    if (n < 1 || std::fabs(r - static_cast<double>(n)) > 1e-9 * r)
+      fail_at(c, g.key + ".time_step_s",
+              fmt::format("= {} s does not divide the time step of its parent \"{}\" ({} s): a nested grid takes a "
+                          "whole number of steps per parent step",
+                          g.time_step_s, p.name, p.time_step_s));
+    g.steps_per_parent_step = n;
+    g.steps_per_root_step = p.steps_per_root_step * n;
+  }
+  c.grids = std::move(out);
 }
 
 std::optional<FieldSource> read_field(TableReader& initial, const std::string& key, const std::string& dir) {
@@ -129,6 +217,7 @@ GaugeSpec read_gauge(TableReader& t, int number) {
   g.y = t.number("y");
   g.i = t.integer("i");
   g.j = t.integer("j");
+  g.grid = t.text("grid").value_or("");
   if ((g.x || g.y) && (g.i || g.j))
     t.fail(g.x ? "x" : "y", "and node indices i, j are both given: place a gauge by coordinates or by indices");
   if (!g.x && !g.i) t.fail("x", "is missing: a gauge needs coordinates x (and y) or node indices i (and j)");
@@ -196,12 +285,8 @@ Case read_case(const std::string& path) {
     if (!names.insert(c.grids.back().name).second)
       g.fail("name", fmt::format("= \"{}\" is the name of an earlier grid too", c.grids.back().name));
   }
-  if (!c.grids.front().parent.empty())
-    grid_tables.front().fail("parent", "is set on the first grid, which is the root grid of the case");
-  if (c.grids.size() > 1)
-    grid_tables[1].fail("", "is a second grid: nested grids ([[grid]] tables with a parent) come with issue 5; "
-                            "for now a case has one grid");
-  const double dt = c.grids.front().time_step_s;
+  resolve_nest_tree(c);
+  const double dt = c.grids.front().time_step_s;  // the root's
 
   auto run = top.table("run");
   if (!run) throw Error(path + ": no [run] table: give [run] steps or duration_s");
@@ -230,6 +315,9 @@ Case read_case(const std::string& path) {
   c.manning_n_squared = non_negative(*physics, "manning_n_squared", 0.0);
   c.still_sea_threshold_m = non_negative(*physics, "still_sea_threshold_m", 0.0);
   physics->finish();
+  for (auto& g : c.grids)
+    g.physics = {g.min_flow_depth_m.value_or(c.min_flow_depth_m), g.manning_n_squared.value_or(c.manning_n_squared),
+                 g.still_sea_threshold_m.value_or(c.still_sea_threshold_m)};
 
   if (auto initial = top.table("initial")) {
     c.surface_deformation = read_field(*initial, "surface_deformation", c.dir);
@@ -259,6 +347,12 @@ Case read_case(const std::string& path) {
     c.gauges.push_back(read_gauge(gauge_tables[k], static_cast<int>(k + 1)));
     if (!names.insert(c.gauges.back().name).second)
       gauge_tables[k].fail("name", fmt::format("= \"{}\" is the name of an earlier gauge too", c.gauges.back().name));
+    GaugeSpec& g = c.gauges.back();
+    g.grid_index = -1;
+    for (size_t n = 0; n < c.grids.size(); ++n)
+      if (g.grid.empty() ? c.grids[n].parent_index < 0 : c.grids[n].name == g.grid) g.grid_index = static_cast<int>(n);
+    if (g.grid_index < 0)
+      gauge_tables[k].fail("grid", fmt::format("= \"{}\" names no grid (the grids are {})", g.grid, grid_names(c.grids)));
   }
 
   if (auto r = top.table("reference")) {

@@ -27,13 +27,28 @@ struct FieldSource {
   std::string time_variable;  // time coordinate (3-D variables); "" = the one of its first dimension
 };
 
+// The physics of one grid: [physics], with the grid's own overrides.
+struct GridPhysics {
+  double min_flow_depth_m = 0;       // h_min, m (> 0): dry at or below, and the flooding cushion
+  double manning_n_squared = 0;      // friction coefficient n^2 of g n^2 u|U| / h^(3/2), s^2 m^(-2/3) (>= 0)
+  double still_sea_threshold_m = 0;  // this grid's boundary input starts at its first record with max |eta| >= this, m
+};
+
 // One [[grid]] table.
 struct GridSpec {
-  std::string key;                          // "grid[1]"
+  std::string key;                          // "grid[1]" (its place in the file, for messages)
   std::string name;                         // used in output file names; default: the grid file's stem
   std::string file;                         // NetCDF grid file, resolved
-  std::string parent;                       // "" for the root grid (nested grids: a later issue)
-  double time_step_s = 0;                   // time step, s (> 0)
+  std::string parent;                       // the parent grid's name; "" for the root grid
+  double time_step_s = 0;                   // time step, s (> 0); a nested grid's divides its parent's
+  // Per-grid overrides of [physics] as given (unset: the [physics] value), and the values that apply.
+  std::optional<double> min_flow_depth_m, manning_n_squared, still_sea_threshold_m;
+  GridPhysics physics;
+  // The nest tree, resolved by read_case: Case::grids is in tree order (the root first, every parent before
+  // its children).
+  int parent_index = -1;                    // index of the parent in Case::grids; -1 for the root
+  long steps_per_parent_step = 1;           // parent time step / time step (1 for the root)
+  long steps_per_root_step = 1;             // root time step / time step: output cadences are multiplied by it
   std::string coordinates;                  // "cartesian", "spherical", or "" = from the x coordinate's units
   std::string depth_variable;               // "" = found by standard_name, then by name
   std::string depth_positive;               // "down" (depth), "up" (elevation), or "" = from the variable
@@ -48,8 +63,12 @@ struct GaugeSpec {
   std::string name;            // default: "gauge<N>"
   std::optional<double> x, y;  // m or degrees (as the grid); y may be left out on a grid of one row
   std::optional<long> i, j;    // 1-based node indices; j may be left out on a grid of one row
+  std::string grid;            // the name of the grid it records; "" = the root grid
+  int grid_index = 0;          // that grid's index in Case::grids (resolved by read_case)
 };
 
+// The cadences are in steps of the root grid; a nested grid's are N times its steps_per_root_step, the same
+// simulated interval.
 struct OutputSpec {
   std::string directory;                     // resolved; "" = "<case file stem>-output" in the current directory
   long frames_every_steps = 0;               // sea-state frames: at the start and every N steps
@@ -69,10 +88,11 @@ struct Case {
   std::string title;                // free text (NetCDF global attribute, log)
   long steps = 0;                   // time steps of the root grid
   std::string event_start;          // model time 0 as "YYYY-MM-DD hh:mm:ss" (UTC), the "seconds since" of outputs
-  double min_flow_depth_m = 0;      // h_min, m (> 0): dry at or below, and the flooding cushion
-  double manning_n_squared = 0;     // friction coefficient n^2 of g n^2 u|U| / h^(3/2), s^2 m^(-2/3) (>= 0)
-  double still_sea_threshold_m = 0; // boundary input starts at the first record with max |eta| >= this, m
-  std::vector<GridSpec> grids;      // [[grid]]: exactly one for now
+  double min_flow_depth_m = 0;      // [physics]: the defaults of every grid's GridPhysics
+  double manning_n_squared = 0;
+  double still_sea_threshold_m = 0;
+  std::vector<GridSpec> grids;      // [[grid]] in tree order: grids[0] is the root, parents before children
+  // The initial fields apply to every grid (each interpolates them onto its nodes); [boundary] forces the root.
   std::optional<FieldSource> surface_deformation;  // eta0 added to the sea surface, m
   std::optional<FieldSource> bottom_deformation;   // bottom uplift eta0 (the surface moves with it), m
   std::optional<FieldSource> u_velocity;           // initial velocity along x / east, m/s

@@ -79,8 +79,9 @@ std::string convert_cliffs(const ConvertOptions& opt) {
   const CliffsParams P = read_cliffs_params(a[4]);
   if (!P.children.empty())
     throw Error(P.file + ": " + std::to_string(P.children.size()) +
-                " nested grid(s): nesting in native mode comes with issue 5; convert each grid's parameter file "
-                "on its own");
+                " nested grid(s): convert-cliffs converts one grid; convert each grid's parameter file on its own "
+                "and join them as [[grid]] tables naming their 'parent' (docs/case-file.md, Nested grids; "
+                "cases/bp09.toml is an example)");
   const std::string case_path = opt.case_path.empty() ? casetitle + ".toml" : opt.case_path;
   const fs::path case_dir = fs::absolute(case_path).parent_path();
   // Paths relative to the case file, unless the two have nothing but the root in common.

@@ -1,5 +1,6 @@
 // native_run.cpp — the program flow of `scarp run`: the start-up of numerics.md §6.1 from a TOML case, the time
-// loop of §6.2 with CF outputs on their cadences, the mass balance and the summary.
+// loop of §6.2 for a tree of one-way nested grids (NestTree, §10, §15; a single grid is a tree of one), with CF
+// outputs per grid on their cadences, the mass balance and the summary.
 #include "native_run.hpp"
 
 #include <omp.h>
@@ -17,6 +18,7 @@
 
 #include "../../kernels/portable.h"
 #include "../case_setup.hpp"
+#include "../nesting.hpp"
 #include "../progress.hpp"
 #include "../solver.hpp"
 #include "case_file.hpp"
@@ -32,8 +34,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // The boundary input of [boundary]: west/east for a grid with an x-sweep, south/north with a y-sweep.
-std::optional<BoundaryInput> read_boundary(const Case& c, const Grid& grid) {
-  if (!c.has_boundary) return std::nullopt;
+std::shared_ptr<BoundaryInput> read_boundary(const Case& c, const Grid& grid) {
+  if (!c.has_boundary) return nullptr;
   const bool sweeps[4] = {grid.nx > 2, grid.nx > 2, grid.ny > 2, grid.ny > 2};
   for (size_t s = 0; s < 4; ++s) {
     const std::string key = std::string("boundary.") + kBoundarySides[s];
@@ -48,15 +50,15 @@ std::optional<BoundaryInput> read_boundary(const Case& c, const Grid& grid) {
       throw CaseError(fmt::format("{} {}: cannot find the file", c.where(key), file));
   }
   try {
-    return std::optional<BoundaryInput>(std::in_place, c.boundary_files, grid, c.still_sea_threshold_m,
-                                        "the [boundary] files");
+    return std::make_shared<BoundaryInput>(c.boundary_files, grid, c.grids.front().physics.still_sea_threshold_m,
+                                           "the [boundary] files");
   } catch (const Error& e) {
     throw CaseError(c.where("boundary") + " " + e.what());
   }
 }
 
-// The gauges of [[gauge]] at their nodes: the nearest node to (x, y), or the node (i, j).
-std::vector<GaugeNode> place_gauges(const Case& c, const Grid& grid) {
+// The gauges of [[gauge]] on grid number `grid_index` at their nodes: the nearest node to (x, y), or the node (i, j).
+std::vector<GaugeNode> place_gauges(const Case& c, int grid_index, const Grid& grid) {
   auto nearest = [&](const std::string& key, const std::vector<double>& axis, double v, const char* name) {
     const double span = axis.back() - axis.front();
     if (v < axis.front() - 1e-9 * span || v > axis.back() + 1e-9 * span)
@@ -74,6 +76,7 @@ std::vector<GaugeNode> place_gauges(const Case& c, const Grid& grid) {
   };
   std::vector<GaugeNode> nodes;
   for (const auto& g : c.gauges) {
+    if (g.grid_index != grid_index) continue;
     GaugeNode n;
     n.name = g.name;
     if (g.x) {
@@ -94,36 +97,73 @@ std::vector<GaugeNode> place_gauges(const Case& c, const Grid& grid) {
   return nodes;
 }
 
+// One grid of the run as read, checked before any output exists.
+struct GridInputs {
+  const GridSpec* spec = nullptr;          // in RunInputs::c
+  Grid grid;                               // walls applied, and the bottom deformation
+  GridReport report;
+  State initial;                           // the initial state (§4.2), given to the grid when it starts
+  CourantNumber courant;                   // the largest at the start
+  std::vector<GaugeNode> gauges;           // the gauges placed in this grid
+  std::vector<std::string> frame_variables;
+};
+
 // Everything a run reads, checked before any output exists.
 struct RunInputs {
   Case c;
-  Grid grid;                               // walls applied, and the bottom deformation
-  GridReport grid_report;
-  std::optional<BoundaryInput> boundary;
+  std::vector<GridInputs> grids;           // as c.grids: the root first, every parent before its children
+  std::shared_ptr<BoundaryInput> boundary; // [boundary], forcing the root; null if none
   const FieldSource* eta_spec = nullptr;   // surface or bottom deformation (in c)
   std::optional<InitialSource> eta, u, v;  // the initial fields on their lattices
   double t0 = 0;                           // model time at the start, s
-  State initial;                           // the initial state (§4.2)
-  CourantNumber courant;                   // the largest at the start
-  std::vector<GaugeNode> gauges;
-  std::vector<std::string> frame_variables;
   std::string directory;                   // output directory
 };
+
+// The checks of a nested grid against its parent that need the grid files (NestTree makes them too, but
+// without naming the case file and the key).
+void check_nesting(const Case& c, const GridInputs& child, const GridInputs& parent) {
+  const GridSpec& s = *child.spec;
+  const Grid &g = child.grid, &p = parent.grid;
+  const std::string where = c.where(s.key + ".parent");
+  if (g.nx < 3 || g.ny < 3 || p.nx < 3 || p.ny < 3)
+    throw CaseError(fmt::format("{} = \"{}\": nesting needs 2-D grids (3 nodes or more along x and y); grid \"{}\" "
+                                "has {} x {} nodes and its parent {} x {}",
+                                where, s.parent, s.name, g.nx, g.ny, p.nx, p.ny));
+  if (g.spherical != p.spherical)
+    throw CaseError(fmt::format("{} = \"{}\": grid \"{}\" is {} but its parent is {}: a nested grid uses its "
+                                "parent's coordinates",
+                                where, s.parent, s.name, g.spherical ? "spherical" : "Cartesian",
+                                p.spherical ? "spherical" : "Cartesian"));
+  // §10.2: the child's outermost nodes lie within the parent's lattice.
+  if (g.x.front() < p.x.front() || g.x.back() > p.x.back() || g.y.front() < p.y.front() || g.y.back() > p.y.back())
+    throw CaseError(fmt::format("{} = \"{}\": grid \"{}\" ({} {} .. {}, {} {} .. {}) is not inside its parent ({} .. {}, "
+                                "{} .. {})",
+                                where, s.parent, s.name, g.spherical ? "lon" : "x", g.x.front(), g.x.back(),
+                                g.spherical ? "lat" : "y", g.y.front(), g.y.back(), p.x.front(), p.x.back(),
+                                p.y.front(), p.y.back()));
+}
 
 RunInputs read_inputs(const RunOptions& opt) {
   RunInputs in;
   in.c = read_case(opt.case_path);
   const Case& c = in.c;
-  const GridSpec& spec = c.grids.front();
-  in.grid = read_grid_file(spec, c, in.grid_report);
-  if (spec.walls_at_depth_m) apply_walls(in.grid, *spec.walls_at_depth_m);  // §3.3, before the initial conditions
-  in.boundary = read_boundary(c, in.grid);
+  in.grids.resize(c.grids.size());
+  for (size_t n = 0; n < c.grids.size(); ++n) {
+    GridInputs& g = in.grids[n];
+    g.spec = &c.grids[n];
+    g.grid = read_grid_file(*g.spec, c, g.report);
+    if (g.spec->walls_at_depth_m) apply_walls(g.grid, *g.spec->walls_at_depth_m);  // §3.3, before the ICs
+    if (g.spec->parent_index >= 0) check_nesting(c, g, in.grids[static_cast<size_t>(g.spec->parent_index)]);
+  }
+  const Grid& root = in.grids.front().grid;
+  in.boundary = read_boundary(c, root);
   const std::optional<double> t_start =
       in.boundary ? std::optional<double>(in.boundary->start_time()) : std::nullopt;
   in.eta_spec = c.surface_deformation ? &*c.surface_deformation : c.bottom_deformation ? &*c.bottom_deformation : nullptr;
-  if (in.eta_spec) in.eta = read_initial_source(*in.eta_spec, c, t_start, in.grid.spherical);
-  if (c.u_velocity) in.u = read_initial_source(*c.u_velocity, c, t_start, in.grid.spherical);
-  if (c.v_velocity) in.v = read_initial_source(*c.v_velocity, c, t_start, in.grid.spherical);
+  // Every grid uses the same coordinates (check_nesting): the root's decide what the fields must be in.
+  if (in.eta_spec) in.eta = read_initial_source(*in.eta_spec, c, t_start, root.spherical);
+  if (c.u_velocity) in.u = read_initial_source(*c.u_velocity, c, t_start, root.spherical);
+  if (c.v_velocity) in.v = read_initial_source(*c.v_velocity, c, t_start, root.spherical);
   // Start time (§6.1 step 7): the boundary start, else the first record of the primary field (eta, u, v).
   const InitialSource* primary = in.eta ? &*in.eta : in.u ? &*in.u : in.v ? &*in.v : nullptr;
   if (in.boundary)
@@ -136,19 +176,22 @@ RunInputs read_inputs(const RunOptions& opt) {
   if (in.u) fields.u = {&in.u->lattice, &in.u->values};
   if (in.v) fields.v = {&in.v->lattice, &in.v->values};
   fields.bottom_deformation = c.bottom_deformation.has_value();
-  in.initial = initial_state(in.grid, fields, c.min_flow_depth_m);  // §4.2 (may change grid.dep)
-
-  const SweepGeometry geometry = make_geometry(in.grid, spec.time_step_s, c.min_flow_depth_m, c.manning_n_squared);
-  in.courant = max_courant_number(in.grid, geometry, in.initial, std::sqrt(SCARP_G * c.min_flow_depth_m));
-  require_courant_at_most_one(in.courant, in.grid, spec.time_step_s, c.where(spec.key + ".time_step_s"));
-  in.gauges = place_gauges(c, in.grid);
-
-  if (c.output.frame_variables) {
-    in.frame_variables = *c.output.frame_variables;
-  } else {
-    in.frame_variables.push_back("eta");
-    if (in.grid.nx > 2) in.frame_variables.push_back("u");
-    if (in.grid.ny > 2) in.frame_variables.push_back("v");
+  for (GridInputs& g : in.grids) {
+    const GridSpec& spec = *g.spec;
+    const GridPhysics& ph = spec.physics;
+    // §4.2 (may change grid.dep). A nested grid gets the same fields (the same record) when it starts later.
+    g.initial = initial_state(g.grid, fields, ph.min_flow_depth_m);
+    const SweepGeometry geometry = make_geometry(g.grid, spec.time_step_s, ph.min_flow_depth_m, ph.manning_n_squared);
+    g.courant = max_courant_number(g.grid, geometry, g.initial, std::sqrt(SCARP_G * ph.min_flow_depth_m));
+    require_courant_at_most_one(g.courant, g.grid, spec.time_step_s, c.where(spec.key + ".time_step_s"));
+    g.gauges = place_gauges(c, static_cast<int>(&g - in.grids.data()), g.grid);
+    if (c.output.frame_variables) {
+      g.frame_variables = *c.output.frame_variables;
+    } else {
+      g.frame_variables.push_back("eta");
+      if (g.grid.nx > 2) g.frame_variables.push_back("u");
+      if (g.grid.ny > 2) g.frame_variables.push_back("v");
+    }
   }
   in.directory = !opt.out_dir.empty()            ? opt.out_dir
                  : !c.output.directory.empty() ? c.output.directory
@@ -156,28 +199,49 @@ RunInputs read_inputs(const RunOptions& opt) {
   return in;
 }
 
-// The log's account of the inputs: what was read, how, and what the run will do.
-void log_inputs(std::ostream& log, const RunInputs& in, Solver& solver) {
-  const Case& c = in.c;
-  const GridSpec& spec = c.grids.front();
-  const Grid& grid = in.grid;
-  const GridReport& r = in.grid_report;
-  log << "scarp " << SCARP_VERSION << " (native mode), started " << local_time_text() << "\n";
-  log << "case " << c.path << (c.title.empty() ? "" : ": " + c.title) << "\n";
-  log << fmt::format("backend {}, threads {}\n", solver.backend().name(), omp_get_max_threads());
+// The log's account of one grid: what was read, how, and how it runs.
+void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const SweepGeometry& geometry) {
+  const GridSpec& spec = *g.spec;
+  const Grid& grid = g.grid;
+  const GridReport& r = g.report;
   log << fmt::format("grid '{}': {} ({} x {} nodes, {}; coordinates from {}); depth '{}' (found by {}{}), x '{}', "
                      "y '{}'\n",
                      spec.name, grid.path, grid.nx, grid.ny, grid.spherical ? "spherical" : "Cartesian",
                      r.coordinates_from, r.depth_variable, r.depth_found_by,
                      r.depth_is_elevation ? ", an elevation: negated" : "", r.x_variable, r.y_variable);
-  const auto [s1lo, s1hi] = value_range(solver.geometry().s1);
-  const auto [s2lo, s2hi] = value_range(solver.geometry().s2);
+  if (spec.parent_index >= 0)
+    log << fmt::format("  nested in '{}': {} steps per parent step, {} per root step\n", spec.parent,
+                       spec.steps_per_parent_step, spec.steps_per_root_step);
+  const auto [s1lo, s1hi] = value_range(geometry.s1);
+  const auto [s2lo, s2hi] = value_range(geometry.s2);
   const auto [dlo, dhi] = value_range(grid.dep);
-  log << fmt::format("x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m, depth {:.8g} .. {:.8g} m{}\n", s1lo,
+  log << fmt::format("  x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m, depth {:.8g} .. {:.8g} m{}\n", s1lo,
                      s1hi, s2lo, s2hi, dlo, dhi,
                      spec.walls_at_depth_m ? fmt::format(" (walls at depth <= {} m)", *spec.walls_at_depth_m) : "");
-  log << fmt::format("dt {} s, {} steps, h_min {} m, manning_n_squared {}, still-sea threshold {} m\n",
-                     spec.time_step_s, c.steps, c.min_flow_depth_m, c.manning_n_squared, c.still_sea_threshold_m);
+  const GridPhysics& ph = spec.physics;
+  log << fmt::format("  dt {} s, h_min {} m, manning_n_squared {}, still-sea threshold {} m; largest Courant number "
+                     "at the start {:.4g}\n",
+                     spec.time_step_s, ph.min_flow_depth_m, ph.manning_n_squared, ph.still_sea_threshold_m,
+                     g.courant.value);
+  for (const auto& n : g.gauges)
+    log << fmt::format("  gauge '{}' at node ({}, {}): x = {}, y = {}, depth {} m\n", n.name, n.i + 1, n.j + 1,
+                       grid.x[static_cast<size_t>(n.i)], grid.y[static_cast<size_t>(n.j)], grid.dep[grid.at(n.i, n.j)]);
+  const long r_root = spec.steps_per_root_step;
+  const OutputSpec& o = c.output;
+  log << fmt::format("  frames every {} steps ({}), maxima every {} steps, gauges every {} steps, arrival checked every "
+                     "{} steps\n",
+                     o.frames_every_steps * r_root, fmt::join(g.frame_variables, ", "), o.maxima_every_steps * r_root,
+                     o.gauges_every_steps * r_root, o.arrival_every_steps * r_root);
+}
+
+// The log's account of the inputs.
+void log_inputs(std::ostream& log, const RunInputs& in, NestTree& tree) {
+  const Case& c = in.c;
+  log << "scarp " << SCARP_VERSION << " (native mode), started " << local_time_text() << "\n";
+  log << "case " << c.path << (c.title.empty() ? "" : ": " + c.title) << "\n";
+  log << fmt::format("backend {}, threads {}; {} grid{}, {} steps of the root grid\n", tree.solver(0).backend().name(),
+                     omp_get_max_threads(), in.grids.size(), in.grids.size() > 1 ? "s" : "", c.steps);
+  for (size_t g = 0; g < in.grids.size(); ++g) log_grid(log, c, in.grids[g], tree.solver(static_cast<int>(g)).geometry());
   auto log_source = [&](const char* what, const FieldSource* s, const std::optional<InitialSource>& src) {
     if (!src) return;
     log << fmt::format("{} {} '{}': {} x {} points, min {:.8g}, max {:.8g}", what, s->file, src->variable,
@@ -195,19 +259,12 @@ void log_inputs(std::ostream& log, const RunInputs& in, Solver& solver) {
     log << fmt::format("boundary threshold reached at record {} of {}: the run starts at t = {} s\n",
                        in.boundary->start_record() + 1, in.boundary->records(), in.boundary->start_time());
   }
-  log << fmt::format("start at t = {} s ({} + {} s); largest Courant number {:.4g}\n", in.t0, c.event_start, in.t0,
-                     in.courant.value);
-  for (const auto& g : in.gauges)
-    log << fmt::format("gauge '{}' at node ({}, {}): x = {}, y = {}, depth {} m\n", g.name, g.i + 1, g.j + 1,
-                       grid.x[static_cast<size_t>(g.i)], grid.y[static_cast<size_t>(g.j)], grid.dep[grid.at(g.i, g.j)]);
-  log << fmt::format("frames every {} steps ({}), maxima every {} steps, gauges every {} steps, arrival threshold {} m "
-                     "checked every {} steps\n",
-                     c.output.frames_every_steps, fmt::join(in.frame_variables, ", "), c.output.maxima_every_steps,
-                     c.output.gauges_every_steps, c.output.arrival_threshold_m, c.output.arrival_every_steps);
+  log << fmt::format("start at t = {} s ({} + {} s); arrival threshold {} m\n", in.t0, c.event_start, in.t0,
+                     c.output.arrival_threshold_m);
 }
 
 // The maximum runup: the highest max elevation on flooded land (depth <= 0), else on any node ever wet.
-void find_runup(const Grid& grid, const State& s, double celmin, RunSummary& summary) {
+void find_runup(const Grid& grid, const State& s, double celmin, GridSummary& summary) {
   double best = -INFINITY;
   for (int pass = 0; pass < 2 && !summary.land_flooded; ++pass) {  // land first, then any wet node
     for (size_t k = 0; k < grid.size(); ++k) {
@@ -227,37 +284,70 @@ void find_runup(const Grid& grid, const State& s, double celmin, RunSummary& sum
 double relative_change(double from, double to) { return from > 0 ? (to - from) / from : 0.0; }
 
 // The first node where the state is not finite, as an error message; "" if all is finite.
-std::string non_finite(const RunInputs& in, const State& s, double t) {
-  const Grid& g = in.grid;
+std::string non_finite(const RunInputs& in, const GridSpec& spec, const Grid& g, const State& s, double t) {
   for (size_t k = 0; k < g.size(); ++k)
     if (!std::isfinite(s.cel[k]) || !std::isfinite(s.xvel[k]) || !std::isfinite(s.yvel[k]))
-      return fmt::format("{}: the solution is not finite at t = {} s at node ({}, {}) (x = {}, y = {}, depth {} m): the "
+      return fmt::format("{}: the solution is not finite at t = {} s at node ({}, {}) (x = {}, y = {}, depth {} m){}: the "
                          "run stopped there, with its outputs so far in {}; a smaller '{}.time_step_s' or a larger "
                          "'physics.min_flow_depth_m', or less friction, may help",
                          in.c.path, t, k % g.x.size() + 1, k / g.x.size() + 1, g.x[k % g.x.size()],
-                         g.y[k / g.x.size()], g.dep[k], in.directory, in.c.grids.front().key);
+                         g.y[k / g.x.size()], g.dep[k], in.grids.size() > 1 ? " of grid '" + spec.name + "'" : "",
+                         in.directory, spec.key);
   return "";
 }
+
+// The nest tree of the inputs. The initial states move into it (each is needed once, when its grid starts).
+std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
+  std::vector<NestTree::GridSetup> setups;
+  for (GridInputs& g : in.grids) {
+    const GridSpec& spec = *g.spec;
+    NestTree::GridSetup s;
+    s.name = spec.name;
+    s.grid = g.grid;
+    s.parent = spec.parent_index;
+    s.dt = spec.time_step_s;
+    s.ground = spec.physics.min_flow_depth_m;
+    s.crough = spec.physics.manning_n_squared;
+    s.cuke = spec.physics.still_sea_threshold_m;
+    s.backend = opt.backend;
+    s.backend_options = opt.backend_options;
+    s.initial_state = [&g](double) { return std::move(g.initial); };
+    setups.push_back(std::move(s));
+  }
+  setups.front().file_input = in.boundary;
+  try {
+    return std::make_unique<NestTree>(std::move(setups), in.t0);
+  } catch (const Error& e) {  // check_nesting and read_case made NestTree's checks already: this is a safety net
+    throw CaseError(in.c.path + ": " + e.what());
+  }
+}
+
+// The outputs of one grid and what they track.
+struct GridOutputs {
+  std::unique_ptr<FramesWriter> frames;
+  std::unique_ptr<MaximaWriter> maxima;
+  std::unique_ptr<GaugesWriter> gauges;  // null: no gauge in this grid
+  std::unique_ptr<ArrivalTracker> arrival;
+  // Cadences in this grid's steps: the case's (in root steps) times its steps per root step.
+  long frames_every = 1, maxima_every = 1, gauges_every = 1, arrival_every = 1;
+  // This grid's steps from the run's start to its own start: output times are the same on every grid because
+  // the cadences count steps from the run's start.
+  long step_offset = 0;
+  double volume_start = 0;
+};
 
 }  // namespace
 
 RunSummary run_case(const RunOptions& opt) {
   RunInputs in = read_inputs(opt);  // every check of the inputs, before any output exists
   const Case& c = in.c;
-  const GridSpec& spec = c.grids.front();
-  const Grid& grid = in.grid;
-  Solver solver(grid, spec.time_step_s, c.min_flow_depth_m, c.manning_n_squared, opt.backend, opt.backend_options);
-  const double celmin = solver.celmin();
-  solver.set_state(in.initial);
+  std::unique_ptr<NestTree> tree_owner = make_tree(in, opt);
+  NestTree& tree = *tree_owner;
+  const int n_grids = tree.size();
 
   RunSummary summary;
   summary.case_path = c.path;
   summary.title = c.title;
-  summary.grid_name = spec.name;
-  summary.nx = grid.nx;
-  summary.ny = grid.ny;
-  summary.spherical = grid.spherical;
-  summary.dt = spec.time_step_s;
   summary.directory = in.directory;
   summary.reference_runup_m = c.reference_max_runup_m.value_or(0.0);
   summary.reference_description = c.reference_description;
@@ -275,25 +365,62 @@ RunSummary run_case(const RunOptions& opt) {
   const std::string log_path = files.add("log.txt");
   std::ofstream log(log_path);
   if (!log) throw Error(log_path + ": cannot create the log");
-  log_inputs(log, in, solver);
+  log_inputs(log, in, tree);
   {
-    FramesWriter frames(files.add(spec.name + "_frames.nc"), grid, in.frame_variables, c.output.subsample_x,
-                        c.output.subsample_y, cf);
-    MaximaWriter maxima(files.add(spec.name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
-    std::unique_ptr<GaugesWriter> gauges;
-    if (!in.gauges.empty())
-      gauges = std::make_unique<GaugesWriter>(files.add(spec.name + "_gauges.nc"), grid, in.gauges, cf);
-    ArrivalTracker arrival(grid.size(), c.output.arrival_threshold_m);
+    std::vector<GridOutputs> out(static_cast<size_t>(n_grids));
+    for (int g = 0; g < n_grids; ++g) {
+      const GridInputs& gi = in.grids[static_cast<size_t>(g)];
+      const Grid& grid = tree.grid(g);
+      const std::string& name = gi.spec->name;
+      GridOutputs& o = out[static_cast<size_t>(g)];
+      o.frames = std::make_unique<FramesWriter>(files.add(name + "_frames.nc"), grid, gi.frame_variables,
+                                                c.output.subsample_x, c.output.subsample_y, cf);
+      o.maxima = std::make_unique<MaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
+      if (!gi.gauges.empty())
+        o.gauges = std::make_unique<GaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
+      o.arrival = std::make_unique<ArrivalTracker>(grid.size(), c.output.arrival_threshold_m);
+      const long r = gi.spec->steps_per_root_step;
+      o.frames_every = c.output.frames_every_steps * r;
+      o.maxima_every = c.output.maxima_every_steps * r;
+      o.gauges_every = c.output.gauges_every_steps * r;
+      o.arrival_every = c.output.arrival_every_steps * r;
+    }
 
-    const double volume_start = water_volume(grid, solver.state(), celmin);
-    auto write_frame = [&](double t) {  // a frame, its mass balance in the file and the log, a finiteness check
-      const State& now = solver.state();
-      blow_up = non_finite(in, now, t);
-      const double volume = water_volume(grid, now, celmin);
-      frames.write(t, now, celmin, volume);
-      log << fmt::format("frame {} at t = {} s: water volume {:.10g} (relative change since the start {:.3e})\n",
-                         frames.records(), t, volume, relative_change(volume_start, volume));
+    auto write_frame = [&](int g, double t) {  // a frame, its mass balance in the file and the log, a finiteness check
+      GridOutputs& o = out[static_cast<size_t>(g)];
+      const State& now = tree.solver(g).state();
+      const GridSpec& spec = *in.grids[static_cast<size_t>(g)].spec;
+      if (blow_up.empty()) blow_up = non_finite(in, spec, tree.grid(g), now, t);
+      const double volume = water_volume(tree.grid(g), now, tree.solver(g).celmin());
+      o.frames->write(t, now, tree.solver(g).celmin(), volume);
+      log << fmt::format("{}frame {} at t = {} s: water volume {:.10g} (relative change since its start {:.3e})\n",
+                         n_grids > 1 ? "grid '" + spec.name + "' " : "", o.frames->records(), t, volume,
+                         relative_change(o.volume_start, volume));
     };
+    // After grid g starts (step 0) and after each of its steps: the outputs on their cadences.
+    tree.set_step_hook([&](int g, long step, double t) {
+      GridOutputs& o = out[static_cast<size_t>(g)];
+      const double celmin = tree.solver(g).celmin();
+      const State& now = tree.solver(g).state();
+      if (step == 0) {
+        if (tree.parent(g) >= 0) {
+          // A nested grid starts at a step of its parent (its boundary input's start record), a whole number of
+          // its own steps after the run's start.
+          o.step_offset = std::lround((t - in.t0) / in.grids[static_cast<size_t>(g)].spec->time_step_s);
+          log << fmt::format("grid '{}' starts at t = {} s: the wave reached it\n", tree.name(g), t);
+        }
+        o.volume_start = water_volume(tree.grid(g), now, celmin);
+        write_frame(g, t);
+        if (o.gauges) o.gauges->write(t, now, celmin);
+        o.arrival->update(t, now, celmin);
+        return;
+      }
+      const long n = o.step_offset + step;  // steps since the run's start
+      if (n % o.arrival_every == 0) o.arrival->update(t, now, celmin);
+      if (n % o.frames_every == 0) write_frame(g, t);
+      if (o.gauges && n % o.gauges_every == 0) o.gauges->write(t, now, celmin);
+      if (n % o.maxima_every == 0) o.maxima->write(now, celmin, *o.arrival);
+    });
     // Files are synced (readable even if the program is killed) after each maxima rewrite and at most every 5 s
     // otherwise: an HDF5 flush per record would cost more than the time step of a small grid.
     auto last_sync = std::chrono::steady_clock::now();
@@ -301,59 +428,110 @@ RunSummary run_case(const RunOptions& opt) {
       const auto clock = std::chrono::steady_clock::now();
       if (!now && clock - last_sync < std::chrono::seconds(5)) return;
       last_sync = clock;
-      frames.sync();
-      maxima.sync();
-      if (gauges) gauges->sync();
+      for (GridOutputs& o : out) {
+        o.frames->sync();
+        o.maxima->sync();
+        if (o.gauges) o.gauges->sync();
+      }
     };
 
-    write_frame(in.t0);
-    if (gauges) gauges->write(in.t0, solver.state(), celmin);
-    arrival.update(in.t0, solver.state(), celmin);
-    TimeStepper stepper(solver, in.boundary ? &*in.boundary : nullptr,
-                        c.stop_when_input_ends, spec.time_step_s, in.t0);
-    Progress progress(opt.quiet, c.steps, in.t0, spec.time_step_s);
+    tree.start();  // the root's initial outputs (and a nested grid's, where the wave is there at once)
+    // Cliffs' freeze (flag 0) needs a boundary input of >= 2 records, as TimeStepper.
+    const bool stop_when_input_ends = in.boundary && c.stop_when_input_ends && in.boundary->records() >= 2;
+    const double dt_root = c.grids.front().time_step_s;
+    Progress progress(opt.quiet, c.steps, in.t0, dt_root);
     const auto loop_start = std::chrono::steady_clock::now();
+    long input_end_logged = -1;
     for (long istep = 1; istep <= c.steps && blow_up.empty(); ++istep) {
       if (InterruptGuard::requested()) {
         summary.interrupted = true;
         break;
       }
-      const TimeStepper::Step step = stepper.advance();  // t + dt, forcing, x- and y-sweeps, max wave (§6.2)
-      const double t = stepper.time();
-      if (step.forcing_ended) log << fmt::format("boundary input ended at step {} (t = {} s)\n", istep, t);
-      if (step.stopped) break;
-      if (istep % c.output.arrival_every_steps == 0) arrival.update(t, solver.state(), celmin);
-      if (istep % c.output.frames_every_steps == 0) write_frame(t);
-      if (gauges && istep % c.output.gauges_every_steps == 0) gauges->write(t, solver.state(), celmin);
-      if (istep % c.output.maxima_every_steps == 0) maxima.write(solver.state(), celmin, arrival);
+      // The root's step (t + dt, forcing, x- and y-sweeps, max wave, §6.2), and every nested grid's as far as
+      // their parents' records reach; the hook writes the outputs.
+      const bool stepped = tree.step_root(stop_when_input_ends);
+      if (tree.input_ended_at(0) > 0 && input_end_logged < 0) {
+        input_end_logged = tree.input_ended_at(0);
+        log << fmt::format("boundary input ended at step {} (t = {} s)\n", input_end_logged,
+                           in.t0 + static_cast<double>(input_end_logged) * dt_root);
+      }
+      if (!stepped) break;
       sync(istep % c.output.maxima_every_steps == 0);
-      progress.update(istep, t, static_cast<double>(grid.size()));
+      double nodes = 0;  // node-steps per root step
+      for (int g = 0; g < n_grids; ++g)
+        if (tree.started(g)) nodes += static_cast<double>(tree.grid(g).size()) * in.grids[static_cast<size_t>(g)].spec->steps_per_root_step;
+      progress.update(istep, tree.time(0), nodes);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
     progress.finish();
-    maxima.write(solver.state(), celmin, arrival);
 
-    summary.steps = solver.steps();
-    summary.t_end = stepper.time();
+    summary.steps = tree.steps(0);
+    summary.t_end = tree.time(0);
     summary.wall_seconds = wall;
-    summary.node_steps_per_second = wall > 0 ? static_cast<double>(grid.size()) * summary.steps / wall : 0;
-    summary.volume_start = volume_start;
-    summary.volume_end = water_volume(grid, solver.state(), celmin);
-    summary.frames = frames.records();
-    find_runup(grid, solver.state(), celmin, summary);
+    double node_steps = 0;
+    bool have_runup = false;
+    for (int g = 0; g < n_grids; ++g) {
+      const Grid& grid = tree.grid(g);
+      GridOutputs& o = out[static_cast<size_t>(g)];
+      GridSummary s;
+      s.name = tree.name(g);
+      s.parent = tree.parent(g) >= 0 ? tree.name(tree.parent(g)) : "";
+      s.nx = grid.nx;
+      s.ny = grid.ny;
+      s.spherical = grid.spherical;
+      s.dt = in.grids[static_cast<size_t>(g)].spec->time_step_s;
+      s.started = tree.started(g);
+      s.steps = tree.steps(g);
+      s.step_seconds = tree.step_seconds(g);
+      s.node_steps_per_second = s.step_seconds > 0 ? static_cast<double>(grid.size()) * s.steps / s.step_seconds : 0;
+      s.frames = o.frames->records();
+      node_steps += static_cast<double>(grid.size()) * s.steps;
+      if (s.started) {
+        const State& now = tree.solver(g).state();
+        const double celmin = tree.solver(g).celmin();
+        o.maxima->write(now, celmin, *o.arrival);
+        s.t_end = tree.time(g);
+        s.t_start = s.t_end - s.steps * s.dt;
+        s.volume_start = o.volume_start;
+        s.volume_end = water_volume(grid, now, celmin);
+        find_runup(grid, now, celmin, s);
+        // The case's runup: the highest on flooded land of all grids, else the highest water level.
+        if (!have_runup || (s.land_flooded && !summary.land_flooded) ||
+            (s.land_flooded == summary.land_flooded && s.max_runup_m > summary.max_runup_m)) {
+          summary.max_runup_m = s.max_runup_m;
+          summary.land_flooded = s.land_flooded;
+          have_runup = true;
+        }
+      }
+      summary.grids.push_back(s);
+    }
+    summary.node_steps_per_second = wall > 0 ? node_steps / wall : 0;
+
     if (!blow_up.empty()) log << "error: " << blow_up << "\n";
     if (summary.interrupted)
       log << fmt::format("interrupted (SIGINT) at t = {} s after {} steps\n", summary.t_end, summary.steps);
     log << fmt::format("end at t = {} s after {} steps; {:.3f} s in the time loop, {:.4g} node-steps/s\n",
                        summary.t_end, summary.steps, wall, summary.node_steps_per_second);
-    log << fmt::format("max runup {:.6g} m at x = {}, y = {}{}\n", summary.max_runup_m, summary.runup_x,
-                       summary.runup_y, summary.land_flooded ? "" : " (no land was flooded: highest water level)");
-    log << fmt::format("water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", volume_start,
-                       summary.volume_end, relative_change(volume_start, summary.volume_end));
+    for (const GridSummary& s : summary.grids) {
+      const std::string grid = n_grids > 1 ? "grid '" + s.name + "': " : "";
+      if (!s.started) {
+        log << grid << "not started: the wave did not reach it\n";
+        continue;
+      }
+      if (n_grids > 1)
+        log << fmt::format("{}{} steps from t = {} to {} s, {:.3f} s in its steps, {:.4g} node-steps/s\n", grid,
+                           s.steps, s.t_start, s.t_end, s.step_seconds, s.node_steps_per_second);
+      log << fmt::format("{}max runup {:.6g} m at x = {}, y = {}{}\n", grid, s.max_runup_m, s.runup_x, s.runup_y,
+                         s.land_flooded ? "" : " (no land was flooded: highest water level)");
+      log << fmt::format("{}water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", grid,
+                         s.volume_start, s.volume_end, relative_change(s.volume_start, s.volume_end));
+    }
     log << "finished " << local_time_text() << "\n";
-    frames.close();
-    maxima.close();
-    if (gauges) gauges->close();
+    for (GridOutputs& o : out) {
+      o.frames->close();
+      o.maxima->close();
+      if (o.gauges) o.gauges->close();
+    }
   }
   log.close();
   if (!log) throw Error(log_path + ": cannot write the log");
@@ -365,21 +543,36 @@ RunSummary run_case(const RunOptions& opt) {
 
 void print_summary(const RunSummary& s) {
   fmt::print("scarp run {}{}\n", s.case_path, s.title.empty() ? "" : ": " + s.title);
-  fmt::print("  grid '{}': {} x {} nodes ({}), dt = {} s; {} steps to t = {:.6g} s{}\n", s.grid_name, s.nx, s.ny,
-             s.spherical ? "spherical" : "Cartesian", s.dt, s.steps, s.t_end,
-             s.interrupted ? " (interrupted: the outputs hold the run so far)" : "");
-  fmt::print("  wall time {:.2f} s in the time loop, {:.3g} node-steps/s\n", s.wall_seconds, s.node_steps_per_second);
-  const char* unit = s.spherical ? "deg" : "m";
-  fmt::print("  max runup {:.4f} m at x = {:.6g} {}, y = {:.6g} {}{}\n", s.max_runup_m, s.runup_x, unit, s.runup_y,
-             unit, s.land_flooded ? " (highest water level on flooded land)" : " (no land was flooded: highest water level)");
+  const bool nest = s.grids.size() > 1;
+  for (const GridSummary& g : s.grids) {
+    fmt::print("  grid '{}'{}: {} x {} nodes ({}), dt = {} s; ", g.name, g.parent.empty() ? "" : " in '" + g.parent + "'",
+               g.nx, g.ny, g.spherical ? "spherical" : "Cartesian", g.dt);
+    if (!g.started) {
+      fmt::print("not started (the wave did not reach it)\n");
+      continue;
+    }
+    fmt::print("{} steps to t = {:.6g} s{}\n", g.steps, g.t_end,
+               s.interrupted && !nest ? " (interrupted: the outputs hold the run so far)" : "");
+    if (nest) fmt::print("    {:.2f} s in its steps, {:.3g} node-steps/s\n", g.step_seconds, g.node_steps_per_second);
+    const char* unit = g.spherical ? "deg" : "m";
+    fmt::print("{}max runup {:.4f} m at x = {:.6g} {}, y = {:.6g} {}{}\n", nest ? "    " : "  ", g.max_runup_m,
+               g.runup_x, unit, g.runup_y, unit,
+               g.land_flooded ? " (highest water level on flooded land)" : " (no land was flooded: highest water level)");
+    const bool one_line = g.nx == 1 || g.ny == 1;
+    fmt::print("{}mass balance: water volume {:.8g} at the start, {:.8g} at the end {} (relative change {:.2e})\n",
+               nest ? "    " : "  ", g.volume_start, g.volume_end, one_line ? "(m2 per metre of width)" : "(m3)",
+               relative_change(g.volume_start, g.volume_end));
+  }
+  if (nest)
+    fmt::print("  {} root steps to t = {:.6g} s{}\n", s.steps, s.t_end,
+               s.interrupted ? " (interrupted: the outputs hold the run so far)" : "");
+  fmt::print("  wall time {:.2f} s in the time loop, {:.3g} node-steps/s{}\n", s.wall_seconds, s.node_steps_per_second,
+             nest ? " (all grids)" : "");
   if (s.reference_runup_m != 0)
-    fmt::print("  reference {:.4f} m ({}): error {:+.1f}%\n", s.reference_runup_m,
+    fmt::print("  reference {:.4f} m ({}): error {:+.1f}%{}\n", s.reference_runup_m,
                s.reference_description.empty() ? "[reference] max_runup_m" : s.reference_description,
-               100 * (s.max_runup_m - s.reference_runup_m) / s.reference_runup_m);
-  const bool one_line = s.nx == 1 || s.ny == 1;
-  fmt::print("  mass balance: water volume {:.8g} at the start, {:.8g} at the end {} (relative change {:.2e})\n",
-             s.volume_start, s.volume_end, one_line ? "(m2 per metre of width)" : "(m3)",
-             relative_change(s.volume_start, s.volume_end));
+               100 * (s.max_runup_m - s.reference_runup_m) / s.reference_runup_m,
+               nest ? " (of the highest runup of all grids)" : "");
   fmt::print("  outputs in {}/: {}\n", s.directory, fmt::join(s.outputs, ", "));
 }
 

@@ -17,26 +17,38 @@ struct RunOptions {
   bool quiet = false;              // no progress line
 };
 
-struct RunSummary {
-  std::string case_path, title;
-  std::string grid_name;
+// What one grid of the run did.
+struct GridSummary {
+  std::string name, parent;             // parent: "" for the root
   int nx = 0, ny = 0;
   bool spherical = false;
   double dt = 0;                        // time step, s
+  bool started = false;                 // a nested grid starts when the wave reaches it
   long steps = 0;                       // steps computed
-  double t_end = 0;                     // model time at the end, s
-  bool interrupted = false;             // stopped by SIGINT
-  double wall_seconds = 0;              // time spent in the time loop, s
-  double node_steps_per_second = 0;
+  double t_start = 0, t_end = 0;        // model time at its start and at the end, s
+  double step_seconds = 0;              // wall-clock time spent in its steps, s
+  double node_steps_per_second = 0;     // nodes * steps / step_seconds
   double volume_start = 0, volume_end = 0;  // water volume, m^3 (m^2 per metre on a grid of one row)
   bool land_flooded = false;            // some node of depth <= 0 was wet
   double max_runup_m = 0;               // highest max_elevation on flooded land (else on any wet node), m
   double runup_x = 0, runup_y = 0;      // where
+  size_t frames = 0;                    // frames written
+};
+
+struct RunSummary {
+  std::string case_path, title;
+  std::vector<GridSummary> grids;       // the root first, every parent before its children
+  long steps = 0;                       // steps of the root grid
+  double t_end = 0;                     // the root's model time at the end, s
+  bool interrupted = false;             // stopped by SIGINT
+  double wall_seconds = 0;              // time spent in the time loop, s
+  double node_steps_per_second = 0;     // of all grids together
+  bool land_flooded = false;            // of the grid with the highest runup (below)
+  double max_runup_m = 0;               // the highest runup of all grids (flooded land first), m
   double reference_runup_m = 0;         // [reference] max_runup_m (0: none)
   std::string reference_description;
   std::string directory;                // output directory
   std::vector<std::string> outputs;     // file names in it
-  size_t frames = 0;                    // frames written
 };
 
 // Runs the case. Bad input throws Error (one line naming the file and the key) before any file is created;

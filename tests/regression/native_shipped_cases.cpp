@@ -60,4 +60,25 @@ TEST_F(ShippedCases, Bp04Breaking) {
   EXPECT_NE(o.out.find("reference 0.5543 m"), std::string::npos) << o.out;
 }
 
+// cases/bp09.toml (five nested grids, an hour of which takes minutes) is valid and starts: the case with its
+// duration cut to 2 root steps (8 s) writes every grid's files, the gauges in their grids.
+TEST_F(ShippedCases, Bp09NestStarts) {
+  std::string text = slurp(kCases / "bp09.toml");
+  const size_t at = text.find("duration_s = 3600");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 17, "duration_s = 8");
+  for (size_t k = text.find("\"../data/"); k != std::string::npos; k = text.find("\"../data/", k))
+    text.replace(k + 1, 7, std::string(SCARP_DATA_DIR) + "/");
+  write_text(dir_ / "bp09.toml", text);
+  const Outcome o = run_scarp(dir_, "run --quiet --out out bp09.toml");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  for (const char* grid : {"OK30s", "OK10s", "OK03s", "AO15m", "MB06m"}) {
+    EXPECT_TRUE(fs::is_regular_file(dir_ / "out" / (std::string(grid) + "_frames.nc"))) << grid;
+    EXPECT_TRUE(fs::is_regular_file(dir_ / "out" / (std::string(grid) + "_maxima.nc"))) << grid;
+  }
+  EXPECT_EQ(read_all(dir_ / "out/OK30s_gauges.nc", "node_i"), std::vector<double>{265});
+  EXPECT_EQ(read_all(dir_ / "out/OK10s_gauges.nc", "node_j"), std::vector<double>{94});
+  EXPECT_NE(o.out.find("grid 'MB06m' in 'OK03s'"), std::string::npos) << o.out;
+}
+
 }  // namespace

@@ -129,9 +129,11 @@ TEST_F(NativeErrors, StepsAndDurationBothGiven) {
   expect_clean_error(run(), {"'run.duration_s' and 'steps' are both given"});
 }
 
-TEST_F(NativeErrors, SecondGridWaitsForNesting) {
+// Nesting needs 2-D grids (tests/regression/native_nesting.cpp has the other errors of a nest tree).
+TEST_F(NativeErrors, NestedGridInAOneDimensionalRoot) {
+  fs::copy_file(dir_ / "slpbeach1D.nc", dir_ / "child.nc");
   write_case(kGoodCase + "\n[[grid]]\nfile = \"child.nc\"\nparent = \"slpbeach1D\"\ntime_step_s = 0.01\n");
-  expect_clean_error(run(), {"'grid[2]'", "nested grids", "issue 5"});
+  expect_clean_error(run(), {"'grid[2].parent' = \"slpbeach1D\": nesting needs 2-D grids"});
 }
 
 TEST_F(NativeErrors, MissingGridFile) {

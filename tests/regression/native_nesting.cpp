@@ -1,0 +1,332 @@
+// Nested grids in `scarp run` (docs/case-file.md, numerics.md §10, §15): a tree of [[grid]] tables runs in one
+// command through NestTree.
+//   * Two levels, child refined 2x with nodes not on the parent's: the native run equals, bit for bit, Cliffs'
+//     two-stage workflow (`scarp cliffs` for the parent writing the child's feed files, then `scarp cliffs` for
+//     the child reading them), in the child's gauges and both grids' maxima.
+//   * Three levels (a grandchild): every grid writes its files, on cadences of the same simulated interval.
+//   * The errors of a nest tree: one line naming the case file and key, exit status 1, nothing written.
+#include <cstring>
+#include <sstream>
+
+#include "native_support.hpp"
+
+using namespace native_test;
+
+namespace {
+
+const double kCliffsFill = static_cast<double>(-1e32f);
+
+// Depth of the test basin at (x, y), m: a beach rising to the west (dry above x ~ 1200 m) and an island
+// (as tests/regression/nesting_equivalence.cpp).
+double basin_depth(double x, double y) {
+  double d = -6.0 + 30.0 * x / 6000.0;
+  const double r = std::hypot(x - 2000.0, y - 1700.0);
+  if (r < 500) d -= 10.0 * (1.0 - r / 500.0);
+  return d;
+}
+
+std::vector<double> lattice(double first, double step, int n) {
+  std::vector<double> v;
+  for (int k = 0; k < n; ++k) v.push_back(first + step * k);
+  return v;
+}
+
+void write_basin_grid(const fs::path& path, const std::vector<double>& x, const std::vector<double>& y) {
+  GridFile g;
+  g.x = x;
+  g.y = y;
+  for (double yy : y)
+    for (double xx : x) g.depth.push_back(basin_depth(xx, yy));
+  g.write(path);
+}
+
+// Counts the values where Cliffs' field (masked with -1e32) and the native one (masked with NaN) differ.
+// `native_masks_more`: the native field may be NaN where Cliffs has a value (gauge u, v on dry nodes).
+long differences(const std::vector<double>& cliffs, const std::vector<double>& native, bool native_masks_more = false) {
+  EXPECT_EQ(cliffs.size(), native.size());
+  long bad = 0;
+  for (size_t k = 0; k < std::min(cliffs.size(), native.size()); ++k) {
+    if (cliffs[k] == kCliffsFill)
+      bad += !std::isnan(native[k]);
+    else if (std::isnan(native[k]))
+      bad += !native_masks_more;
+    else
+      bad += std::memcmp(&cliffs[k], &native[k], sizeof(double)) != 0;
+  }
+  return bad;
+}
+
+// A Cliffs parameter file (numerics.md §2.2) with the test's physics: cuke 0.001, h_min 0.1, n^2 0.0004.
+std::string cliffs_params(const std::string& grid, const std::string& child, double dt, long steps, int freeze_flag,
+                          long gout, const std::vector<std::pair<int, int>>& gauges) {
+  std::ostringstream f;
+  f << "1\n" << grid << "\n" << (child.empty() ? 0 : 1) << "\n";
+  if (!child.empty()) f << child << "\n";
+  f << "0.001\n0.1\n0.0004\n1\n0\n" << dt << "\n" << steps << "\n0\n" << freeze_flag << "\n100000\n1\n1\n1\n100000\n";
+  f << gauges.size() << "\n";
+  if (!gauges.empty()) {
+    f << gout << "\n";
+    for (auto [i, j] : gauges) f << i << " " << j << "\n";
+  }
+  return f.str();
+}
+
+// The native case of the test basin: a parent on a 100 m lattice with dt 1 s, then the given [[grid]] tables.
+std::string basin_case(long steps, const std::string& more) {
+  return "[run]\nsteps = " + std::to_string(steps) + R"(
+
+[physics]
+min_flow_depth_m = 0.1
+manning_n_squared = 0.0004
+still_sea_threshold_m = 0.001
+
+[initial]
+surface_deformation = { file = "hump_h.nc" }
+
+[output]
+directory = "native"
+
+[[grid]]
+name = "parent"
+file = "parent.nc"
+time_step_s = 1.0
+)" + more;
+}
+
+class NativeNesting : public ScratchTest {
+ protected:
+  void SetUp() override {
+    ScratchTest::SetUp();
+    xp_ = lattice(0, 100, 61);
+    yp_ = lattice(0, 100, 51);
+    write_basin_grid(dir_ / "parent.nc", xp_, yp_);
+    // Initial surface: a 1 m hump offshore (it splits and runs up the beach and around the island).
+    write_cliffs_field(dir_ / "hump_h.nc", xp_, yp_, {0.0}, "ha", false, [](double, double x, double y) {
+      return std::exp(-(std::pow(x - 3500, 2) + std::pow(y - 2000, 2)) / 2.0e5);
+    });
+  }
+  std::vector<double> xp_, yp_;
+};
+
+TEST_F(NativeNesting, TwoLevelsEqualCliffsTwoStageWorkflowBitForBit) {
+  // The child: 50 m spacing, dt 0.5 s, nodes half-way between the parent's.
+  write_basin_grid(dir_ / "child.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
+  std::vector<std::pair<int, int>> gauges;
+  for (int j : {1, 9, 13, 25})  // whole rows: the boundary, the shoreline and the island
+    for (int i = 1; i <= 31; ++i) gauges.emplace_back(i, j);
+  const long parent_steps = 320;
+
+  // Cliffs' two-stage workflow. The child's gauges every 2 of its steps = every parent step, as the native
+  // cadence of 1 root step; the child gets the same initial surface (from srcdir, as Cliffs wants it) at its start.
+  write_text(dir_ / "parent_params.txt", cliffs_params("parent.nc", "child.nc", 1.0, parent_steps, 1, 1, {}));
+  write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.5, 100000, 0, 2, gauges));
+  fs::create_directories(dir_ / "out");
+  fs::copy_file(dir_ / "hump_h.nc", dir_ / "out/hump_h.nc");
+  Outcome p = run_scarp(dir_, "cliffs --quiet out/P ./ 0 hump ./parent_params.txt");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  Outcome c = run_scarp(dir_, "cliffs --quiet out/C out/ P hump ./child_params.txt");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+
+  // The same as one native case.
+  std::string more = R"(
+[[grid]]
+name = "child"
+parent = "parent"
+file = "child.nc"
+time_step_s = 0.5
+
+[output.gauges]
+every_steps = 1
+)";
+  for (auto [i, j] : gauges)
+    more += "\n[[gauge]]\nname = \"n" + std::to_string(i) + "_" + std::to_string(j) + "\"\ngrid = \"child\"\ni = " +
+            std::to_string(i) + "\nj = " + std::to_string(j) + "\n";
+  write_text(dir_ / "case.toml", basin_case(parent_steps, more));
+  Outcome n = run_scarp(dir_, "run --quiet case.toml");
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  EXPECT_NE(n.out.find("grid 'child' in 'parent'"), std::string::npos) << n.out;
+
+  const fs::path g = dir_ / "native/child_gauges.nc";
+  const std::vector<double> times = read_all(dir_ / "out/C_gages.nc", "time");
+  ASSERT_GT(times.size(), 100u);
+  EXPECT_EQ(read_all(g, "time"), times);
+  auto cliffs = [&](const char* v) {  // (time, gauge) -> (gauge, time)
+    const std::vector<double> a = read_all(dir_ / "out/C_gages.nc", v);
+    std::vector<double> t(a.size());
+    for (size_t r = 0; r < times.size(); ++r)
+      for (size_t q = 0; q < gauges.size(); ++q) t[q * times.size() + r] = a[r * gauges.size() + q];
+    return t;
+  };
+  EXPECT_EQ(differences(cliffs("gage"), read_all(g, "eta")), 0);
+  EXPECT_EQ(differences(cliffs("u"), read_all(g, "u"), true), 0);
+  EXPECT_EQ(differences(cliffs("v"), read_all(g, "v"), true), 0);
+  for (const char* grid : {"C", "P"}) {
+    const fs::path nm = dir_ / "native" / (std::string(grid) == "C" ? "child_maxima.nc" : "parent_maxima.nc");
+    const fs::path cm = dir_ / "out" / (std::string(grid) + "_maxwave.nc");
+    EXPECT_EQ(differences(read_all(cm, "MaxE"), read_all(nm, "max_elevation")), 0) << grid;
+    EXPECT_EQ(differences(read_all(cm, "MaxV"), read_all(nm, "max_speed")), 0) << grid;
+  }
+  // The wave reached the child and moved its shoreline at some gauge.
+  const std::vector<double> eta = read_all(g, "eta");
+  const double peak = *std::max_element(eta.begin(), eta.end(), [](double a, double b) {
+    return (std::isnan(a) ? -1e9 : a) < (std::isnan(b) ? -1e9 : b);
+  });
+  EXPECT_GT(peak, 0.05);
+  EXPECT_LT(peak, 2.0);
+}
+
+TEST_F(NativeNesting, ThreeLevelsWriteEveryGridsOutputsOnTheSameIntervals) {
+  write_basin_grid(dir_ / "child.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
+  write_basin_grid(dir_ / "grandchild.nc", lattice(1212.5, 25, 41), lattice(1112.5, 25, 33));
+  // Listed out of order (the grandchild first): the case file resolves the tree. The grandchild has its own h_min.
+  write_text(dir_ / "case.toml", basin_case(120, R"(
+[[grid]]
+name = "island"
+parent = "child"
+file = "grandchild.nc"
+time_step_s = 0.25
+min_flow_depth_m = 0.05
+
+[[grid]]
+name = "child"
+parent = "parent"
+file = "child.nc"
+time_step_s = 0.5
+
+[output.frames]
+every_s = 20
+
+[output.gauges]
+every_steps = 2
+
+[[gauge]]
+name = "offshore"
+x = 4000
+y = 2000
+
+[[gauge]]
+name = "island shore"
+grid = "island"
+x = 1700
+y = 1700
+)"));
+  Outcome o = run_scarp(dir_, "run --quiet case.toml");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const fs::path out = dir_ / "native";
+  for (const char* f : {"parent_frames.nc", "parent_maxima.nc", "parent_gauges.nc", "child_frames.nc",
+                        "child_maxima.nc", "island_frames.nc", "island_maxima.nc", "island_gauges.nc", "log.txt"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "child_gauges.nc"));
+  // Frames every 20 s on every grid: at each grid's start, then at 20, 40, ... s of model time.
+  for (const char* grid : {"parent", "child", "island"}) {
+    const std::vector<double> t = read_all(out / (std::string(grid) + "_frames.nc"), "time");
+    ASSERT_GE(t.size(), 5u) << grid;
+    for (size_t k = 1; k < t.size(); ++k) EXPECT_EQ(std::fmod(t[k], 20.0), 0.0) << grid << " frame " << k;
+    EXPECT_EQ(read_all(out / (std::string(grid) + "_frames.nc"), "water_volume").size(), t.size());
+  }
+  // Gauges every 2 root steps = 2 s, in the grandchild too (8 of its steps).
+  const std::vector<double> tg = read_all(out / "island_gauges.nc", "time");
+  ASSERT_GE(tg.size(), 10u);
+  for (size_t k = 2; k < tg.size(); ++k) EXPECT_EQ(tg[k] - tg[k - 1], 2.0) << k;
+  // The log and the summary list every grid.
+  const std::string log = slurp(out / "log.txt");
+  for (const char* w : {"grid 'parent'", "grid 'child'", "grid 'island'", "nested in 'child': 2 steps per parent step, "
+                        "4 per root step", "h_min 0.05 m", "grid 'island' frame 1 at t ="})
+    EXPECT_NE(log.find(w), std::string::npos) << w << " not in the log:\n" << log;
+  for (const char* w : {"grid 'parent':", "grid 'child' in 'parent'", "grid 'island' in 'child'", "node-steps/s",
+                        "120 root steps to t = 120 s"})
+    EXPECT_NE(o.out.find(w), std::string::npos) << w << " not in\n" << o.out;
+  std::cout << o.out;
+}
+
+// ---- Errors ---------------------------------------------------------------------------------------------
+
+class NativeNestingErrors : public NativeNesting {
+ protected:
+  void SetUp() override {
+    NativeNesting::SetUp();
+    write_basin_grid(dir_ / "child.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
+  }
+  std::vector<std::string> files_here() const {
+    std::vector<std::string> names;
+    for (auto& e : fs::recursive_directory_iterator(dir_)) names.push_back(fs::relative(e.path(), dir_).string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  // Runs the basin case with `more` and expects one line "scarp: error: ..." holding every piece of `what`, exit
+  // status 1, and no file added.
+  void expect_clean_error(const std::string& more, const std::vector<std::string>& what) {
+    write_text(dir_ / "case.toml", basin_case(10, more));
+    const std::vector<std::string> before = files_here();
+    const Outcome o = run_scarp(dir_, "run --quiet case.toml");
+    EXPECT_EQ(o.exit_code, 1) << o.err;
+    EXPECT_EQ(o.err.rfind("scarp: error: ", 0), 0u) << o.err;
+    for (const auto& w : what) EXPECT_NE(o.err.find(w), std::string::npos) << "error should name '" << w << "': " << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_EQ(files_here(), before) << "the failed run left files behind";
+  }
+  static std::string child(const std::string& keys) {
+    return "\n[[grid]]\nname = \"child\"\nfile = \"child.nc\"\n" + keys + "\n";
+  }
+};
+
+TEST_F(NativeNestingErrors, ChildNotInsideItsParent) {
+  write_basin_grid(dir_ / "far.nc", lattice(4000, 50, 60), lattice(1030, 50, 25));  // reaches x = 6950 > 6000
+  expect_clean_error("\n[[grid]]\nname = \"far\"\nfile = \"far.nc\"\nparent = \"parent\"\ntime_step_s = 0.5\n",
+                     {"case.toml:", "'grid[2].parent' = \"parent\"", "grid \"far\"", "is not inside its parent"});
+}
+
+TEST_F(NativeNestingErrors, TimeStepThatDoesNotDivideTheParents) {
+  expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.3"),
+                     {"case.toml:", "'grid[2].time_step_s' = 0.3 s does not divide the time step of its parent"});
+}
+
+TEST_F(NativeNestingErrors, UnknownParent) {
+  expect_clean_error(child("parent = \"mother\"\ntime_step_s = 0.5"),
+                     {"'grid[2].parent' = \"mother\" names no grid (the grids are \"parent\", \"child\")"});
+}
+
+TEST_F(NativeNestingErrors, TwoRoots) {
+  expect_clean_error(child("time_step_s = 0.5"), {"'grid[2].parent' is missing, as on grid[1]", "one root grid"});
+}
+
+TEST_F(NativeNestingErrors, Cycle) {
+  expect_clean_error(child("parent = \"child2\"\ntime_step_s = 0.5") +
+                         "\n[[grid]]\nname = \"child2\"\nfile = \"child.nc\"\nparent = \"child\"\ntime_step_s = 0.5\n",
+                     {"'grid[2].parent' = \"child2\": the parents form a cycle"});
+}
+
+TEST_F(NativeNestingErrors, OneDimensionalGridInANest) {
+  GridFile line;
+  line.x = lattice(1050, 50, 31);
+  line.y = {1500};
+  for (double x : line.x) line.depth.push_back(basin_depth(x, 1500));
+  line.write(dir_ / "line.nc");
+  expect_clean_error("\n[[grid]]\nname = \"line\"\nfile = \"line.nc\"\nparent = \"parent\"\ntime_step_s = 0.5\n",
+                     {"'grid[2].parent' = \"parent\": nesting needs 2-D grids", "31 x 1 nodes"});
+}
+
+TEST_F(NativeNestingErrors, ChildInOtherCoordinates) {
+  expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.5\ncoordinates = \"spherical\""),
+                     {"'grid[2].parent' = \"parent\": grid \"child\" is spherical but its parent is Cartesian"});
+}
+
+TEST_F(NativeNestingErrors, GaugeInAnUnknownGrid) {
+  expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.5") + "\n[[gauge]]\ngrid = \"kid\"\ni = 3\nj = 3\n",
+                     {"'gauge[1].grid' = \"kid\" names no grid"});
+}
+
+TEST_F(NativeNestingErrors, UnknownKeyAndBadOverrideInAGrid) {
+  expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.5\nh_min = 0.2"),
+                     {"unknown key 'grid[2].h_min'", "min_flow_depth_m"});
+  expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.5\nmin_flow_depth_m = 0"),
+                     {"'grid[2].min_flow_depth_m' (h_min) must be > 0, found 0"});
+}
+
+TEST_F(NativeNestingErrors, GaugeOutsideItsGrid) {
+  expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.5") +
+                         "\n[[gauge]]\ngrid = \"child\"\nx = 4000\ny = 1500\n",
+                     {"'gauge[1].x' = 4000 is outside the grid"});
+}
+
+}  // namespace
