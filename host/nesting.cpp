@@ -62,11 +62,15 @@ void NestTree::feed_children(int g) {
   Node& p = nodes_[static_cast<size_t>(g)];
   for (int c : p.children) {
     Node& ch = nodes_[static_cast<size_t>(c)];
+    const auto clock_start = std::chrono::steady_clock::now();
     const State& s = p.solver->state();
-    if (!ch.feed->test_arrival(s, s.dep)) continue;
-    ch.feed->sides(s, s.dep, ch.fw, ch.fe, ch.fs, ch.fn);
-    ch.input->append(p.t, ch.fw, ch.fe, ch.fs, ch.fn);
-    advance_child(c);
+    const bool arrived = ch.feed->test_arrival(s, s.dep);
+    if (arrived) {
+      ch.feed->sides(s, s.dep, ch.fw, ch.fe, ch.fs, ch.fn);
+      ch.input->append(p.t, ch.fw, ch.fe, ch.fs, ch.fn);
+    }
+    feed_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+    if (arrived) advance_child(c);
   }
 }
 

@@ -59,6 +59,8 @@ class NestTree {
   int parent(int g) const { return nodes_[static_cast<size_t>(g)].setup.parent; }
   // Wall-clock seconds grid g has spent in its steps (forcing and sweeps), s.
   double step_seconds(int g) const { return nodes_[static_cast<size_t>(g)].step_seconds; }
+  // Wall time spent feeding children (arrival tests, interpolation onto their sides, records), s.
+  double feed_seconds() const { return feed_seconds_; }
   // The step (1-based) in which grid g's boundary input ended, -1 while it goes on. The input of a stopped run
   // (step_root returned false) ended in step steps(0) + 1, which was not taken.
   long input_ended_at(int g) const { return nodes_[static_cast<size_t>(g)].input_ended_at; }
@@ -91,6 +93,7 @@ class NestTree {
   bool step_grid(int g, bool stop_when_forcing_ends);
   std::vector<Node> nodes_;
   StepHook hook_;
+  double feed_seconds_ = 0;
   double t_start_;
 };
 

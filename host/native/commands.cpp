@@ -24,6 +24,7 @@ void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions
     run_options->backend = common.backend;
     run_options->backend_options = common.backend_options;
     run_options->quiet = common.quiet;
+    run_options->profile = common.profile;
     const native::RunSummary s = native::run_case(*run_options);
     native::print_summary(s);
     return s.interrupted ? 130 : 0;  // 128 + SIGINT, as a shell reports a program ended by Ctrl-C

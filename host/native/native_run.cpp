@@ -19,6 +19,7 @@
 #include "../../kernels/portable.h"
 #include "../case_setup.hpp"
 #include "../nesting.hpp"
+#include "../profile.hpp"
 #include "../progress.hpp"
 #include "../solver.hpp"
 #include "case_file.hpp"
@@ -398,7 +399,16 @@ RunSummary run_case(const RunOptions& opt) {
                          relative_change(o.volume_start, volume));
     };
     // After grid g starts (step 0) and after each of its steps: the outputs on their cadences.
+    PhaseProfile profile;  // --profile: every grid's passes, the feeds and the outputs
+    if (opt.profile)
+      for (int g = 0; g < n_grids; ++g) tree.solver(g).backend().set_pass_timer(&profile.passes);
     tree.set_step_hook([&](int g, long step, double t) {
+      const auto io_start = std::chrono::steady_clock::now();
+      struct AddIo {  // the hook's time is output time
+        PhaseProfile& p;
+        std::chrono::steady_clock::time_point t0;
+        ~AddIo() { p.io += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+      } add_io{profile, io_start};
       GridOutputs& o = out[static_cast<size_t>(g)];
       const double celmin = tree.solver(g).celmin();
       const State& now = tree.solver(g).state();
@@ -464,6 +474,12 @@ RunSummary run_case(const RunOptions& opt) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
     progress.finish();
+    if (opt.profile) {
+      profile.nesting = tree.feed_seconds();
+      const std::string table = profile.table(wall);
+      log << "profile (passes run one at a time over each grid while profiling):\n" << table;
+      if (!opt.quiet) fmt::print("profile of the time loop (passes run one at a time over each grid):\n{}", table);
+    }
 
     summary.steps = tree.steps(0);
     summary.t_end = tree.time(0);

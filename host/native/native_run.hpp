@@ -15,6 +15,7 @@ struct RunOptions {
   std::string backend = "openmp";
   BackendOptions backend_options;
   bool quiet = false;              // no progress line
+  bool profile = false;            // per-phase timer table (front, update, shore, edge, max, nesting, I/O)
 };
 
 // What one grid of the run did.
