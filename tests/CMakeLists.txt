@@ -51,3 +51,15 @@ add_test(NAME python_native_outputs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_native_outputs.py $<TARGET_FILE:scarp>
                  ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(python_native_outputs PROPERTIES LABELS regression)
+
+# NTHMP validation suite (validation/run_suite.py; numpy, netCDF4, matplotlib from Debian's python3).
+#   validation  the full suite: BP6 A/B/C, BP7, BP9 -> docs/validation/REPORT.md and PNGs
+#   regression  the smoke check: BP6 case C to 40 s and BP7 gauge 7 to 20 s, thresholds asserted
+add_test(NAME validation_nthmp_suite
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/run_suite.py --scarp $<TARGET_FILE:scarp>
+                 --work ${CMAKE_BINARY_DIR}/validation-work --out ${PROJECT_SOURCE_DIR}/docs/validation)
+set_tests_properties(validation_nthmp_suite PROPERTIES LABELS validation TIMEOUT 7200)
+add_test(NAME regression_validation_smoke
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/run_suite.py --scarp $<TARGET_FILE:scarp>
+                 --smoke --work ${CMAKE_BINARY_DIR}/validation-smoke)
+set_tests_properties(regression_validation_smoke PROPERTIES LABELS regression TIMEOUT 900)

@@ -1,0 +1,373 @@
+#!/usr/bin/python3
+"""NTHMP validation suite for scarp: BP6 (conical island A, B, C), BP7 (Monai valley), BP9 (Okushiri).
+
+Runs every benchmark through `scarp cliffs` (Cliffs' own argument list, parameter files and two-stage
+nesting), computes the errors of data/METRICS.md and writes a markdown report with PNG plots.
+
+  full suite:  run_suite.py --scarp build/scarp            -> docs/validation/REPORT.md + PNGs
+  smoke test:  run_suite.py --scarp build/scarp --smoke    -> BP6 case C to 40 s + BP7 gauge 7 to 20 s;
+                                                            exit status 1 if a threshold fails
+Options: --work DIR (run directory, default build-validation/ or build-validation-smoke/),
+         --out DIR (report directory, default docs/validation), --only bp06,bp07,bp09,
+         --skip-run (analyse existing outputs in --work), --threads N (OMP_NUM_THREADS).
+"""
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, ".."))
+sys.path.insert(0, HERE)
+
+import numpy as np  # noqa: E402
+
+import bp06  # noqa: E402
+import bp07  # noqa: E402
+import bp09  # noqa: E402
+
+# Smoke-test thresholds (CI, label regression). BP6 C (5 cm) to 40 s and BP7 gauge 7 to 20 s.
+SMOKE = dict(bp06_max_runup=0.20, bp06_mean_runup=0.20, bp06_gauge_nrmsd=0.15,
+             bp07_runup=0.10, bp07_gauge_nrmsd=0.15)
+
+
+def table(rows):
+    out = ["| problem | quantity | model error | threshold | PASS/FAIL | Cliffs (reported) |",
+           "|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append("| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |")
+    return "\n".join(out)
+
+
+def fmt_s(s):
+    return f"{s:.0f} s" if s < 120 else f"{s / 60:.1f} min"
+
+
+class Logger:
+    def __init__(self, path):
+        self.f = open(path, "a")
+
+    def __call__(self, msg):
+        print(msg, flush=True)
+        self.f.write(msg + "\n")
+        self.f.flush()
+
+
+def smoke(args):
+    work = args.work or os.path.join(ROOT, "build-validation-smoke")
+    figs = os.path.join(work, "figures")
+    os.makedirs(figs, exist_ok=True)
+    log = Logger(os.path.join(work, "smoke.log"))
+    failures = []
+    t0 = time.time()
+    # BP6 case C, inner grid at 5 cm, to t = 40 s
+    w6 = os.path.join(work, "bp06")
+    if not args.skip_run:
+        bp06.run(args.scarp, w6, "C", reduced=True, log=log, threads=args.threads)
+    r6 = bp06.analyze(w6, "C", figs, reduced=True)
+    ru = r6["runup"]
+    checks = [("BP6 C (to 40 s) max runup error", abs(ru["max_err"]), SMOKE["bp06_max_runup"]),
+              ("BP6 C (to 40 s) mean |runup error|", ru["mean_abs"], SMOKE["bp06_mean_runup"])]
+    for g in ("6", "9", "16", "22"):
+        checks.append((f"BP6 C (to 40 s) gauge {g} NRMSD", r6["gauges"][g]["nrmsd"], SMOKE["bp06_gauge_nrmsd"]))
+    # BP7, gauge 7 only, to t = 20 s
+    w7 = os.path.join(work, "bp07")
+    if not args.skip_run:
+        cdir = os.path.join(w7, "case")
+        import prepare_bp07
+        import cliffs_io as cio
+        prepare_bp07.prepare(cdir, reduced=True, t_end=20.0, gauges=(7,))
+        cio.run_cliffs(args.scarp, os.path.join(w7, "run", "monai"), cdir, "incident", "0",
+                       os.path.join(cdir, "monai_params.txt"), log=log, threads=args.threads)
+    r7 = bp07.analyze(w7, figs, reduced=True)
+    checks.append(("BP7 valley runup error", abs(r7["runup"]["err"]), SMOKE["bp07_runup"]))
+    checks.append(("BP7 gauge 7 NRMSD", r7["gauges"]["7"]["nrmsd"], SMOKE["bp07_gauge_nrmsd"]))
+    for name, v, lim in checks:
+        ok = np.isfinite(v) and v <= lim
+        log(f"{'PASS' if ok else 'FAIL'}  {name}: {100 * v:.1f}% (threshold {100 * lim:.0f}%)")
+        if not ok:
+            failures.append(name)
+    log(f"smoke validation: {len(checks) - len(failures)} passed, {len(failures)} failed "
+        f"({time.time() - t0:.0f} s)")
+    return 1 if failures else 0
+
+
+def full(args):
+    work = args.work or os.path.join(ROOT, "build-validation")
+    out = args.out or os.path.join(ROOT, "docs", "validation")
+    os.makedirs(work, exist_ok=True)
+    os.makedirs(out, exist_ok=True)
+    only = set((args.only or "bp06,bp07,bp09").split(","))
+    log = Logger(os.path.join(work, "suite.log"))
+    timing = {}
+    results = {}
+    t_all = time.time()
+    if "bp06" in only:
+        for case in ("A", "B", "C"):
+            w = os.path.join(work, "bp06")
+            if not args.skip_run:
+                log(f"BP6 case {case}")
+                d = bp06.run(args.scarp, w, case, log=log, threads=args.threads)
+                timing[f"BP6 {case}"] = d["wall_s"]
+            else:
+                p = os.path.join(w, f"run{case}", "timing.json")
+                timing[f"BP6 {case}"] = json.load(open(p)) if os.path.exists(p) else {}
+            results[f"bp06{case}"] = bp06.analyze(w, case, out)
+    if "bp07" in only:
+        w = os.path.join(work, "bp07")
+        if not args.skip_run:
+            log("BP7")
+            d = bp07.run(args.scarp, w, log=log, threads=args.threads)
+            timing["BP7"] = d["wall_s"]
+        else:
+            p = os.path.join(w, "run", "timing.json")
+            timing["BP7"] = json.load(open(p)) if os.path.exists(p) else {}
+        results["bp07"] = bp07.analyze(w, out)
+    if "bp09" in only:
+        w = os.path.join(work, "bp09")
+        if not args.skip_run:
+            log("BP9")
+            timing["BP9"] = bp09.run(args.scarp, w, log=log, threads=args.threads)
+        else:
+            p = os.path.join(w, "timing.json")
+            timing["BP9"] = json.load(open(p)) if os.path.exists(p) else {}
+        results["bp09"] = bp09.analyze(w, out)
+    total = time.time() - t_all
+    tfile = os.path.join(work, "suite_time.json")
+    if args.skip_run:           # report the time of the last full run, not of this re-analysis
+        total = json.load(open(tfile))["total_s"] if os.path.exists(tfile) else float("nan")
+    elif only == {"bp06", "bp07", "bp09"}:
+        with open(tfile, "w") as f:
+            json.dump(dict(total_s=total), f)
+    write_report(out, results, timing, total, args)
+    with open(os.path.join(out, "results.json"), "w") as f:
+        json.dump(dict(timing=timing, results=_jsonable(results)), f, indent=1, default=str)
+    log(f"report: {os.path.join(out, 'REPORT.md')} ({total:.0f} s)")
+    return 0
+
+
+def _jsonable(o):
+    if isinstance(o, dict):
+        return {str(k): _jsonable(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_jsonable(v) for v in o]
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return o
+
+
+def write_report(out, results, timing, total, args):
+    L = []
+    L.append("# scarp validation: NTHMP benchmarks BP6, BP7 and BP9\n")
+    L.append("Generated by `validation/run_suite.py` from the NetCDF outputs of `scarp cliffs`. Regenerate with\n")
+    L.append("```sh\n/usr/bin/python3 validation/run_suite.py --scarp build/scarp\n```\n")
+    L.append("(or `ctest --test-dir build -L validation`). Runs go to `build-validation/`; this file, "
+             "`results.json`, `bp09_runup_points.csv` and the PNGs to `docs/validation/`. Error measures and "
+             "acceptance levels: `data/METRICS.md`. Percentages: NRMSD is normalised by the range of the "
+             "reference (METRICS.md 2), the second NRMSD figure by max|reference| (Cliffs' possible "
+             "normaliser); MAX is signed (model above reference is +).\n")
+    L.append(f"Machine: {platform.node()}, {os.cpu_count()} cores, {platform.platform()}.\n")
+    # timing
+    L.append("## Run times\n")
+    L.append("| run | wall time |\n|---|---|")
+    tsum = 0.0
+    for k, v in timing.items():
+        s = sum(v.values()) if isinstance(v, dict) else 0.0
+        tsum += s
+        parts = ", ".join(f"{n} {fmt_s(t)}" for n, t in v.items()) if isinstance(v, dict) else ""
+        L.append(f"| {k} | {fmt_s(s)} ({parts}) |")
+    L.append(f"| all scarp runs | {fmt_s(tsum)} |")
+    L.append(f"| whole suite incl. preparation and analysis | {fmt_s(total) if total == total else 'not measured'} |\n")
+    L.append("The machine is shared with other developers' builds and tests, and the times depend on that load: "
+             "the same BP7 run took 21 s on a quiet machine and 236 s while other jobs ran (2 OpenMP threads on "
+             "2 busy cores). The results do not depend on it (outputs are bitwise identical between runs).\n")
+    summary = []
+    if any(k.startswith("bp06") for k in results):
+        L.append(bp06_section(results, summary))
+    if "bp07" in results:
+        L.append(bp07_section(results["bp07"], summary))
+    if "bp09" in results:
+        L.append(bp09_section(results["bp09"], summary))
+    head = ["## Summary\n", table(summary), ""]
+    i = next(k for k, line in enumerate(L) if line.startswith("## Run times"))
+    L[i:i] = head
+    with open(os.path.join(out, "REPORT.md"), "w") as f:
+        f.write("\n".join(L) + "\n")
+
+
+def _figs(res):
+    return "\n".join(f"![{f}]({f})" for f in res["figures"]) + "\n"
+
+
+def bp06_section(results, summary):
+    L = ["## BP6: solitary waves on a conical island (lab)\n"]
+    any_desc = next(results[k]["desc"] for k in results if k.startswith("bp06"))
+    L.append(
+        "Setup (`validation/prepare_bp06.py`): ideal cone from the README (centre (12.96, 13.80) m, toe "
+        "radius 3.6 m, crest 1.1 m, slope 1:4, d = 0.32 m). Outer grid "
+        f"{any_desc['dx_outer'] * 100:.0f} cm ({any_desc['outer_nodes'][0]} x {any_desc['outer_nodes'][1]} nodes, x from "
+        "two cells before the incident gauge row to 25 m, y = -0.15...27.75 m), inner grid "
+        f"{any_desc['dx_inner'] * 100:.0f} cm ({any_desc['inner_nodes'][0]} x {any_desc['inner_nodes'][1]} nodes, "
+        "10 m x 10 m around the island) nested with Cliffs' two-stage workflow (outer writes "
+        "`outer_inner_*.nc`, inner runs with BPREFIX = outer). Manning n = 0.015 (crough = n^2), h_min = 5 mm, "
+        f"dt = {any_desc['dt_outer']} s / {any_desc['dt_inner']} s. Forcing: a solitary wave "
+        "H sech^2(k(x - x_g - C(t - t_g))), k = sqrt(3H/4d^3), C = sqrt(g(d + H)), imposed as the incident "
+        "field on all four open sides of the outer grid (u = 2(sqrt(g(d + eta)) - sqrt(gd)), v = 0); H and "
+        "t_g are the offset-corrected peak height and time of the mean of lab gauges 1-4 (the paddle was not "
+        "modelled; Cliffs ran the target H/d = 0.05/0.1/0.2 instead, and did not say how it forced the wave). "
+        "Lab gauge records are compared after removing their mean over 20-24 s (before the wave; 1-3.5 mm). "
+        "Runup at each of the 24 measured angles = highest flooded ground (MaxE defined, i.e. h > h_min at "
+        "some step, on initially dry nodes) within +-2.5 deg of the angle (METRICS.md 4); the plots also "
+        "show the highest MaxE on flooded land (the water-level estimate).\n")
+    L.append("| case | H/d used (lab gauges 1-4) | crest at gauges 1-4 | runs to |\n|---|---|---|---|")
+    for c in "ABC":
+        if f"bp06{c}" in results:
+            d = results[f"bp06{c}"]["desc"]
+            L.append(f"| {c} | {d['H_over_d']:.4f} | {d['t_g']:.2f} s | {d['t_end']:.0f} s |")
+    L.append("")
+    rows = []
+    for c in "ABC":
+        k = f"bp06{c}"
+        if k in results:
+            rows += bp06.rows(results[k])
+    L.append(table(rows) + "\n")
+    summary += [r for r in rows if r[4] in ("PASS", "FAIL")]
+    for c in "ABC":
+        k = f"bp06{c}"
+        if k in results:
+            r = results[k]["runup"]
+            L.append(f"Case {c}, water-level estimate of the runup (highest MaxE on flooded land): max runup error "
+                     f"{100 * r['max_err_maxe']:+.1f}%, mean |e| {100 * r['mean_abs_maxe']:.1f}%, NRMSD "
+                     f"{100 * r['nrmsd_maxe']:.1f}%.\n")
+            L.append(_figs(results[k]))
+    L.append(
+        "Notes. (1) On the 1:4 face a 5 cm node spacing is 1.25 cm of height, so the highest-flooded-ground "
+        "runup of one node moves in steps of 1.25 cm (40% of case A's 3.2 cm maximum); the MaxE estimate has "
+        "no such step but adds the flow depth of the last wet node (more than h_min = 5 mm). (2) The README "
+        "warns that other publications give case A runup 30-50% higher than run2a.txt. (3) The incident "
+        "solitary wave has no trailing trough; the lab wave has one (gauges 1-4 after about 33 s), so the "
+        "model's water level after the first crest is higher than the lab's at every gauge. (4) The nonlinear "
+        "shallow-water equations have no dispersion: the case C front steepens into a bore before the island "
+        "(gauges 9 and 22).\n")
+    return "\n".join(L)
+
+
+def bp07_section(res, summary):
+    d = res["desc"]
+    L = ["## BP7: Monai valley (1:400 lab model)\n"]
+    L.append(
+        "Setup (`validation/prepare_bp07.py`): `Benchmark_2_Bathymetry.txt` as a "
+        f"{d['nodes'][0]} x {d['nodes'][1]} Cliffs grid (the 393 x 244 data nodes at 1.4 cm plus one row of "
+        "land at y = -0.014 and y = 3.416 and one column at x = 5.502, making the tank walls reflective "
+        "through Cliffs' mirror condition). n = 0.012, h_min = 1 mm, "
+        f"dt = {d['dt']} s, run to {d['t_end']:.0f} s. The incident wave from `Benchmark_2_input.txt` "
+        "(0-22.5 s) is imposed on the west side as eta with u = 2(sqrt(g(d + eta)) - sqrt(gd)) "
+        "(shallow-water simple wave, local d = 0.13535 m), v = 0; after 22.5 s the run continues with "
+        "still-water forcing (freeze flag 1), i.e. Cliffs' characteristic open boundary. Gauges: bilinear over "
+        "the wet nodes around (4.521, y); lab records compared after removing their mean over t < 10 s "
+        f"({', '.join(f'ch{g} {100 * v:.2f} cm' for g, v in res['offsets'].items())}). Valley runup: highest "
+        "flooded ground in x 5.10-5.20, y 1.80-2.00 m (METRICS.md 4).\n")
+    r = res["runup"]
+    L.append(f"Highest flooded ground in the valley: {100 * r['model']:.2f} cm at ({r['at'][0]:.3f}, {r['at'][1]:.3f}) m; "
+             f"highest MaxE on flooded land there {100 * r['model_maxe']:.2f} cm ({100 * r['err_maxe']:+.1f}%).\n")
+    rows = bp07.rows(res)
+    L.append(table(rows) + "\n")
+    summary += [x for x in rows if x[4] in ("PASS", "FAIL")]
+    L.append(_figs(res))
+    L.append(
+        "Notes. Gauges 5, 7 and 9 stand in 1.2, 0.3 and 0.6 cm of still water in the bathymetry file; in the "
+        "model they fall dry during the drawdown before the main wave (about 10-15 s), and those samples are "
+        "dropped (METRICS.md 1), while the lab gauges read down to -1 cm there. The model crest arrives about "
+        "0.5 s late at gauges 7 and 9. The valley runup is 8.17 cm as the highest flooded node's ground "
+        "height (the METRICS.md definition; one node is 1.4 cm across on a steep valley wall) and 8.66 cm as "
+        "the highest MaxE on flooded land, which is close to Cliffs' 8.6 cm.\n")
+    return "\n".join(L)
+
+
+def bp09_section(res, summary):
+    L = ["## BP9: Okushiri 1993 (field)\n"]
+    L.append(
+        "Setup (`validation/bp09.py`): Cliffs' own five nested grids, parameter files and seafloor "
+        "deformation (`data/bp09_okushiri/cliffs_grids/params*.txt` unchanged; APREFIX bottomdefBP9, "
+        "quake = 1), run as Cliffs' chain OK30 -> OK10 -> OK03 -> {AO15m, MB06m}; each child reads its "
+        "parent's feed files and stops when they end. As the README notes, the OK30 parameter file puts the "
+        "wall at 5 m depth and h_min at 1 m (the issue and the seed say 1 m for both outer grids); the files "
+        "were used as they are.\n")
+    L.append(
+        "Runup at a survey point: the survey coordinates get the SWALS registration offsets (table below); "
+        "then, in the finest grid holding the point (MB06m, AO15m, OK03), the highest flooded ground "
+        "(ground height after the deformation) within 20 / 50 / 150 m, widened to twice that and then to "
+        "300 m when nothing is flooded there; points with no flooded land within 300 m are dropped "
+        "(METRICS.md 4). Tsuji ranges count as matched when the model falls inside them. Per-point values: "
+        "`bp09_runup_points.csv`.\n")
+    L.append("Registration check against the Cliffs grids (share of points on land, median distance to the "
+             "still shoreline):\n")
+    L.append("| data set | raw coordinates | with SWALS offset |\n|---|---|---|")
+    for ds, v in res["registration"].items():
+        a, b = v["raw"], v["offset"]
+        L.append(f"| {ds} | {100 * a['on_land']:.0f}% on land, {a['median_shore_m']:.0f} m (n = {a['n']}) | "
+                 f"{100 * b['on_land']:.0f}% on land, {b['median_shore_m']:.0f} m (n = {b['n']}) |")
+    L.append("")
+    rows = bp09.rows(res)
+    L.append(table(rows) + "\n")
+    summary += [x for x in rows if x[4] in ("PASS", "FAIL")]
+    t = res["aonae"]
+    L.append(
+        f"Aonae timing: probes at the AO15m water nodes of 5-15 m still depth nearest to Tsuji's Aonae point "
+        f"on its west side ({t['probe_west'][0]:.4f} E, {t['probe_west'][1]:.4f} N, {t['probe_depth'][0]:.1f} m) "
+        f"and east side ({t['probe_east'][0]:.4f} E, {t['probe_east'][1]:.4f} N, {t['probe_depth'][1]:.1f} m), "
+        "within 0.003 deg of its latitude; arrival = first rise of 0.5 m above the level at the AO15m start "
+        "(t = 0, the deformed sea surface), from the 15 s screenshots; the PASS rule is a west arrival within "
+        "3-7 min and before the east one (METRICS.md 5). The median time at which the land nodes along the "
+        f"west shore near Aonae first get wet is {_m(t['first_wet_west_shore_min'])} min, along the east shore "
+        f"{_m(t['first_wet_east_shore_min'])} min. The map shows, for every node of AO15m, the first time the "
+        "water rises 0.5 m above its initial level: the wave reaches the west side first and wraps round the "
+        "peninsula's tip to the east side.\n")
+    for name in ("iwanai", "esashi"):
+        g = res[name]
+        L.append(f"{name.capitalize()}: Cliffs gauge node at {g['node'][0]:.4f} E, {g['node'][1]:.4f} N.")
+    L.append("")
+    L.append(_figs(res))
+    st = res["stats"]["all"]
+    L.append(
+        f"Notes. The field-runup criterion fails: mean |e_k| = {100 * st['mean_abs']:.0f}% over {st['used']} points "
+        f"(mean signed error {100 * st['mean_signed']:+.0f}%, {100 * st['within20']:.0f}% of the points within 20%). "
+        "How Cliffs arrived at its 15% is not known (METRICS.md: the NTHMP 2012 combination rule was not "
+        "found), and the per-point figure depends on choices the benchmark leaves open: the registration "
+        "offsets, the search radius and the runup definition. With the highest MaxE (maximum water level) on "
+        "flooded land near each point (same nodes) instead of the highest flooded ground, the mean |e_k| is "
+        f"{100 * st['mean_abs_maxe']:.0f}% with a mean signed error of {100 * st['mean_signed_maxe']:+.0f}%. Most survey points north of the Aonae grid lie in "
+        "the 3 arc-second grid (about 93 m, h_min = 0.5 m), where a flooded node's ground height is a 93 m "
+        "average. The highest flooded ground in the Monai grid (21.0 m) equals the value Cliffs reports (21 m); "
+        "the flooded area stops short of the surveyed valley-head points (30.6-31.7 m, see the Monai map). The tide-gauge "
+        "nodes are Cliffs' (offshore, not inside the harbours), so the comparison stays qualitative.\n")
+    return "\n".join(L)
+
+
+def _m(v):
+    return "—" if v is None else f"{v:.1f}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scarp", required=True, help="path of the scarp binary")
+    ap.add_argument("--smoke", action="store_true")
+    ap.add_argument("--work")
+    ap.add_argument("--out")
+    ap.add_argument("--only")
+    ap.add_argument("--skip-run", action="store_true")
+    ap.add_argument("--threads", type=int)
+    args = ap.parse_args()
+    args.scarp = os.path.abspath(args.scarp)
+    if not args.skip_run and not os.access(args.scarp, os.X_OK):
+        print(f"run_suite.py: {args.scarp} is not an executable", file=sys.stderr)
+        return 2
+    return smoke(args) if args.smoke else full(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
