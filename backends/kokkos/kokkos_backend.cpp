@@ -144,8 +144,8 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
   const int nx = geo_.nx, ny = geo_.ny;
   const SweepLines lines = sweep_lines(geo_, dir);
   const int first = lines.first, nlines = lines.count;
-  const scarp_index line_step = along_x ? nx : 1, stride = along_x ? 1 : nx, ds_line_step = along_x ? nx - 1 : 0;
-  const int n = along_x ? nx : ny;
+  const scarp_index line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
+  const int n = lines.n;
   scarp_sweep_params sp;
   sp.dt = geo_.dt;
   sp.ground = geo_.ground;

@@ -317,8 +317,8 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
   const int nx = geo_.nx, ny = geo_.ny;
   const SweepLines lines = sweep_lines(geo_, dir);
   const int first = lines.first, nlines = lines.count;
-  const cl_long line_step = along_x ? nx : 1, stride = along_x ? 1 : nx, ds_line_step = along_x ? nx - 1 : 0;
-  const int n = along_x ? nx : ny;
+  const cl_long line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
+  const int n = lines.n;
   const double dt = geo_.dt, ground = geo_.ground, celmin = geo_.celmin(), crough = geo_.crough;
   cl_mem un = along_x ? m.xvel : m.yvel, ut = along_x ? m.yvel : m.xvel;
   cl_mem ds = along_x ? m.s1 : m.s2, curv = along_x ? m.zeros : m.zeta;
