@@ -411,6 +411,12 @@ RunSummary run_case(const RunOptions& opt) {
       } add_io{profile, io_start};
       GridOutputs& o = out[static_cast<size_t>(g)];
       const double celmin = tree.solver(g).celmin();
+      if (step > 0) {  // fetch the state from the backend only when an output is due
+        const long n = o.step_offset + step;  // steps since the run's start
+        if (n % o.arrival_every != 0 && n % o.frames_every != 0 && !(o.gauges && n % o.gauges_every == 0) &&
+            n % o.maxima_every != 0)
+          return;
+      }
       const State& now = tree.solver(g).state();
       if (step == 0) {
         if (tree.parent(g) >= 0) {
