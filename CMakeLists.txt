@@ -14,6 +14,14 @@ endif()
 option(SCARP_BUILD_TESTS "Build the test suite" ON)
 option(SCARP_WITH_OPENCL "Build the OpenCL backend" ON)
 option(SCARP_WITH_KOKKOS "Build the Kokkos backend" ON)
+# Precision of the kernels (kernels/portable.h scarp_real) in every backend. double is the default and the
+# only one that reproduces Cliffs bit for bit; float is for accelerator experiments (perf/RESULTS.md).
+set(SCARP_REAL double CACHE STRING "Floating-point type of the kernels: double or float")
+set_property(CACHE SCARP_REAL PROPERTY STRINGS double float)
+if(NOT SCARP_REAL MATCHES "^(double|float)$")
+  message(FATAL_ERROR "SCARP_REAL must be double or float (got '${SCARP_REAL}')")
+endif()
+message(STATUS "scarp: kernels in ${SCARP_REAL}")
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 find_package(OpenMP REQUIRED)
@@ -27,6 +35,9 @@ find_package(tomlplusplus CONFIG REQUIRED)
 add_library(scarp_flags INTERFACE)
 # -fno-math-errno only stops sqrt from setting errno (same results, and lets it be inlined and vectorised).
 target_compile_options(scarp_flags INTERFACE -Wall -Wextra -ffp-contract=off -fno-fast-math -fno-math-errno)
+if(SCARP_REAL STREQUAL "float")
+  target_compile_definitions(scarp_flags INTERFACE SCARP_REAL_FLOAT=1)
+endif()
 
 # The numerics (kernels/), the backends and the backend-neutral host code, in one library that the
 # program and the tests link.
@@ -95,3 +106,9 @@ endif()
 add_executable(scarp_bench perf/scarp_bench.cpp)
 target_link_libraries(scarp_bench PRIVATE scarp_core CLI11::CLI11)
 target_include_directories(scarp_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Per-pass micro-benchmarks with Google Benchmark (perf/README.md).
+find_package(benchmark REQUIRED)
+add_executable(scarp_microbench perf/microbench.cpp)
+target_link_libraries(scarp_microbench PRIVATE scarp_core benchmark::benchmark)
+target_include_directories(scarp_microbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,11 +5,34 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "../kernels/portable.h"
 
 namespace scarp {
+
+// The precision the kernels compute in (kernels/portable.h scarp_real; CMake option SCARP_REAL). The host
+// interface (State, SweepGeometry, SweepForcing, PassFields) is double in every build: backends keep their own
+// storage in scarp_real and convert (round to nearest) at upload and download.
+constexpr bool kRealIsDouble = std::is_same_v<scarp_real, double>;
+constexpr const char* precision_name() { return kRealIsDouble ? "double (float64)" : "float (float32)"; }
+using RealVector = std::vector<scarp_real>;
+// out[k] = in[k] rounded to scarp_real (out resized to in's size).
+inline void to_real(RealVector& out, const std::vector<double>& in) {
+  out.resize(in.size());
+  for (size_t k = 0; k < in.size(); ++k) out[k] = static_cast<scarp_real>(in[k]);
+}
+inline RealVector to_real(const std::vector<double>& in) {
+  RealVector out;
+  to_real(out, in);
+  return out;
+}
+// out[k] = in[k] (exact; out resized to in's size).
+inline void to_double(std::vector<double>& out, const RealVector& in) {
+  out.resize(in.size());
+  for (size_t k = 0; k < in.size(); ++k) out[k] = static_cast<double>(in[k]);
+}
 
 // Geometry and fixed parameters of one grid, as the sweeps need them.
 struct SweepGeometry {
@@ -124,7 +147,8 @@ class Backend {
 
 // Options of backend construction.
 struct BackendOptions {
-  std::string opencl_device;  // "" = first device with fp64; "P:D" indices; or a substring of the device name
+  // "" = first device with fp64 (in the float build: the first device); "P:D" indices; or a part of its name
+  std::string opencl_device;
 };
 
 // Backends compiled into this binary, reference first.

@@ -44,7 +44,7 @@ int print_info() {
   fmt::print("scarp {} — a portable implementation of the Cliffs tsunami model\n", SCARP_VERSION);
   fmt::print("compiler: {}\n", SCARP_COMPILER);
   fmt::print("build flags: {}\n", SCARP_BUILD_FLAGS);
-  fmt::print("precision: double (float64)\n");
+  fmt::print("precision: {}\n", scarp::precision_name());
   std::string list;
   for (auto& b : available_backends()) list += (list.empty() ? "" : ", ") + b;
   fmt::print("backends: {} (default: openmp)\n", list);

@@ -33,10 +33,10 @@ SCARP_FN scarp_cuv scarp_edge_left(scarp_real c0, scarp_real u0, scarp_real v0, 
   scarp_real p2 = scarp_invariant_p(u1, c1);
   scarp_real q2 = scarp_invariant_q(u1, c1);
   scarp_real S = ((pj - qj) * (pj + qj)) * s0;
-  scarp_real A = ((((3.0 * (q2 + qj)) + p2) + pj) * (q2 - qj)) / 8.0 - SCARP_G * (d1 - d0);
+  scarp_real A = ((((SCARP_C(3.0) * (q2 + qj)) + p2) + pj) * (q2 - qj)) / SCARP_C(8.0) - SCARP_G * (d1 - d0);
   scarp_real qq = qj - dt * (A / ds0 + S);
-  scarp_real pp = b.along + 2.0 * sqrt(SCARP_G * F);
-  if (u0 < 0.0) {
+  scarp_real pp = b.along + SCARP_C(2.0) * sqrt(SCARP_G * F);
+  if (u0 < SCARP_C(0.0)) {
     r.v = v0 - ((dt * (v1 - v0)) * u0) / ds0; /* outflow: upwind advection */
   } else {
     r.v = b.trans; /* inflow: prescribed transverse velocity */
@@ -56,10 +56,10 @@ SCARP_FN scarp_cuv scarp_edge_right(scarp_real cn, scarp_real un, scarp_real vn,
   scarp_real p1 = scarp_invariant_p(u1, c1);
   scarp_real q1 = scarp_invariant_q(u1, c1);
   scarp_real S = ((pj - qj) * (pj + qj)) * sn;
-  scarp_real A = ((((3.0 * (p1 + pj)) + q1) + qj) * (pj - p1)) / 8.0 - SCARP_G * (dn - d1);
+  scarp_real A = ((((SCARP_C(3.0) * (p1 + pj)) + q1) + qj) * (pj - p1)) / SCARP_C(8.0) - SCARP_G * (dn - d1);
   scarp_real pp = pj - dt * (A / ds - S);
-  scarp_real qq = b.along - 2.0 * sqrt(SCARP_G * F);
-  if (un > 0.0) {
+  scarp_real qq = b.along - SCARP_C(2.0) * sqrt(SCARP_G * F);
+  if (un > SCARP_C(0.0)) {
     r.v = vn - ((dt * (vn - v1)) * un) / ds;
   } else {
     r.v = b.trans;

@@ -46,9 +46,9 @@ SCARP_FN scarp_front_state scarp_front_rule(int k, int n, scarp_real celmin, sca
   s.flags = land ? (SCARP_FLAG_LAND) : (SCARP_FLAG_WET);
   if (land) {
     int flood_from_left = (k >= 1) && !scarp_is_land(c_l, celmin) &&
-                          (scarp_flood_depth(c_l, d_l, d) > ground) && (u_l >= 0.0);
+                          (scarp_flood_depth(c_l, d_l, d) > ground) && (u_l >= SCARP_C(0.0));
     int flood_from_right = !flood_from_left && (k <= n - 2) && !scarp_is_land(c_r, celmin) &&
-                           (scarp_flood_depth(c_r, d_r, d) > ground) && (u_r <= 0.0);
+                           (scarp_flood_depth(c_r, d_r, d) > ground) && (u_r <= SCARP_C(0.0));
     if (flood_from_left) {
       s.c = celmin;
       s.u = u_l;
@@ -61,9 +61,9 @@ SCARP_FN scarp_front_state scarp_front_rule(int k, int n, scarp_real celmin, sca
       s.flags |= SCARP_FLAG_WET;
     } else {
       /* stays dry: zero state (§7.2 step 6) */
-      s.c = 0.0;
-      s.u = 0.0;
-      s.v = 0.0;
+      s.c = SCARP_C(0.0);
+      s.u = SCARP_C(0.0);
+      s.v = SCARP_C(0.0);
     }
   }
   return s;

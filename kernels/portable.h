@@ -2,7 +2,9 @@
  *
  * SCARP_FN      qualifier of every kernel-side function (inline, device-callable under Kokkos)
  * SCARP_GLOBAL  address space of arrays in device memory (__global in OpenCL C, empty elsewhere)
- * scarp_real    the floating-point type of state and grid (double unless SCARP_REAL_FLOAT is set)
+ * scarp_real    the floating-point type of state and grid (double unless SCARP_REAL_FLOAT is set: the CMake
+ *               option SCARP_REAL=float)
+ * SCARP_C(x)    a literal of type scarp_real
  * scarp_index   a signed 64-bit index into the 2-D arrays
  *
  * Bitwise parity between backends needs: no FMA contraction (host: -ffp-contract=off; OpenCL: the
@@ -12,7 +14,9 @@
 #define SCARP_PORTABLE_H
 
 #if defined(__OPENCL_VERSION__)
-#  pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#  if !defined(SCARP_REAL_FLOAT)
+#    pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#  endif
 #  pragma OPENCL FP_CONTRACT OFF
 #  define SCARP_FN static inline
 #  define SCARP_GLOBAL __global
@@ -25,7 +29,11 @@ typedef long scarp_index;
 #    define SCARP_FN static inline
 #  endif
 #  define SCARP_GLOBAL
-#  include <math.h>
+#  if defined(SCARP_REAL_FLOAT) && !defined(__cplusplus)
+#    include <tgmath.h> /* C99: sqrt, copysign of a float are the float functions (C++ and OpenCL C overload) */
+#  else
+#    include <math.h>
+#  endif
 typedef long long scarp_index;
 #endif
 
@@ -34,6 +42,11 @@ typedef float scarp_real;
 #else
 typedef double scarp_real;
 #endif
+
+/* A literal in kernel arithmetic: SCARP_C(0.25) has the type scarp_real, so that float arithmetic is not
+ * promoted to double. Every literal the kernels use is exactly representable in float, so the double build
+ * gets exactly the values (and bits) of the bare literals. */
+#define SCARP_C(x) ((scarp_real)(x))
 
 /* Constants of numerics.md §1.2. Cliffs declares them double but initialises them from single-precision
  * literals, so their values are the float32 roundings; the casts below reproduce that exactly. */

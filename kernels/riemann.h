@@ -26,10 +26,10 @@ typedef struct {
   scarp_real vv; /* new transverse velocity, m/s */
 } scarp_pq_update;
 
-SCARP_FN scarp_real scarp_invariant_p(scarp_real u, scarp_real c) { return u + 2.0 * c; }
-SCARP_FN scarp_real scarp_invariant_q(scarp_real u, scarp_real c) { return u - 2.0 * c; }
-SCARP_FN scarp_real scarp_celerity_from_pq(scarp_real p, scarp_real q) { return (p - q) / 4.0; }
-SCARP_FN scarp_real scarp_velocity_from_pq(scarp_real p, scarp_real q) { return (p + q) / 2.0; }
+SCARP_FN scarp_real scarp_invariant_p(scarp_real u, scarp_real c) { return u + SCARP_C(2.0) * c; }
+SCARP_FN scarp_real scarp_invariant_q(scarp_real u, scarp_real c) { return u - SCARP_C(2.0) * c; }
+SCARP_FN scarp_real scarp_celerity_from_pq(scarp_real p, scarp_real q) { return (p - q) / SCARP_C(4.0); }
+SCARP_FN scarp_real scarp_velocity_from_pq(scarp_real p, scarp_real q) { return (p + q) / SCARP_C(2.0); }
 
 /* Ghost for a dry neighbour: the mirror of node (P, Q, v, d) itself — u -> -u, same c, v and depth. */
 SCARP_FN scarp_pqvd scarp_mirror(scarp_real p, scarp_real q, scarp_real v, scarp_real d) {
@@ -50,7 +50,7 @@ SCARP_FN scarp_real scarp_friction(scarp_real crough, scarp_real uj, scarp_real 
  * with the sign of uj, bit for bit, whenever it is finite (H >= h_min > 0): that zero is returned without
  * evaluating the square root and the three divisions. */
 SCARP_FN scarp_real scarp_friction_of(scarp_real crough, scarp_real uj, scarp_real vj, scarp_real cj) {
-  if (crough == 0.0 && !signbit(crough)) return copysign((scarp_real)0.0, uj);
+  if (crough == SCARP_C(0.0) && !signbit(crough)) return copysign(SCARP_C(0.0), uj);
   return scarp_friction(crough, uj, vj, (cj * cj) / SCARP_G);
 }
 
@@ -60,19 +60,19 @@ SCARP_FN scarp_real scarp_friction_of(scarp_real crough, scarp_real uj, scarp_re
 SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1, scarp_real o1, scarp_real w2,
                                     scarp_real o2, scarp_real dj, scarp_real d1, scarp_real d2, scarp_real Dp,
                                     scarp_real Dm, scarp_real fm, scarp_real fp, scarp_real tau, int deep) {
-  scarp_real ej = 3.0 * wj + oj;
-  scarp_real e2 = 3.0 * w2 + o2;
-  scarp_real e1 = 3.0 * w1 + o1;
-  scarp_real Ap = ((0.125 * (e2 + ej)) * (w2 - wj) - Dp) / fp;
-  scarp_real Am = ((0.125 * (ej + e1)) * (wj - w1) - Dm) / fm;
+  scarp_real ej = SCARP_C(3.0) * wj + oj;
+  scarp_real e2 = SCARP_C(3.0) * w2 + o2;
+  scarp_real e1 = SCARP_C(3.0) * w1 + o1;
+  scarp_real Ap = ((SCARP_C(0.125) * (e2 + ej)) * (w2 - wj) - Dp) / fp;
+  scarp_real Am = ((SCARP_C(0.125) * (ej + e1)) * (wj - w1) - Dm) / fm;
   scarp_real A;
-  if ((e1 < 0.0) && (e2 > 0.0) && deep) {
+  if ((e1 < SCARP_C(0.0)) && (e2 > SCARP_C(0.0)) && deep) {
     /* two-cell (sonic) branch: centred difference over both cells */
-    A = ((0.25 * ej) * (w2 - w1) - (2.0 * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
+    A = ((SCARP_C(0.25) * ej) * (w2 - w1) - (SCARP_C(2.0) * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
   } else {
-    A = (Ap + Am) / 2.0;
+    A = (Ap + Am) / SCARP_C(2.0);
   }
-  A = A + ((0.25 * ej) * tau) * (Am - Ap);
+  A = A + ((SCARP_C(0.25) * ej) * tau) * (Am - Ap);
   return A;
 }
 

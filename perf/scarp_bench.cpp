@@ -3,7 +3,7 @@
 // For each backend and grid, one warm-up run is dropped, then `--reps` timed runs of `--steps` time steps
 // (x-sweep, y-sweep, max-wave tracking) report min / median / max node-steps per second and the effective
 // memory bandwidth at kBytesPerNodeStep bytes per node-step: in each of the two sweeps every node's h, u, v
-// and depth are read and h, u, v written (7 doubles = 56 bytes per sweep, 112 per step). Scratch traffic,
+// and depth are read and h, u, v written (7 doubles = 56 bytes per sweep, 112 per step; half in the float build). Scratch traffic,
 // the metric arrays and the max-wave update are not counted, so the figure is a lower bound on the traffic.
 //
 // Grids: "wetN" is an N x N basin, entirely wet (depth 10..50 m) with a hump; "beachN" is N x N with a
@@ -39,7 +39,7 @@
 
 namespace {
 
-constexpr double kBytesPerNodeStep = 112.0;
+constexpr double kBytesPerNodeStep = 14.0 * sizeof(scarp_real);  // 112 in the double build, 56 in float
 
 scarp::Grid synthetic(int n, bool beach) {
   scarp::Grid g;

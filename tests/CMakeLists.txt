@@ -28,12 +28,18 @@ foreach(src ${parity_tests})
   scarp_test(parity_${stem} parity ${src})
 endforeach()
 
-# Every kernels/*.h compiles alone as C99 with -Werror (the common subset of C99, OpenCL C and C++).
+# Every kernels/*.h compiles alone as C99 with -Werror (the common subset of C99, OpenCL C and C++); in the
+# float build with SCARP_REAL_FLOAT and -Wdouble-promotion (no literal or call may promote float to double).
 file(GLOB kernel_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/kernels/*.h)
+set(kernel_c99_precision "")
+if(SCARP_REAL STREQUAL "float")
+  set(kernel_c99_precision -DSCARP_REAL_FLOAT=1 -Wdouble-promotion)
+endif()
 foreach(h ${kernel_headers})
   get_filename_component(stem ${h} NAME_WE)
   add_test(NAME kernels_c99_${stem}
-           COMMAND ${CMAKE_C_COMPILER} -std=c99 -pedantic -Wall -Wextra -Werror -fsyntax-only -x c ${h})
+           COMMAND ${CMAKE_C_COMPILER} -std=c99 -pedantic -Wall -Wextra -Werror ${kernel_c99_precision} -fsyntax-only
+                   -x c ${h})
   set_tests_properties(kernels_c99_${stem} PROPERTIES LABELS unit)
 endforeach()
 foreach(src ${unit_tests})
@@ -50,7 +56,7 @@ endforeach()
 add_test(NAME python_native_outputs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_native_outputs.py $<TARGET_FILE:scarp>
                  ${PROJECT_SOURCE_DIR}/data)
-set_tests_properties(python_native_outputs PROPERTIES LABELS regression)
+set_tests_properties(python_native_outputs PROPERTIES LABELS regression ENVIRONMENT SCARP_REAL=${SCARP_REAL})
 
 # NTHMP validation suite (validation/run_suite.py; numpy, netCDF4, matplotlib from Debian's python3).
 #   validation  the full suite: BP6 A/B/C, BP7, BP9 -> docs/validation/REPORT.md and PNGs

@@ -27,7 +27,7 @@ std::string KokkosRuntime::description() {
   return std::string(Kokkos::DefaultExecutionSpace::name()) + " (Kokkos " + std::to_string(KOKKOS_VERSION) + ")";
 }
 
-using RealView = Kokkos::View<double*>;
+using RealView = Kokkos::View<scarp_real*>;  // the kernels' precision (double unless SCARP_REAL=float)
 using ByteView = Kokkos::View<unsigned char*>;
 
 struct KokkosBackend::Impl {
@@ -36,6 +36,7 @@ struct KokkosBackend::Impl {
   ByteView flg, line_wet;                       // per-node flags; per-line "has a wet node"
   RealView s1, s2, zeta, zeros;                 // metrics (as SweepGeometry); zeros: x-sweep curvature
   RealView force_low, force_high;               // 3 per line
+  RealView::HostMirror force_low_h, force_high_h;  // float build: host staging of the forcing as scarp_real
 };
 
 namespace {
@@ -43,21 +44,21 @@ RealView view_of(const char* label, const std::vector<double>& v, size_t min_siz
   RealView d(std::string(label), std::max(v.size(), min_size));
   if (!v.empty()) {
     auto h = Kokkos::create_mirror_view(d);
-    for (size_t k = 0; k < v.size(); ++k) h(k) = v[k];
+    for (size_t k = 0; k < v.size(); ++k) h(k) = static_cast<scarp_real>(v[k]);
     Kokkos::deep_copy(d, h);
   }
   return d;
 }
 void to_device(RealView d, const std::vector<double>& v) {
   auto h = Kokkos::create_mirror_view(d);
-  for (size_t k = 0; k < v.size(); ++k) h(k) = v[k];
+  for (size_t k = 0; k < v.size(); ++k) h(k) = static_cast<scarp_real>(v[k]);
   Kokkos::deep_copy(d, h);
 }
 void to_host(std::vector<double>& v, RealView d, size_t n) {
   auto h = Kokkos::create_mirror_view(d);
   Kokkos::deep_copy(h, d);
   v.resize(n);
-  for (size_t k = 0; k < n; ++k) v[k] = h(k);
+  for (size_t k = 0; k < n; ++k) v[k] = static_cast<double>(h(k));
 }
 void to_host(std::vector<unsigned char>& v, ByteView d, size_t n) {
   auto h = Kokkos::create_mirror_view(d);
@@ -89,6 +90,10 @@ KokkosBackend::KokkosBackend(const SweepGeometry& geometry) : impl_(std::make_un
   m.zeros = RealView("zeros", longest);
   m.force_low = RealView("force_low", 3 * longest);
   m.force_high = RealView("force_high", 3 * longest);
+  if (!kRealIsDouble) {
+    m.force_low_h = Kokkos::create_mirror(m.force_low);
+    m.force_high_h = Kokkos::create_mirror(m.force_high);
+  }
 }
 
 KokkosBackend::~KokkosBackend() = default;
@@ -147,29 +152,39 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
   const scarp_index line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
   const int n = lines.n;
   scarp_sweep_params sp;
-  sp.dt = geo_.dt;
-  sp.ground = geo_.ground;
-  sp.celmin = geo_.celmin();
-  sp.crough = geo_.crough;
+  sp.dt = static_cast<scarp_real>(geo_.dt);
+  sp.ground = static_cast<scarp_real>(geo_.ground);
+  sp.celmin = static_cast<scarp_real>(geo_.celmin());
+  sp.crough = static_cast<scarp_real>(geo_.crough);
   const bool has_forcing = forcing.low && forcing.high;
   if (has_forcing) {
     const size_t lines = static_cast<size_t>(along_x ? ny : nx);
-    using HostConst = Kokkos::View<const double*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
     const auto range = std::make_pair(size_t(0), 3 * lines);
+#if defined(SCARP_REAL_FLOAT)
+    // round into the preallocated host staging, then copy (no allocation per sweep)
+    for (size_t k = 0; k < 3 * lines; ++k) {
+      m.force_low_h(k) = static_cast<scarp_real>(forcing.low[k]);
+      m.force_high_h(k) = static_cast<scarp_real>(forcing.high[k]);
+    }
+    Kokkos::deep_copy(Kokkos::subview(m.force_low, range), Kokkos::subview(m.force_low_h, range));
+    Kokkos::deep_copy(Kokkos::subview(m.force_high, range), Kokkos::subview(m.force_high_h, range));
+#else
+    using HostConst = Kokkos::View<const double*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>>;
     Kokkos::deep_copy(Kokkos::subview(m.force_low, range), HostConst(forcing.low, 3 * lines));
     Kokkos::deep_copy(Kokkos::subview(m.force_high, range), HostConst(forcing.high, 3 * lines));
+#endif
   }
   const int along = along_x ? 0 : 1;
   // Raw pointers into the Views: the kernels take plain arrays.
-  double* cel = m.cel.data();
-  double* un = along_x ? m.xvel.data() : m.yvel.data();
-  double* ut = along_x ? m.yvel.data() : m.xvel.data();
-  const double* dep = m.dep.data();
-  const double* ds = along_x ? m.s1.data() : m.s2.data();
-  const double* curv = along_x ? m.zeros.data() : m.zeta.data();
-  double *fc = m.fc.data(), *fu = m.fu.data(), *fv = m.fv.data();
+  scarp_real* cel = m.cel.data();
+  scarp_real* un = along_x ? m.xvel.data() : m.yvel.data();
+  scarp_real* ut = along_x ? m.yvel.data() : m.xvel.data();
+  const scarp_real* dep = m.dep.data();
+  const scarp_real* ds = along_x ? m.s1.data() : m.s2.data();
+  const scarp_real* curv = along_x ? m.zeros.data() : m.zeta.data();
+  scarp_real *fc = m.fc.data(), *fu = m.fu.data(), *fv = m.fv.data();
   unsigned char *flg = m.flg.data(), *wet = m.line_wet.data();
-  const double *flow = m.force_low.data(), *fhigh = m.force_high.data();
+  const scarp_real *flow = m.force_low.data(), *fhigh = m.force_high.data();
   const long total = static_cast<long>(nlines) * n;
   auto clock_start = std::chrono::steady_clock::now();
   auto finished = [&](int pass) {  // after a pass: its time (with a timer) and its fields (with an observer)
@@ -212,7 +227,7 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
     const int l = i / 2, end = i % 2;
     if (!wet[l]) return;
     scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
-    scarp_forcing b = {0.0, 0.0, 0.0};
+    scarp_forcing b = {0, 0, 0};
     if (has_forcing) b = scarp_line_forcing(end ? fhigh : flow, first + l, along);
     scarp_edge_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, end ? n - 1 : 0, b);
   });
@@ -222,8 +237,8 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
 void KokkosBackend::update_max() {
   Impl& m = *impl_;
   const long nodes = static_cast<long>(geo_.nx) * geo_.ny;
-  const double *cel = m.cel.data(), *xv = m.xvel.data(), *yv = m.yvel.data();
-  double *hmax = m.hmax.data(), *vmax = m.velmax.data();
+  const scarp_real *cel = m.cel.data(), *xv = m.xvel.data(), *yv = m.yvel.data();
+  scarp_real *hmax = m.hmax.data(), *vmax = m.velmax.data();
   const auto t0 = std::chrono::steady_clock::now();
   Kokkos::parallel_for("scarp_max", Kokkos::RangePolicy<>(0, nodes),
                        KOKKOS_LAMBDA(const long i) { scarp_max_node(cel, xv, yv, hmax, vmax, i); });

@@ -114,6 +114,8 @@ struct OpenCLBackend::Impl {
   cl_mem fc = nullptr, fu = nullptr, fv = nullptr, flg = nullptr, line_wet = nullptr;
   cl_mem s1 = nullptr, s2 = nullptr, zeta = nullptr, zeros = nullptr, force_low = nullptr, force_high = nullptr;
   std::string name;
+  RealVector staging;                    // upload/download/report: one state array as scarp_real, nx*ny
+  RealVector force_low_h, force_high_h;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny)
 
   ~Impl() {
     for (cl_mem m : {cel, xvel, yvel, dep, hmax, velmax, fc, fu, fv, flg, line_wet, s1, s2, zeta, zeros, force_low, force_high})
@@ -143,6 +145,25 @@ struct OpenCLBackend::Impl {
   void read(cl_mem m, void* p, size_t bytes) {
     check(clEnqueueReadBuffer(queue, m, CL_TRUE, 0, bytes, p, 0, nullptr, nullptr), "clEnqueueReadBuffer");
   }
+  // A host array of doubles to a scarp_real buffer (rounded through `staging` in the float build).
+  void write_real(cl_mem m, const std::vector<double>& v) {
+#if defined(SCARP_REAL_FLOAT)
+    for (size_t k = 0; k < v.size(); ++k) staging[k] = static_cast<scarp_real>(v[k]);
+    write(m, staging.data(), v.size() * sizeof(scarp_real));
+#else
+    write(m, v.data(), v.size() * sizeof(scarp_real));
+#endif
+  }
+  // A scarp_real buffer of n values to a host array of doubles (resized to n).
+  void read_real(cl_mem m, std::vector<double>& v, size_t n) {
+    v.resize(n);
+#if defined(SCARP_REAL_FLOAT)
+    read(m, staging.data(), n * sizeof(scarp_real));
+    for (size_t k = 0; k < n; ++k) v[k] = static_cast<double>(staging[k]);
+#else
+    read(m, v.data(), n * sizeof(scarp_real));
+#endif
+  }
   cl_kernel kernel(const char* name) {
     cl_int e = CL_SUCCESS;
     cl_kernel k = clCreateKernel(program, name, &e);
@@ -153,7 +174,7 @@ struct OpenCLBackend::Impl {
 
 namespace {
 
-// Sets the arguments of a kernel in order; each argument is a cl_mem, int, cl_long or double.
+// Sets the arguments of a kernel in order; each argument is a cl_mem, int, cl_long or scarp_real.
 template <class... A>
 void set_args(cl_kernel k, const char* name, A... args) {
   cl_uint i = 0;
@@ -180,7 +201,7 @@ OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& s
   int P = -1, D = -1;
   if (spec.empty()) {
     for (auto& d : devices)
-      if (has_fp64(d.did)) {
+      if (!kRealIsDouble || has_fp64(d.did)) {
         chosen = &d;
         break;
       }
@@ -200,12 +221,13 @@ OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& s
   Impl& m = *impl_;
   m.device = chosen->did;
   m.name = chosen->name;
-  if (!has_fp64(m.device)) throw Error("OpenCL: device '" + m.name + "' has no double precision (cl_khr_fp64)");
+  if (kRealIsDouble && !has_fp64(m.device))
+    throw Error("OpenCL: device '" + m.name + "' has no double precision (cl_khr_fp64)");
   const size_t nodes = static_cast<size_t>(geo_.nx) * geo_.ny;
-  const cl_ulong need = nodes * (9 * sizeof(double) + 1);
+  const cl_ulong need = nodes * (9 * sizeof(scarp_real) + 1);
   const cl_ulong have = device_value<cl_ulong>(m.device, CL_DEVICE_GLOBAL_MEM_SIZE);
   const cl_ulong max_alloc = device_value<cl_ulong>(m.device, CL_DEVICE_MAX_MEM_ALLOC_SIZE);
-  if (need > have || nodes * sizeof(double) > max_alloc)
+  if (need > have || nodes * sizeof(scarp_real) > max_alloc)
     throw Error("OpenCL: device '" + m.name + "' has " + std::to_string(have >> 20) + " MiB (largest buffer " +
                 std::to_string(max_alloc >> 20) + " MiB); this grid needs " + std::to_string(need >> 20) + " MiB");
 
@@ -215,15 +237,28 @@ OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& s
   m.queue = clCreateCommandQueue(m.context, m.device, 0, &e);
   check(e, "clCreateCommandQueue");
 
-  // The generated prelude, then the flattened kernels/cl/sweep.cl.
+  // The generated prelude, then the flattened kernels/cl/sweep.cl. The float build needs no cl_khr_fp64 and
+  // asks for correctly rounded float division and square root where the device has them (OpenCL's default
+  // float / and sqrt may be off by ulps), so that it computes what the host backends compute.
+#if defined(SCARP_REAL_FLOAT)
+  const std::string prelude =
+      "#define SCARP_REAL_FLOAT 1\n"
+      "#pragma OPENCL FP_CONTRACT OFF\n"
+      "#define SCARP_OPENCL 1\n";
+  const bool exact_div_sqrt =
+      (device_value<cl_device_fp_config>(m.device, CL_DEVICE_SINGLE_FP_CONFIG) & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
+  const std::string options = exact_div_sqrt ? "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt" : "-cl-std=CL1.2";
+#else
   const std::string prelude =
       "#pragma OPENCL EXTENSION cl_khr_fp64 : enable\n"
       "#pragma OPENCL FP_CONTRACT OFF\n"
       "#define SCARP_OPENCL 1\n";
+  const std::string options = "-cl-std=CL1.2";
+#endif
   const char* sources[2] = {prelude.c_str(), scarp_opencl_sweep_source};
   m.program = clCreateProgramWithSource(m.context, 2, sources, nullptr, &e);
   check(e, "clCreateProgramWithSource");
-  e = clBuildProgram(m.program, 1, &m.device, "-cl-std=CL1.2", nullptr, nullptr);
+  e = clBuildProgram(m.program, 1, &m.device, options.c_str(), nullptr, nullptr);
   if (e != CL_SUCCESS) {
     size_t n = 0;
     clGetProgramBuildInfo(m.program, m.device, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n);
@@ -239,17 +274,23 @@ OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& s
   m.k_edge = m.kernel("scarp_cl_edge");
   m.k_max = m.kernel("scarp_cl_max");
 
-  const size_t bytes = nodes * sizeof(double);
+  const size_t bytes = nodes * sizeof(scarp_real);
   const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
   for (cl_mem* b : {&m.cel, &m.xvel, &m.yvel, &m.dep, &m.hmax, &m.velmax, &m.fc, &m.fu, &m.fv}) *b = m.buffer(bytes);
   m.flg = m.buffer(nodes);
   m.line_wet = m.buffer(longest);
-  m.s1 = m.buffer(geo_.s1.size() * sizeof(double), geo_.s1.empty() ? nullptr : geo_.s1.data());
-  m.s2 = m.buffer(geo_.s2.size() * sizeof(double), geo_.s2.empty() ? nullptr : geo_.s2.data());
-  m.zeta = m.buffer(geo_.zeta.size() * sizeof(double), geo_.zeta.empty() ? nullptr : geo_.zeta.data());
-  m.zeros = m.buffer(longest * sizeof(double));
-  m.force_low = m.buffer(3 * longest * sizeof(double));
-  m.force_high = m.buffer(3 * longest * sizeof(double));
+  const RealVector s1 = to_real(geo_.s1), s2 = to_real(geo_.s2), zeta = to_real(geo_.zeta);
+  m.s1 = m.buffer(s1.size() * sizeof(scarp_real), s1.empty() ? nullptr : s1.data());
+  m.s2 = m.buffer(s2.size() * sizeof(scarp_real), s2.empty() ? nullptr : s2.data());
+  m.zeta = m.buffer(zeta.size() * sizeof(scarp_real), zeta.empty() ? nullptr : zeta.data());
+  m.zeros = m.buffer(longest * sizeof(scarp_real));
+  m.force_low = m.buffer(3 * longest * sizeof(scarp_real));
+  m.force_high = m.buffer(3 * longest * sizeof(scarp_real));
+  if (!kRealIsDouble) {
+    m.staging.assign(nodes, 0);
+    m.force_low_h.assign(3 * longest, 0);
+    m.force_high_h.assign(3 * longest, 0);
+  }
   check(clFinish(m.queue), "clFinish");
 }
 
@@ -262,45 +303,39 @@ void OpenCLBackend::upload(const State& s) {
   for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
     if (a->size() != n) throw std::invalid_argument("opencl backend: state array size does not match the grid");
   Impl& m = *impl_;
-  const size_t bytes = n * sizeof(double);
-  m.write(m.dep, s.dep.data(), bytes);
-  m.write(m.cel, s.cel.data(), bytes);
-  m.write(m.xvel, s.xvel.data(), bytes);
-  m.write(m.yvel, s.yvel.data(), bytes);
-  m.write(m.hmax, s.hmax.data(), bytes);
-  m.write(m.velmax, s.velmax.data(), bytes);
+  m.write_real(m.dep, s.dep);
+  m.write_real(m.cel, s.cel);
+  m.write_real(m.xvel, s.xvel);
+  m.write_real(m.yvel, s.yvel);
+  m.write_real(m.hmax, s.hmax);
+  m.write_real(m.velmax, s.velmax);
 }
 
 void OpenCLBackend::download(State& s) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   Impl& m = *impl_;
-  for (auto* a : {&s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax}) a->resize(n);
-  const size_t bytes = n * sizeof(double);
-  m.read(m.cel, s.cel.data(), bytes);
-  m.read(m.xvel, s.xvel.data(), bytes);
-  m.read(m.yvel, s.yvel.data(), bytes);
-  m.read(m.hmax, s.hmax.data(), bytes);
-  m.read(m.velmax, s.velmax.data(), bytes);
-  if (s.dep.size() != n) {
-    s.dep.resize(n);
-    m.read(m.dep, s.dep.data(), bytes);
-  }
+  m.read_real(m.cel, s.cel, n);
+  m.read_real(m.xvel, s.xvel, n);
+  m.read_real(m.yvel, s.yvel, n);
+  m.read_real(m.hmax, s.hmax, n);
+  m.read_real(m.velmax, s.velmax, n);
+  if (s.dep.size() != n) m.read_real(m.dep, s.dep, n);
 }
 
 namespace {
 // Host copies of everything, for a pass observer.
 void report(OpenCLBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, Direction dir, const char* pass) {
   const size_t n = static_cast<size_t>(g.nx) * g.ny, longest = static_cast<size_t>(std::max(g.nx, g.ny));
-  std::vector<double> cel(n), xv(n), yv(n), hm(n), vm(n), c(n), u(n), v(n);
+  std::vector<double> cel, xv, yv, hm, vm, c, u, v;
   std::vector<unsigned char> flags(n);
-  m.read(m.cel, cel.data(), n * 8);
-  m.read(m.xvel, xv.data(), n * 8);
-  m.read(m.yvel, yv.data(), n * 8);
-  m.read(m.hmax, hm.data(), n * 8);
-  m.read(m.velmax, vm.data(), n * 8);
-  m.read(m.fc, c.data(), n * 8);
-  m.read(m.fu, u.data(), n * 8);
-  m.read(m.fv, v.data(), n * 8);
+  m.read_real(m.cel, cel, n);
+  m.read_real(m.xvel, xv, n);
+  m.read_real(m.yvel, yv, n);
+  m.read_real(m.hmax, hm, n);
+  m.read_real(m.velmax, vm, n);
+  m.read_real(m.fc, c, n);
+  m.read_real(m.fu, u, n);
+  m.read_real(m.fv, v, n);
   m.read(m.flg, flags.data(), n);
   // line_wet holds lines from the first swept one; shift it to line indices
   std::vector<unsigned char> raw(longest);
@@ -319,14 +354,24 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
   const int first = lines.first, nlines = lines.count;
   const cl_long line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
   const int n = lines.n;
-  const double dt = geo_.dt, ground = geo_.ground, celmin = geo_.celmin(), crough = geo_.crough;
+  const scarp_real dt = static_cast<scarp_real>(geo_.dt), ground = static_cast<scarp_real>(geo_.ground),
+                   celmin = static_cast<scarp_real>(geo_.celmin()), crough = static_cast<scarp_real>(geo_.crough);
   cl_mem un = along_x ? m.xvel : m.yvel, ut = along_x ? m.yvel : m.xvel;
   cl_mem ds = along_x ? m.s1 : m.s2, curv = along_x ? m.zeros : m.zeta;
   const int has_forcing = (forcing.low && forcing.high) ? 1 : 0;
   if (has_forcing) {
     const size_t lines = static_cast<size_t>(along_x ? ny : nx);
+#if defined(SCARP_REAL_FLOAT)
+    for (size_t k = 0; k < 3 * lines; ++k) {
+      m.force_low_h[k] = static_cast<scarp_real>(forcing.low[k]);
+      m.force_high_h[k] = static_cast<scarp_real>(forcing.high[k]);
+    }
+    m.write(m.force_low, m.force_low_h.data(), 3 * lines * sizeof(scarp_real));
+    m.write(m.force_high, m.force_high_h.data(), 3 * lines * sizeof(scarp_real));
+#else
     m.write(m.force_low, forcing.low, 3 * lines * sizeof(double));
     m.write(m.force_high, forcing.high, 3 * lines * sizeof(double));
+#endif
   }
   const int along = along_x ? 0 : 1;
   auto clock_start = std::chrono::steady_clock::now();

@@ -1,6 +1,7 @@
 // opencl_backend.hpp — the kernels/ passes as OpenCL kernels, each pass grid-wide (kernels/cl/sweep.cl).
 // The program is built at run time from the source embedded at build time, behind a generated prelude
-// (cl_khr_fp64, FP_CONTRACT OFF). Double precision is required: a device without fp64 is refused.
+// (cl_khr_fp64, FP_CONTRACT OFF). Double precision is required: a device without fp64 is refused, except in
+// the float build (SCARP_REAL=float), whose kernels compute in float and need no cl_khr_fp64.
 #pragma once
 
 #include <memory>
@@ -16,7 +17,8 @@ std::vector<std::string> opencl_device_list();
 
 class OpenCLBackend final : public Backend {
  public:
-  // device: "" (first device with fp64), "P:D" (platform and device index), or a substring of the name.
+  // device: "" (first device with fp64; in the float build the first device), "P:D" (platform and device
+  // index), or a substring of the name.
   OpenCLBackend(const SweepGeometry& geometry, const std::string& device);
   ~OpenCLBackend() override;
   std::string name() const override { return "opencl"; }

@@ -37,9 +37,16 @@ int thread_id() {
 
 OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
-  s_.resize(n);
+  for (auto* a : {&s_.dep, &s_.cel, &s_.xvel, &s_.yvel, &s_.hmax, &s_.velmax}) a->assign(n, 0);
+  to_real(s1_, geo_.s1);
+  to_real(s2_, geo_.s2);
+  to_real(zeta_, geo_.zeta);
   const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
-  zeros_.assign(longest, 0.0);
+  zeros_.assign(longest, 0);
+  if (!kRealIsDouble) {
+    force_low_.assign(3 * longest, 0);
+    force_high_.assign(3 * longest, 0);
+  }
   scratch_.resize(static_cast<size_t>(max_threads()));
   for (auto& b : scratch_) {
     b.c.assign(kLineBlock * longest, 0.0);
@@ -53,16 +60,21 @@ void OpenMPBackend::upload(const State& state) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   for (auto* a : {&state.dep, &state.cel, &state.xvel, &state.yvel, &state.hmax, &state.velmax})
     if (a->size() != n) throw std::invalid_argument("openmp backend: state array size does not match the grid");
-  s_ = state;
+  to_real(s_.dep, state.dep);
+  to_real(s_.cel, state.cel);
+  to_real(s_.xvel, state.xvel);
+  to_real(s_.yvel, state.yvel);
+  to_real(s_.hmax, state.hmax);
+  to_real(s_.velmax, state.velmax);
 }
 
 void OpenMPBackend::download(State& state) {
-  state.cel = s_.cel;
-  state.xvel = s_.xvel;
-  state.yvel = s_.yvel;
-  state.hmax = s_.hmax;
-  state.velmax = s_.velmax;
-  if (state.dep.size() != s_.dep.size()) state.dep = s_.dep;
+  to_double(state.cel, s_.cel);
+  to_double(state.xvel, s_.xvel);
+  to_double(state.yvel, s_.yvel);
+  to_double(state.hmax, s_.hmax);
+  to_double(state.velmax, s_.velmax);
+  if (state.dep.size() != s_.dep.size()) to_double(state.dep, s_.dep);
 }
 
 namespace {
@@ -73,37 +85,56 @@ struct SweepSetup {
   int first, last;           // lines swept: rows (x) or columns (y), 0-based
   int lines;                 // number of lines of that kind in the grid (ny or nx): forcing arrays hold 3 per line
   scarp_sweep_params sp;
-  double *cel, *un, *ut;     // state: celerity, velocity along and across the sweep
-  const double *dep, *ds, *curv;
+  scarp_real *cel, *un, *ut;  // state: celerity, velocity along and across the sweep
+  const scarp_real *dep, *ds, *curv;
   int along;                 // forcing component along the sweep
+  const scarp_real *force_low, *force_high;  // forcing (3 per line) or null: still water
   // Line `line` with grid-layout scratch (scratch pointers then index like the state).
   scarp_line grid_line(int line, const SweepGeometry& g) const {
     return along_x ? scarp_grid_line(line, g.nx, 1, g.nx - 1, g.nx) : scarp_grid_line(line, 1, g.nx, 0, g.ny);
   }
 };
 
-SweepSetup make_setup(Direction dir, const SweepGeometry& g, State& s, const std::vector<double>& zeros) {
+// The forcing array f (3 per line, `lines` lines) as scarp_real: f itself in the double build, else rounded
+// into the preallocated `buffer`. Null stays null (still water).
+const scarp_real* real_forcing(const double* f, int lines, RealVector& buffer) {
+  if (!f) return nullptr;
+#if defined(SCARP_REAL_FLOAT)
+  const size_t n = 3 * static_cast<size_t>(lines);
+  for (size_t k = 0; k < n; ++k) buffer[k] = static_cast<scarp_real>(f[k]);
+  return buffer.data();
+#else
+  (void)lines;
+  (void)buffer;
+  return f;
+#endif
+}
+
+template <class StateT>
+SweepSetup make_setup(Direction dir, const SweepGeometry& g, StateT& s, const RealVector& s1, const RealVector& s2,
+                      const RealVector& zeta, const RealVector& zeros) {
   SweepSetup S;
   S.along_x = (dir == Direction::x);
   S.first = S.along_x ? g.first_row() : g.first_column();
   S.last = S.along_x ? g.last_row() : g.last_column();
   S.lines = S.along_x ? g.ny : g.nx;
-  S.sp.dt = g.dt;
-  S.sp.ground = g.ground;
-  S.sp.celmin = g.celmin();
-  S.sp.crough = g.crough;
+  S.sp.dt = static_cast<scarp_real>(g.dt);
+  S.sp.ground = static_cast<scarp_real>(g.ground);
+  S.sp.celmin = static_cast<scarp_real>(g.celmin());
+  S.sp.crough = static_cast<scarp_real>(g.crough);
   S.cel = s.cel.data();
   S.un = S.along_x ? s.xvel.data() : s.yvel.data();
   S.ut = S.along_x ? s.yvel.data() : s.xvel.data();
   S.dep = s.dep.data();
-  S.ds = S.along_x ? g.s1.data() : g.s2.data();
-  S.curv = S.along_x ? zeros.data() : g.zeta.data();
+  S.ds = S.along_x ? s1.data() : s2.data();
+  S.curv = S.along_x ? zeros.data() : zeta.data();
   S.along = S.along_x ? 0 : 1;
+  S.force_low = S.force_high = nullptr;
   return S;
 }
 
-scarp_forcing end_forcing(const double* f, int line, int along) {
-  scarp_forcing still = {0.0, 0.0, 0.0};
+scarp_forcing end_forcing(const scarp_real* f, int line, int along) {
+  scarp_forcing still = {0, 0, 0};
   return f ? scarp_line_forcing(f, line, along) : still;
 }
 
@@ -112,8 +143,7 @@ scarp_forcing end_forcing(const double* f, int line, int along) {
 // All passes of a block of `count` adjacent lines (count <= kLineBlock), node index outermost: in the y-sweep
 // the block's columns are then read as contiguous runs of the rows. The scratch interleaves the block's
 // lines (node k of the block's c-th wet line at k*count + c). Dry lines are skipped (§14.1).
-void OpenMPBackend::sweep_block(const void* setup, int line0, int count, const SweepForcing& forcing,
-                                LineScratch& b) {
+void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScratch& b) {
   const SweepSetup& S = *static_cast<const SweepSetup*>(setup);
   const scarp_sweep_params sp = S.sp;
   scarp_line L[kLineBlock];
@@ -128,7 +158,7 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, const S
     L[nwet++] = l;
   }
   if (nwet == 0) return;
-  double *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
+  scarp_real *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
   unsigned char* flg = b.flags.data();
   const int n = L[0].n;
   for (int k = 0; k < n; ++k)
@@ -140,16 +170,18 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, const S
     for (int w = 0; w < nwet; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k);
   for (int w = 0; w < nwet; ++w) {
     scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0,
-                    end_forcing(forcing.low, line_of[w], S.along));
+                    end_forcing(S.force_low, line_of[w], S.along));
     scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1,
-                    end_forcing(forcing.high, line_of[w], S.along));
+                    end_forcing(S.force_high, line_of[w], S.along));
   }
 }
 
 void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
   if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing);
-  const SweepSetup S = make_setup(dir, geo_, s_, zeros_);
+  SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
+  S.force_low = real_forcing(forcing.low, S.lines, force_low_);
+  S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   // Rows are contiguous: one row at a time. Columns are strided: kLineBlock adjacent columns at a time.
   const int block = S.along_x ? 1 : kLineBlock;
   const int nblocks = (S.last - S.first + block) / block;
@@ -159,7 +191,7 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
 #pragma omp parallel for schedule(static) if (parallel)
   for (int blk = 0; blk < nblocks; ++blk) {
     const int line0 = S.first + blk * block;
-    sweep_block(&S, line0, std::min(block, S.last - line0 + 1), forcing, scratch_[static_cast<size_t>(thread_id())]);
+    sweep_block(&S, line0, std::min(block, S.last - line0 + 1), scratch_[static_cast<size_t>(thread_id())]);
   }
 }
 
@@ -176,9 +208,9 @@ void OpenMPBackend::set_pass_timer(PassTimes* timer) {
 void OpenMPBackend::ensure_grid_scratch() {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   if (grid_scratch_.c.size() != n) {
-    grid_scratch_.c.assign(n, 0.0);
-    grid_scratch_.u.assign(n, 0.0);
-    grid_scratch_.v.assign(n, 0.0);
+    grid_scratch_.c.assign(n, 0);
+    grid_scratch_.u.assign(n, 0);
+    grid_scratch_.v.assign(n, 0);
     grid_scratch_.flags.assign(n, 0);
     line_wet_.assign(static_cast<size_t>(std::max(geo_.nx, geo_.ny)), 0);
   }
@@ -186,10 +218,33 @@ void OpenMPBackend::ensure_grid_scratch() {
 
 // Grid-wide passes one after the other, for an observer (serial, fields reported after every pass) or a pass
 // timer (parallel over lines within each pass).
+void OpenMPBackend::report(Direction dir, const char* pass) {
+#if !defined(SCARP_REAL_FLOAT)
+  observer_->pass(dir, pass,
+                  PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,
+                             grid_scratch_.v, grid_scratch_.flags, line_wet_});
+#else
+  {
+    std::vector<double> cel, xv, yv, hm, vm, c, u, v;
+    to_double(cel, s_.cel);
+    to_double(xv, s_.xvel);
+    to_double(yv, s_.yvel);
+    to_double(hm, s_.hmax);
+    to_double(vm, s_.velmax);
+    to_double(c, grid_scratch_.c);
+    to_double(u, grid_scratch_.u);
+    to_double(v, grid_scratch_.v);
+    observer_->pass(dir, pass, PassFields{cel, xv, yv, hm, vm, c, u, v, grid_scratch_.flags, line_wet_});
+  }
+#endif
+}
+
 void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcing) {
-  const SweepSetup S = make_setup(dir, geo_, s_, zeros_);
+  SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
+  S.force_low = real_forcing(forcing.low, S.lines, force_low_);
+  S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   const scarp_sweep_params sp = S.sp;
-  double *fc = grid_scratch_.c.data(), *fu = grid_scratch_.u.data(), *fv = grid_scratch_.v.data();
+  scarp_real *fc = grid_scratch_.c.data(), *fu = grid_scratch_.u.data(), *fv = grid_scratch_.v.data();
   unsigned char* flg = grid_scratch_.flags.data();
   unsigned char* wet = line_wet_.data();
   const bool parallel = !observer_ && static_cast<long>(geo_.nx) * geo_.ny >= kMinNodesForThreads;
@@ -200,10 +255,7 @@ void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcin
       timer_->seconds[pass] += std::chrono::duration<double>(now - clock_start).count();
       clock_start = now;
     }
-    if (observer_ && pass != PassTimes::line_flag)
-      observer_->pass(dir, PassTimes::names[pass],
-                      PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,
-                                 grid_scratch_.v, grid_scratch_.flags, line_wet_});
+    if (observer_ && pass != PassTimes::line_flag) report(dir, PassTimes::names[pass]);
   };
   // Runs body(line, L) for every line (wet ones only unless all_lines), in parallel when allowed.
   auto each_line = [&](bool all_lines, auto body) {
@@ -228,28 +280,25 @@ void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcin
   done(PassTimes::shore);
   each_line(false, [&](int line, scarp_line L) {
     scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, 0,
-                    end_forcing(forcing.low, line, S.along));
+                    end_forcing(S.force_low, line, S.along));
     scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, L.n - 1,
-                    end_forcing(forcing.high, line, S.along));
+                    end_forcing(S.force_high, line, S.along));
   });
   done(PassTimes::edge);
 }
 
 void OpenMPBackend::update_max() {
   const scarp_index n = static_cast<scarp_index>(geo_.nx) * geo_.ny;
-  const double* cel = s_.cel.data();
-  const double* xv = s_.xvel.data();
-  const double* yv = s_.yvel.data();
-  double* hmax = s_.hmax.data();
-  double* vmax = s_.velmax.data();
+  const scarp_real* cel = s_.cel.data();
+  const scarp_real* xv = s_.xvel.data();
+  const scarp_real* yv = s_.yvel.data();
+  scarp_real* hmax = s_.hmax.data();
+  scarp_real* vmax = s_.velmax.data();
   const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(static) if (n >= kMinNodesForThreads)
   for (scarp_index i = 0; i < n; ++i) scarp_max_node(cel, xv, yv, hmax, vmax, i);
   if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (observer_)
-    observer_->pass(Direction::y, "max",
-                    PassFields{s_.cel, s_.xvel, s_.yvel, s_.hmax, s_.velmax, grid_scratch_.c, grid_scratch_.u,
-                               grid_scratch_.v, grid_scratch_.flags, line_wet_});
+  if (observer_) report(Direction::y, "max");
 }
 
 }  // namespace scarp

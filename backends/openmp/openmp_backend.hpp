@@ -21,12 +21,18 @@ class OpenMPBackend final : public Backend {
   static constexpr int kLineBlock = 8;  // columns swept together in the y-sweep (one cache line of doubles)
   // Scratch of one block of lines for one thread: post-front state and flag bytes, kLineBlock*max(nx, ny) each.
   struct LineScratch {
-    std::vector<double> c, u, v;
+    RealVector c, u, v;
     std::vector<unsigned char> flags;
   };
+  // The state in the kernels' precision (State's arrays, as scarp_real).
+  struct RealState {
+    RealVector dep, cel, xvel, yvel, hmax, velmax;
+  };
   SweepGeometry geo_;
-  State s_;                         // the state, owned by the backend
-  std::vector<double> zeros_;       // curvature factor of the x-sweep (none): max(nx,ny) zeros
+  RealState s_;                     // the state, owned by the backend
+  RealVector s1_, s2_, zeta_;       // geo_'s metrics as scarp_real
+  RealVector zeros_;                // curvature factor of the x-sweep (none): max(nx,ny) zeros
+  RealVector force_low_, force_high_;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny) each
   std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once
   // Observer mode only: grid-wide scratch (grid layout) and per-line flags, so passes can run one at a time.
   PassObserver* observer_ = nullptr;
@@ -34,8 +40,9 @@ class OpenMPBackend final : public Backend {
   void ensure_grid_scratch();
   LineScratch grid_scratch_;
   std::vector<unsigned char> line_wet_;
+  void report(Direction dir, const char* pass);  // observer mode: the fields, as double, to observer_
   void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing);
-  void sweep_block(const void* setup, int line0, int count, const SweepForcing& forcing, LineScratch& scratch);
+  void sweep_block(const void* setup, int line0, int count, LineScratch& scratch);
 };
 
 }  // namespace scarp

@@ -56,7 +56,7 @@ __kernel void scarp_cl_edge(__global const scarp_real* fc, __global const scarp_
   scarp_sweep_params sp = {dt, celmin, ground, crough};
   int line = first_line + l;
   scarp_line L = scarp_grid_line(line, line_step, stride, ds_line_step, n);
-  scarp_forcing b = {0.0, 0.0, 0.0};
+  scarp_forcing b = {SCARP_C(0.0), SCARP_C(0.0), SCARP_C(0.0)};
   if (has_forcing) b = scarp_line_forcing(end ? force_high : force_low, line, along);
   scarp_edge_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, end ? n - 1 : 0, b);
 }

@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "../support/metrics.hpp"
+#include "support/precision.hpp"
 
 using namespace scarp_test;
 
@@ -149,6 +150,7 @@ TEST(Bp1AnalyticBeach, ProfilesGaugesRunup_H0190_hmin3mm) {
 // H/d = 0.0185 from the Cliffs example IC files (solitary.0185_h/_u.nc, §4), h_min = 3 mm, 2000 steps: the
 // Cliffs slope-beach example itself. Run-up vs the law's 0.0861 and Cliffs' reported 0.087.
 TEST(Bp1AnalyticBeach, CliffsExampleRunup_H0185) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact runup");
   const scarp::Grid g = slope_grid();
   const double ground = 0.003;
   scarp::State s0 = cliffs_ic_state(g, data_path("bp01_analytic_beach/cliffs_inputs/solitary.0185"), ground);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "host/netcdf.hpp"
+#include "support/precision.hpp"
 
 namespace fs = std::filesystem;
 using scarp::NcFile;
@@ -87,6 +88,7 @@ TEST_F(SlopeBeach, OutputIsByteIdenticalAcrossRunsAndWithGauges) {
 }
 
 TEST_F(SlopeBeach, ScreenshotsMatchTheOriginal) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact numbers");
   ASSERT_EQ(status_plain_, 0);
   NcFile h((base_ / "plain/slp_sea_h.nc").string(), NcFile::Mode::read);
   auto time = h.read_double(h.find_var("time"));
@@ -143,6 +145,7 @@ TEST_F(SlopeBeach, ScreenshotsMatchTheOriginal) {
 }
 
 TEST_F(SlopeBeach, MaxwaveMatchesTheOriginal) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact numbers");
   ASSERT_EQ(status_plain_, 0);
   NcFile m((base_ / "plain/slp_maxwave.nc").string(), NcFile::Mode::read);
   auto E = m.read_float(m.find_var("MaxE"));
@@ -177,6 +180,7 @@ TEST_F(SlopeBeach, MaxwaveMatchesTheOriginal) {
 }
 
 TEST_F(SlopeBeach, GaugesMatchTheOriginalToTheLastBit) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact numbers");
   ASSERT_EQ(status_gauges_, 0);
   NcFile g((base_ / "gauges/slp_gages.nc").string(), NcFile::Mode::read);
   auto time = g.read_double(g.find_var("time"));

@@ -23,6 +23,7 @@
 #include <iostream>
 
 #include "../support/metrics.hpp"
+#include "support/precision.hpp"
 
 using namespace scarp_test;
 
@@ -149,6 +150,7 @@ TEST(DamBreak, RitterDryBed) {
 }
 
 TEST(DamBreak, StokerWetBed) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts agreement with the exact solution to double round-off (1e-7)");
   const double hr = 0.5, c0 = std::sqrt(kG * kH0), cr = std::sqrt(kG * hr), t = kT;
   // Middle state h_m: the rarefaction gives u_m = 2 (c0 - c_m); the shock into still water of depth hr moves at
   // S = sqrt(g h_m (h_m + hr) / (2 hr)) with u_m = S (1 - hr / h_m). Bisection on h_m in (hr, h0).

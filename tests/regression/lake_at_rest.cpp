@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "../support/metrics.hpp"
+#include "support/precision.hpp"
 
 using namespace scarp_test;
 
@@ -76,6 +77,7 @@ void print(const char* what, const RestResult& r) {
 // west beach, a seabed dip from 10 to 20 m, and a column of 50 nodes with 0 < dep = 1.06 mm < h_min (dry below
 // datum) on the west beach. Depth 20 m offshore; open edges on the east and south (still water outside).
 TEST(LakeAtRest, Basin2D) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts rest to double round-off (1e-14)");
   scarp::Grid g;
   g.nx = 60;
   g.ny = 50;
@@ -124,6 +126,7 @@ TEST(LakeAtRest, Basin2D) {
 
 // 1-D: the BP1 grid (slpbeach1D.nc) with friction on (it acts only on velocity, so it must not matter at rest).
 TEST(LakeAtRest, SlopeBeach1D) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts rest to double round-off (1e-14)");
   const scarp::Grid g =
       scarp::read_cliffs_grid(data_path("bp01_analytic_beach/cliffs_inputs/slpbeach1D.nc"), false);
   RestResult r = run_rest(g, 0.03, 0.003, 0.000225, 1000);

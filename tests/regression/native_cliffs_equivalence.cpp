@@ -5,6 +5,7 @@
 // 2-D case (walls, bottom deformation from the previous IC record, four-sided boundary input, freeze stop,
 // subsampled frames), and a Cartesian 2-D case (inundation of a beach and an island, friction, u and v ICs).
 #include "native_support.hpp"
+#include "support/precision.hpp"
 
 using namespace native_test;
 
@@ -88,6 +89,7 @@ class CliffsEquivalence : public ScratchTest {
 
 // Cliffs' slope-beach example (numerics.md §13.1) with its four gauges "287 1 / 296 1 / 304 1 / 384 1" every 500 steps.
 TEST_F(CliffsEquivalence, SlopeBeachExample) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact numbers");
   std::string params = slurp(kBp01Inputs + "/slpbeach_params.txt");
   params = params.substr(0, params.rfind("0\tN gages")) + "4\tN gages\n500\n287 1\n296 1\n304 1\n384 1\n";
   write_text(dir_ / "params.txt", params);

@@ -16,6 +16,7 @@
 // The grid is written with CF attributes (an elevation, positive up, found by its standard_name) and the hump as
 // a CF field without a time axis, so the test also covers those readers.
 #include "native_support.hpp"
+#include "support/precision.hpp"
 
 using namespace native_test;
 
@@ -122,6 +123,7 @@ class ClosedBasin : public ScratchTest {
 double bowl(double x, double y) { return 5.0 * (1.0 - (x * x + y * y) / (150.0 * 150.0)); }
 
 TEST_F(ClosedBasin, LakeAtRestKeepsItsVolumeExactly) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts a volume kept exactly in double");
   const std::vector<double> drift = run(bowl, 0.0, "");
   EXPECT_EQ(max_abs(drift), 0.0);
 }

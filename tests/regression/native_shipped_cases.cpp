@@ -3,6 +3,7 @@
 // §13.1: MaxE = 0.0851290524 at node 287), the runup-law comparison of the summary, the gauges placed by
 // coordinates at their nearest nodes, the frame cadence of every_s = 0.09, and the first-arrival times.
 #include "native_support.hpp"
+#include "support/precision.hpp"
 
 using namespace native_test;
 
@@ -18,6 +19,7 @@ class ShippedCases : public ScratchTest {
 };
 
 TEST_F(ShippedCases, Bp01DefaultCase) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact runup");
   const Outcome o = run_case("bp01");
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(o.err, "");

@@ -21,6 +21,7 @@
 
 #include "host/netcdf.hpp"
 #include "../support/tool_files.hpp"
+#include "support/precision.hpp"
 
 using scarp::NcFile;
 using namespace scarp_test;
@@ -179,6 +180,7 @@ TEST_F(SeaBoundaryChild, BoundaryValuesMatchTheFeedToFloat32Rounding) {
 
 // The child runs: same start and end, and gauges and max wave that agree to float32 precision.
 TEST_F(SeaBoundaryChild, ChildRunsAgreeToFloat32Precision) {
+  SCARP_SKIP_IN_FLOAT_BUILD("measures the float32 rounding of a boundary file against a double run, which the float build already has");
   const Gauges a = read_gauges(out("child_feed_gages.nc")), b = read_gauges(out("child_sea_gages.nc"));
   ASSERT_EQ(a.time, b.time);  // the same start record time, steps and end of the input
   ASSERT_GT(a.time.size(), 100u);

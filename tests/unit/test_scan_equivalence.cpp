@@ -36,6 +36,7 @@
 #include "host/grid.hpp"
 #include "host/solver.hpp"
 #include "tests/reference/cliffs_scan.hpp"
+#include "support/precision.hpp"
 
 namespace {
 
@@ -337,6 +338,7 @@ void expect_all_branches(const ref::ScanCounters& c, const char* what, const std
 }
 
 TEST(ScanEquivalence, ExhaustiveShortLinesBatched) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   const auto pal = make_palette(kGround);
   // n = 7 uses an 8-type sub-palette (10^7 lines per configuration would take too long): without 'b' and 'S',
   // which n <= 6 cover.
@@ -432,6 +434,7 @@ std::string run_line_case(const LineCase& L, ref::ScanCounters* counters = nullp
 // Every pattern for n = 3..5 through Solver on 1-row grids (ny = 1), with and without forcing; n = 3..4 also as
 // 1-column grids (nx = 1, y-sweep with curvature).
 TEST(ScanEquivalence, ExhaustiveShortLinesSolver) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   const auto pal = make_palette(kGround);
   long count = 0;
   ref::ScanCounters cnt;
@@ -557,6 +560,7 @@ LineCase random_line(std::mt19937_64& rng, int n, bool along_y) {
 }
 
 TEST(ScanEquivalence, RandomLines) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   std::mt19937_64 rng(20240611);
   long count = 0, exact_flood = 0, exact_edge = 0;
   ref::ScanCounters cnt;
@@ -581,6 +585,7 @@ TEST(ScanEquivalence, RandomLines) {
 // Long alternating lines: more than 99 segments (beyond the original's table size, §12.18; §7 and §14 have no
 // limit). Variant bits: 1 = along y, 2 = the other parity wet, 4 = floodable gaps (floods and glues instead).
 TEST(ScanEquivalence, LongAlternatingLines) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   std::mt19937_64 rng(99);
   long count = 0, max_segments = 0;
   for (int n : {199, 200, 201, 257, 401}) {
@@ -1075,6 +1080,7 @@ std::vector<Sim> all_sims() {
 }
 
 TEST(ScanEquivalence, SimBeach1D) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   for (bool west : {true, false}) {
     const SimStats st = run_sim(beach_1d(west));
     EXPECT_GE(st.wetted, 5);
@@ -1083,12 +1089,14 @@ TEST(ScanEquivalence, SimBeach1D) {
 }
 
 TEST(ScanEquivalence, SimChannelAlongY) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   const SimStats st = run_sim(channel_y());
   EXPECT_GT(st.wetted, 5);
   EXPECT_GT(st.dried, 5);
 }
 
 TEST(ScanEquivalence, SimBarsAndIslands1D) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   for (int seed = 0; seed < 3; ++seed) {
     const SimStats st = run_sim(bars_1d(seed));
     EXPECT_GT(st.wetted, 10);
@@ -1097,12 +1105,14 @@ TEST(ScanEquivalence, SimBarsAndIslands1D) {
 }
 
 TEST(ScanEquivalence, SimCartesian2D) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   const SimStats st = run_sim(cartesian_2d());
   EXPECT_GT(st.wetted, 20);
   EXPECT_GT(st.dried, 20);
 }
 
 TEST(ScanEquivalence, SimSpherical2D) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   const Sim s = spherical_2d();
   // the curvature term must be active
   const SweepGeometry geo = scarp::make_geometry(s.grid, s.dt, s.ground, s.crough);
@@ -1114,6 +1124,7 @@ TEST(ScanEquivalence, SimSpherical2D) {
 }
 
 TEST(ScanEquivalence, SimRandom) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   long total_steps = 0;
   for (int i = 0; i < kRandomSims; ++i) {
     const Sim s = random_sim(i);
@@ -1125,6 +1136,7 @@ TEST(ScanEquivalence, SimRandom) {
 
 // All simulations together take every branch of the scan (reference counters).
 TEST(ScanEquivalence, SimsCoverEveryBranch) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   ref::ScanCounters cnt;
   for (const Sim& s : all_sims())
     if (!run_sim(s, "openmp", nullptr, &cnt, true).ok) return;
@@ -1136,6 +1148,7 @@ TEST(ScanEquivalence, SimsCoverEveryBranch) {
 
 // The OpenMP backend with a pass observer runs each pass grid-wide (the GPU order of §14): same results.
 TEST(ScanEquivalence, SimsPassByPass) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   for (const Sim& s : all_sims()) {
     CountingObserver obs;
     if (!run_sim(s, "openmp", &obs, nullptr, true).ok) return;
@@ -1168,6 +1181,7 @@ std::vector<std::string> other_backends() {
 }
 
 TEST(ScanEquivalence, OtherBackendsLines) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   const auto pal = make_palette(kGround);
   for (const std::string& name : other_backends()) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -1185,6 +1199,7 @@ TEST(ScanEquivalence, OtherBackendsLines) {
 }
 
 TEST(ScanEquivalence, OtherBackendsSims) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   // a representative subset, 200 steps each (runtime: an OpenCL step costs about 0.5 ms on this machine)
   std::vector<Sim> sims = {beach_1d(true), channel_y(),    bars_1d(0),     cartesian_2d(), spherical_2d(),
                            random_sim(2),  random_sim(3), random_sim(10), random_sim(11), random_sim(13)};
