@@ -51,6 +51,7 @@
 #include "backends/backend.hpp"
 #include "host/grid.hpp"
 #include "host/solver.hpp"
+#include "perf/bench_cases.hpp"
 #ifdef SCARP_HAVE_KOKKOS
 #include "backends/kokkos/kokkos_backend.hpp"
 #endif
@@ -249,46 +250,16 @@ void BM_line_sweep(benchmark::State& state) {
   set_counters(state, n, (16 * R + 2) * n + 2 * (13 * R + 2) + R * d.scanned);
 }
 
-// scarp_bench's beachN grid and initial state.
-scarp::Grid beach_grid(int n) {
-  scarp::Grid g;
-  g.nx = g.ny = n;
-  for (int i = 0; i < n; ++i) {
-    g.x.push_back(10.0 * i);
-    g.y.push_back(10.0 * i);
-  }
-  g.dep.resize(g.size());
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      double d = -5.0 + 55.0 * i / (n - 1.0);
-      const double r = std::hypot(i - 0.6 * n, j - 0.5 * n) / (0.1 * n);
-      if (r < 1) d -= 45.0 * (1 - r);
-      g.dep[g.at(i, j)] = d;
-    }
-  return g;
-}
-
-scarp::State beach_state(const scarp::Grid& g, double ground) {
-  std::vector<double> eta(g.size(), 0.0), zero(g.size(), 0.0);
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      const double di = (i - 0.8 * g.nx) / (0.05 * g.nx + 1), dj = (j - 0.5 * g.ny) / (0.05 * g.ny + 1);
-      const size_t k = g.at(i, j);
-      if (g.dep[k] > 0) eta[k] = 1.0 * std::exp(-(di * di + dj * dj));
-    }
-  return scarp::make_state(g, eta, zero, zero, ground);
-}
-
 void BM_grid_sweep(benchmark::State& state, std::string backend, scarp::Direction dir) {
   const int n = static_cast<int>(state.range(0));
   const double ground = 0.01;
-  const scarp::Grid g = beach_grid(n);
+  const scarp::Grid g = scarp_perf::synthetic_grid(n, /*beach=*/true);
   const double dt = 0.5 * 10.0 / std::sqrt(9.8 * (50.0 + 2));
   const scarp::SweepGeometry geo = scarp::make_geometry(g, dt, ground, 0.000625);
   std::unique_ptr<scarp::Backend> b;
   try {
     b = scarp::make_backend(backend, geo);
-    b->upload(beach_state(g, ground));
+    b->upload(scarp_perf::hump_state(g, ground));
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;

@@ -27,6 +27,7 @@
 #include "backends/backend.hpp"
 #include "host/grid.hpp"
 #include "host/solver.hpp"
+#include "perf/bench_cases.hpp"
 #ifdef SCARP_HAVE_KOKKOS
 #include "backends/kokkos/kokkos_backend.hpp"
 #endif
@@ -40,38 +41,6 @@
 namespace {
 
 constexpr double kBytesPerNodeStep = 14.0 * sizeof(scarp_real);  // 112 in the double build, 56 in float
-
-scarp::Grid synthetic(int n, bool beach) {
-  scarp::Grid g;
-  g.nx = g.ny = n;
-  for (int i = 0; i < n; ++i) {
-    g.x.push_back(10.0 * i);
-    g.y.push_back(10.0 * i);
-  }
-  g.dep.resize(g.size());
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      double d = 10.0 + 40.0 * i / (n - 1.0);
-      if (beach) {
-        d = -5.0 + 55.0 * i / (n - 1.0);
-        const double r = std::hypot(i - 0.6 * n, j - 0.5 * n) / (0.1 * n);
-        if (r < 1) d -= 45.0 * (1 - r);
-      }
-      g.dep[g.at(i, j)] = d;
-    }
-  return g;
-}
-
-scarp::State initial(const scarp::Grid& g, double ground) {
-  std::vector<double> eta(g.size(), 0.0), zero(g.size(), 0.0);
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      const double di = (i - 0.8 * g.nx) / (0.05 * g.nx + 1), dj = (j - 0.5 * g.ny) / (0.05 * g.ny + 1);
-      const size_t k = g.at(i, j);
-      if (g.dep[k] > 0) eta[k] = 1.0 * std::exp(-(di * di + dj * dj));
-    }
-  return scarp::make_state(g, eta, zero, zero, ground);
-}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -124,7 +93,7 @@ int main(int argc, char** argv) {
       ground = 0.5;
     } else {
       const bool beach = gname.rfind("beach", 0) == 0;
-      g = synthetic(std::stoi(gname.substr(beach ? 5 : 3)), beach);
+      g = scarp_perf::synthetic_grid(std::stoi(gname.substr(beach ? 5 : 3)), beach);
     }
     // dt for Courant ~0.5 on the deepest node
     double dmax = 1, dmin_space = 1e30;
@@ -133,7 +102,7 @@ int main(int argc, char** argv) {
     for (double s : geo0.s1) dmin_space = std::min(dmin_space, s);
     for (double s : geo0.s2) dmin_space = std::min(dmin_space, s);
     dt = 0.5 * dmin_space / std::sqrt(9.8 * (dmax + 2));
-    const scarp::State start = initial(g, ground);
+    const scarp::State start = scarp_perf::hump_state(g, ground);
     for (const auto& bname : split(backends)) {
       scarp::BackendOptions bo;
       bo.opencl_device = device;
