@@ -108,6 +108,15 @@ def read_field():
     return pts
 
 
+def read_field_all_rows():
+    """One dict per data row of the three survey files (for counting the rows read_field leaves out)."""
+    out = []
+    for ds in ("Tohoku", "UJNR", "Tsuji"):
+        with open(os.path.join(DATA, f"FieldData_{ds}.csv"), encoding="utf-8") as f:
+            out += [dict(set=ds) for k, r in enumerate(csv.reader(f)) if k > 0 and any(c.strip() for c in r)]
+    return out
+
+
 # ------------------------------------------------------------------ model fields
 
 class Grid:
@@ -118,6 +127,7 @@ class Grid:
         self.dep = dep0 - deformation(self.lon, self.lat)    # quake = 1: final depth (numerics.md 4.2)
         self.flooded = np.isfinite(self.maxe) & (self.dep < 0)
         self.ground = -self.dep
+        self.shore = shoreline(self.lon, self.lat, self.dep)
 
     def contains(self, lon, lat):
         return self.lon[0] <= lon <= self.lon[-1] and self.lat[0] <= lat <= self.lat[-1]
@@ -127,6 +137,30 @@ class Grid:
         dx = np.radians(self.lon - lon)[None, :] * EARTH_R * math.cos(math.radians(lat))
         dy = np.radians(self.lat - lat)[:, None] * EARTH_R
         return np.hypot(dx, dy)
+
+    def shore_dist(self, lon, lat):
+        """Distance (m) from (lon, lat) to the nearest point of the still-water shoreline (depth = 0)."""
+        dx = np.radians(self.shore[:, 0] - lon) * EARTH_R * math.cos(math.radians(lat))
+        dy = np.radians(self.shore[:, 1] - lat) * EARTH_R
+        return float(np.hypot(dx, dy).min()) if self.shore.size else np.inf
+
+
+def shoreline(lon, lat, dep):
+    """(lon, lat) of the points where the depth crosses 0 between neighbouring nodes (linear
+    interpolation along rows and columns; no wrap-around at the grid edges)."""
+    land = dep < 0
+    out = []
+    m = land[:, 1:] != land[:, :-1]
+    jj, ii = np.nonzero(m)
+    a, b = dep[jj, ii], dep[jj, ii + 1]
+    f = a / (a - b)
+    out.append(np.c_[lon[ii] * (1 - f) + lon[ii + 1] * f, lat[jj]])
+    m = land[1:, :] != land[:-1, :]
+    jj, ii = np.nonzero(m)
+    a, b = dep[jj, ii], dep[jj + 1, ii]
+    f = a / (a - b)
+    out.append(np.c_[lon[ii], lat[jj] * (1 - f) + lat[jj + 1] * f])
+    return np.vstack(out)
 
 
 _DEF = None
@@ -154,49 +188,66 @@ def deformation(lon, lat):
 
 def model_runup(grids, lon, lat):
     """Highest flooded ground near (lon, lat) in the finest grid that holds the point:
-    within SEARCH_RADIUS, widened up to MAX_SHORE_DISTANCE if nothing is flooded there.
-    Returns (R, highest MaxE on the same nodes, grid title, radius used); R is None when no flooded land
-    is within 300 m."""
+    within SEARCH_RADIUS, widened to twice that and then to MAX_SHORE_DISTANCE if nothing is flooded there.
+    Points farther than MAX_SHORE_DISTANCE from the grid's still-water shoreline (depth = 0) are dropped
+    (registration failures; the test does not look at the model result). A point near the shoreline with
+    no flooded land within MAX_SHORE_DISTANCE gets R = 0 (the moving shoreline never rose above still
+    water there).
+    Returns (R, highest MaxE on the same nodes, grid title, radius used, distance to shore, status) with
+    status "ok", "not flooded" (R = 0) or "far from shore" / "outside grids" (R is None)."""
     for g in grids:
         if g.contains(lon, lat):
+            ds = g.shore_dist(lon, lat)
+            if ds > MAX_SHORE_DISTANCE:
+                return None, None, g.title, None, ds, "far from shore"
             d = g.dist(lon, lat)
             for r in (SEARCH_RADIUS[g.title], 2 * SEARCH_RADIUS[g.title], MAX_SHORE_DISTANCE):
                 s = (d <= r) & g.flooded
                 if s.any():
-                    return float(g.ground[s].max()), float(g.maxe[s].max()), g.title, r
-            return None, None, g.title, None
-    return None, None, None, None
+                    return float(g.ground[s].max()), float(g.maxe[s].max()), g.title, r, ds, "ok"
+            return 0.0, 0.0, g.title, None, ds, "not flooded"
+    return None, None, None, None, None, "outside grids"
+
+
+def _finest(grids, lon, lat):
+    return next((g for g in grids if g.contains(lon, lat)), None)
 
 
 def registration_check(grids, pts):
-    """Per data set, with and without the SWALS offsets: fraction of points on land in the finest grid,
-    and the median distance (m) to the nearest still-water shoreline node."""
+    """Per data set, without offset, with the SWALS offset, and with the translation that minimises the
+    median distance on these grids: share of points on land (nearest node), median distance (m) to the
+    still-water shoreline (depth crossing 0) of the finest grid holding the point."""
     out = {}
+
+    def measure(sel, ox, oy):
+        on_land, dists = 0, []
+        for p in sel:
+            lon, lat = p["lon"] + ox, p["lat"] + oy
+            g = _finest(grids, lon, lat)
+            if g is None:
+                continue
+            jj = int(np.argmin(np.abs(g.lat - lat)))
+            ii = int(np.argmin(np.abs(g.lon - lon)))
+            on_land += int(g.dep[jj, ii] < 0)
+            dists.append(g.shore_dist(lon, lat))
+        n = len(dists)
+        return dict(n=n, on_land=on_land / max(n, 1), median_shore_m=float(np.median(dists)) if n else np.nan)
+
     for ds in ("Tohoku", "UJNR", "Tsuji"):
-        row = {}
-        for use in (False, True):
-            on_land, dists = 0, []
-            n = 0
-            for p in pts:
-                if p["set"] != ds:
+        sel = [p for p in pts if p["set"] == ds]
+        ox0, oy0 = OFFSETS[ds]
+        row = dict(raw=measure(sel, 0.0, 0.0), offset=measure(sel, ox0, oy0))
+        n_off = row["offset"]["n"]
+        best = None
+        steps = np.arange(-8, 9) * 0.0005          # +-0.004 deg around the SWALS offset
+        for dx in steps:
+            for dy in steps:
+                m = measure(sel, ox0 + dx, oy0 + dy)
+                if m["n"] < n_off:
                     continue
-                lon, lat = p["lon"], p["lat"]
-                if use:
-                    lon += OFFSETS[ds][0]
-                    lat += OFFSETS[ds][1]
-                for g in grids:
-                    if g.contains(lon, lat):
-                        n += 1
-                        jj = int(np.argmin(np.abs(g.lat - lat)))
-                        ii = int(np.argmin(np.abs(g.lon - lon)))
-                        on_land += int(g.dep[jj, ii] < 0)
-                        d = g.dist(lon, lat)
-                        lw = g.dep < 0
-                        shore = lw & ~(np.roll(lw, 1, 0) & np.roll(lw, -1, 0) & np.roll(lw, 1, 1) & np.roll(lw, -1, 1))
-                        dists.append(float(d[shore].min()) if shore.any() else np.nan)
-                        break
-            row["offset" if use else "raw"] = dict(n=n, on_land=on_land / max(n, 1),
-                                                   median_shore_m=float(np.nanmedian(dists)) if dists else np.nan)
+                if best is None or m["median_shore_m"] < best[0]["median_shore_m"]:
+                    best = (m, ox0 + dx, oy0 + dy)
+        row["best"] = dict(best[0], lon=float(best[1]), lat=float(best[2]))
         out[ds] = row
     return out
 
@@ -294,16 +345,17 @@ def analyze(workdir, figdir):
     ok = Grid(workdir, "OK03", "OK03s_ssl.nc")
     grids = [mb, ao, ok]
     pts = read_field()
+    pts_all = read_field_all_rows()
     res["registration"] = registration_check(grids, pts)
     per = []
     for p in pts:
         lon = p["lon"] + OFFSETS[p["set"]][0]
         lat = p["lat"] + OFFSETS[p["set"]][1]
-        r, rm, gname, rad = model_runup(grids, lon, lat)
+        r, rm, gname, rad, dshore, status = model_runup(grids, lon, lat)
         e = None if r is None else M.field_runup_error(r, p["lo"], p["hi"])
         em = None if rm is None else M.field_runup_error(rm, p["lo"], p["hi"])
         per.append(dict(p, lon_reg=lon, lat_reg=lat, model=r, model_maxe=rm, grid=gname, radius=rad, err=e,
-                        err_maxe=em))
+                        err_maxe=em, shore_m=dshore, status=status))
     res["points"] = per
     stats = {}
     for ds in ("Tohoku", "UJNR", "Tsuji", "all"):
@@ -311,7 +363,14 @@ def analyze(workdir, figdir):
         used = [q for q in sel if q["err"] is not None]
         ae = np.array([abs(q["err"]) for q in used])
         aem = np.array([q["err_maxe"] for q in used])
+        flooded = [abs(q["err"]) for q in used if q["status"] == "ok"]
         stats[ds] = dict(n=len(sel), used=len(used), dropped=len(sel) - len(used),
+                         no_coords=sum(1 for p in pts_all if p["set"] == ds or ds == "all") - len(sel),
+                         outside=sum(q["status"] == "outside grids" for q in sel),
+                         far=sum(q["status"] == "far from shore" for q in sel),
+                         not_flooded=sum(q["status"] == "not flooded" for q in sel),
+                         mean_abs_flooded_only=float(np.mean(flooded)) if flooded else np.nan,
+                         n_flooded_only=len(flooded),
                          mean_abs=float(ae.mean()) if ae.size else np.nan,
                          mean_abs_maxe=float(np.abs(aem).mean()) if aem.size else np.nan,
                          mean_signed_maxe=float(aem.mean()) if aem.size else np.nan,
@@ -384,14 +443,15 @@ def analyze(workdir, figdir):
         w = csv.writer(f)
         w.writerow(["set", "name", "lon_surveyed", "lat_surveyed", "lon_registered", "lat_registered",
                     "obs_lo_m", "obs_hi_m", "model_m", "grid", "search_radius_m", "error", "model_maxe_m",
-                    "error_maxe"])
+                    "error_maxe", "shore_distance_m", "status"])
         for q in per:
             w.writerow([q["set"], q["name"], f"{q['lon']:.6f}", f"{q['lat']:.6f}", f"{q['lon_reg']:.6f}",
                         f"{q['lat_reg']:.6f}", q["lo"], q["hi"],
                         "" if q["model"] is None else f"{q['model']:.2f}", q["grid"] or "",
                         q["radius"] or "", "" if q["err"] is None else f"{q['err']:.3f}",
                         "" if q["model_maxe"] is None else f"{q['model_maxe']:.2f}",
-                        "" if q["err_maxe"] is None else f"{q['err_maxe']:.3f}"])
+                        "" if q["err_maxe"] is None else f"{q['err_maxe']:.3f}",
+                        "" if q["shore_m"] is None else f"{q['shore_m']:.0f}", q["status"]])
     return res
 
 
@@ -405,7 +465,9 @@ def rows(res):
     out = []
     s = res["stats"]
     a = s["all"]
-    out.append(("BP9", f"field runup, all sets: mean |e_k| ({a['used']} points, {a['dropped']} dropped)",
+    out.append(("BP9", f"field runup, all sets: mean |e_k| ({a['used']} points incl. {a['not_flooded']} not flooded "
+                f"(e_k = -100%); {a['dropped']} dropped: {a['far']} > 300 m from the shoreline, "
+                f"{a['outside']} outside OK03; {a['no_coords']} rows without coordinates or height not counted)",
                 pa(a["mean_abs"]), "<= 20%", "PASS" if a["mean_abs"] <= RUNUP_THRESHOLD else "FAIL",
                 pa(CLIFFS["runup"])))
     for ds in ("Tohoku", "UJNR", "Tsuji"):

@@ -298,20 +298,46 @@ def bp09_section(res, summary):
         "wall at 5 m depth and h_min at 1 m (the issue and the seed say 1 m for both outer grids); the files "
         "were used as they are.\n")
     L.append(
-        "Runup at a survey point: the survey coordinates get the SWALS registration offsets (table below); "
-        "then, in the finest grid holding the point (MB06m, AO15m, OK03), the highest flooded ground "
-        "(ground height after the deformation) within 20 / 50 / 150 m, widened to twice that and then to "
-        "300 m when nothing is flooded there; points with no flooded land within 300 m are dropped "
-        "(METRICS.md 4). Tsuji ranges count as matched when the model falls inside them. Per-point values: "
-        "`bp09_runup_points.csv`.\n")
-    L.append("Registration check against the Cliffs grids (share of points on land, median distance to the "
-             "still shoreline):\n")
-    L.append("| data set | raw coordinates | with SWALS offset |\n|---|---|---|")
+        "Runup at a survey point: the survey coordinates get the SWALS registration offsets (checked against "
+        "the Cliffs grids below); the point is evaluated in the finest grid whose box holds it (MB06m, AO15m, "
+        "else OK03). Points farther than 300 m from that grid's still-water shoreline (depth crossing 0 "
+        "after the deformation, linearly interpolated between nodes) are dropped as registration failures "
+        "(the SWALS rule quoted in METRICS.md 4; the test does not look at the model result), as are points "
+        "without coordinates or outside OK03. R_model is the highest flooded ground (ground height after the "
+        "deformation, of initially dry nodes with MaxE defined, i.e. depth above h_min at some step) within "
+        "20 / 50 / 150 m (MB06m / AO15m / OK03, about 1.5-5 cells), widened to twice that and then to 300 m "
+        "when nothing is flooded there; a point near the shoreline with no flooded land within 300 m gets "
+        "R_model = 0 (the moving shoreline never rose above still water there at the grid's resolution, "
+        "e_k = -100%). Observed heights: Tohoku `Corrected Z (cm)` / 100 (tide-corrected; all quality "
+        "classes, the row with 99999 dropped), UJNR `Ver. Runup (m)`, Tsuji `Tsunami Height` in m, where a "
+        "range a-b (also written high-low) counts as matched when the model falls inside it and is otherwise "
+        "measured against the nearer end (METRICS.md 4). Per-point values, the distance to the shoreline and "
+        "the status of each point: `bp09_runup_points.csv`.\n")
+    L.append("Registration check against the Cliffs grids (share of points on land at the nearest node, median "
+             "distance to the still-water shoreline of the finest grid holding the point; last column: the "
+             "translation that minimises that median on these grids, searched on a 0.0005 deg lattice within "
+             "+-0.004 deg of the SWALS offset):\n")
+    L.append("| data set | raw coordinates | with SWALS offset | best translation on the Cliffs grids |\n|---|---|---|---|")
     for ds, v in res["registration"].items():
-        a, b = v["raw"], v["offset"]
+        a, b, c = v["raw"], v["offset"], v["best"]
         L.append(f"| {ds} | {100 * a['on_land']:.0f}% on land, {a['median_shore_m']:.0f} m (n = {a['n']}) | "
-                 f"{100 * b['on_land']:.0f}% on land, {b['median_shore_m']:.0f} m (n = {b['n']}) |")
+                 f"{100 * b['on_land']:.0f}% on land, {b['median_shore_m']:.0f} m (n = {b['n']}) | "
+                 f"({c['lon']:+.4f}, {c['lat']:+.4f}): {100 * c['on_land']:.0f}% on land, "
+                 f"{c['median_shore_m']:.0f} m |")
     L.append("")
+    reg = res["registration"]
+    raw_m = [v["raw"]["median_shore_m"] for v in reg.values()]
+    off_m = [v["offset"]["median_shore_m"] for v in reg.values()]
+    gain = [v["offset"]["median_shore_m"] - v["best"]["median_shore_m"] for v in reg.values()]
+    shift = [max(abs(v["best"]["lon"] - bp09.OFFSETS[k][0]), abs(v["best"]["lat"] - bp09.OFFSETS[k][1]))
+             for k, v in reg.items()]
+    L.append(f"Without the offsets the points lie a median {min(raw_m):.0f}-{max(raw_m):.0f} m from the Cliffs "
+             f"shorelines, with them {min(off_m):.0f}-{max(off_m):.0f} m (runup marks lie inland of the shoreline, so "
+             "the distance is not expected to be 0). The translation that fits the Cliffs grids best is within "
+             f"{max(shift):.4f} deg of SWALS' and shortens the median by {min(gain):.0f}-{max(gain):.0f} m only "
+             "(for UJNR at the cost of putting most points in the sea): the Cliffs grids carry the registration "
+             "of the DEMs the offsets were fitted to, so the SWALS offsets are used unchanged (refitting them to "
+             "this model's grids would be tuning).\n")
     rows = bp09.rows(res)
     L.append(table(rows) + "\n")
     summary += [x for x in rows if x[4] in ("PASS", "FAIL")]
@@ -336,6 +362,10 @@ def bp09_section(res, summary):
     L.append(
         f"Notes. The field-runup criterion fails: mean |e_k| = {100 * st['mean_abs']:.0f}% over {st['used']} points "
         f"(mean signed error {100 * st['mean_signed']:+.0f}%, {100 * st['within20']:.0f}% of the points within 20%). "
+        f"{st['not_flooded']} of these points lie within 300 m of the shoreline but no land near them is flooded "
+        "(R_model = 0); leaving them out, as an earlier version of this analysis did (it dropped every point "
+        "without flooded land within 300 m, a choice that depends on the model result), would give "
+        f"{100 * st['mean_abs_flooded_only']:.0f}% over {st['n_flooded_only']} points. "
         "How Cliffs arrived at its 15% is not known (METRICS.md: the NTHMP 2012 combination rule was not "
         "found), and the per-point figure depends on choices the benchmark leaves open: the registration "
         "offsets, the search radius and the runup definition. With the highest MaxE (maximum water level) on "
