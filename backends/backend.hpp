@@ -66,6 +66,10 @@ struct SweepLines {
 };
 SweepLines sweep_lines(const SweepGeometry& g, Direction dir);
 
+struct State;
+// Throws std::invalid_argument("<backend> backend: ...") unless every array of the state has nx*ny values.
+void check_state_size(const State& s, const SweepGeometry& g, const char* backend);
+
 // Per-line flags of the swept lines (index 0 = first swept line) as a vector over all line indices (nx lines
 // in the y-sweep, ny in the x-sweep), 0 for lines not swept: PassFields::line_wet.
 std::vector<unsigned char> line_flags_by_index(const SweepGeometry& g, Direction dir, const unsigned char* swept);

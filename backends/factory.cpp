@@ -25,6 +25,13 @@ SweepLines sweep_lines(const SweepGeometry& g, Direction dir) {
   return L;
 }
 
+void check_state_size(const State& s, const SweepGeometry& g, const char* backend) {
+  const size_t n = static_cast<size_t>(g.nx) * g.ny;
+  for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
+    if (a->size() != n)
+      throw std::invalid_argument(std::string(backend) + " backend: state array size does not match the grid");
+}
+
 std::vector<unsigned char> line_flags_by_index(const SweepGeometry& g, Direction dir, const unsigned char* swept) {
   const SweepLines L = sweep_lines(g, dir);
   std::vector<unsigned char> wet(static_cast<size_t>(std::max(g.nx, g.ny)), 0);

@@ -100,8 +100,7 @@ KokkosBackend::~KokkosBackend() = default;
 
 void KokkosBackend::upload(const State& s) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
-  for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
-    if (a->size() != n) throw std::invalid_argument("kokkos backend: state array size does not match the grid");
+  check_state_size(s, geo_, "kokkos");
   Impl& m = *impl_;
   to_device(m.dep, s.dep);
   to_device(m.cel, s.cel);

@@ -300,8 +300,7 @@ std::string OpenCLBackend::device_name() const { return impl_->name; }
 
 void OpenCLBackend::upload(const State& s) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
-  for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
-    if (a->size() != n) throw std::invalid_argument("opencl backend: state array size does not match the grid");
+  check_state_size(s, geo_, "opencl");
   Impl& m = *impl_;
   m.write_real(m.dep, s.dep);
   m.write_real(m.cel, s.cel);

@@ -58,8 +58,7 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
 
 void OpenMPBackend::upload(const State& state) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
-  for (auto* a : {&state.dep, &state.cel, &state.xvel, &state.yvel, &state.hmax, &state.velmax})
-    if (a->size() != n) throw std::invalid_argument("openmp backend: state array size does not match the grid");
+  check_state_size(state, geo_, "openmp");
   to_real(s_.dep, state.dep);
   to_real(s_.cel, state.cel);
   to_real(s_.xvel, state.xvel);
