@@ -99,7 +99,6 @@ KokkosBackend::KokkosBackend(const SweepGeometry& geometry) : impl_(std::make_un
 KokkosBackend::~KokkosBackend() = default;
 
 void KokkosBackend::upload(const State& s) {
-  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   check_state_size(s, geo_, "kokkos");
   Impl& m = *impl_;
   to_device(m.dep, s.dep);

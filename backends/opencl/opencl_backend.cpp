@@ -299,7 +299,6 @@ OpenCLBackend::~OpenCLBackend() = default;
 std::string OpenCLBackend::device_name() const { return impl_->name; }
 
 void OpenCLBackend::upload(const State& s) {
-  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   check_state_size(s, geo_, "opencl");
   Impl& m = *impl_;
   m.write_real(m.dep, s.dep);

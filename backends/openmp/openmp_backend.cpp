@@ -57,7 +57,6 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
 }
 
 void OpenMPBackend::upload(const State& state) {
-  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   check_state_size(state, geo_, "openmp");
   to_real(s_.dep, state.dep);
   to_real(s_.cel, state.cel);
