@@ -1,16 +1,26 @@
-"""BP9 Okushiri 1993: the five-level Cliffs hierarchy OK30 -> OK10 -> OK03 -> {AO15m, MB06m}.
+"""BP9 Okushiri 1993: the five-level hierarchy OK30 -> OK10 -> OK03 -> {AO15m, MB06m}.
 
-Cliffs' own grids, parameter files and seafloor deformation (data/bp09_okushiri/cliffs_grids/,
-bottomdefBP9_h.nc) are used unchanged, with Cliffs' two-stage nesting: each parent writes
-`<case>_<child>_{west,east,south,north}.nc`; each child runs with BPREFIX = the parent's case title
-and SRCDIR = the parent's output directory (which also holds the deformation file, APREFIX
-bottomdefBP9, quake = 1). Every child stops when its feed ends (freeze flag 0).
+Two runs of the same benchmark, both from Cliffs' own grids, physics and seafloor deformation
+(data/bp09_okushiri/cliffs_grids/, bottomdefBP9_h.nc):
+
+* the one-command run (`run_native`, the benchmark's result): `scarp run cases/bp09.toml`, the whole tree
+  in one process with in-memory feeds, for the first hour; time steps 4 / 1 / 0.5 / 0.5 / 1/6 s because a
+  nested grid takes a whole number of steps per parent step (Cliffs' 4 / 1.5 / 0.6 / 0.5 / 0.2 s do not
+  divide); outputs `<grid>_maxima.nc`, `<grid>_frames.nc`, `<grid>_gauges.nc` (CF-1.8);
+* the two-stage Cliffs workflow (`run_cliffs`, the cross-check): `scarp cliffs` per grid with Cliffs'
+  parameter files unchanged; each parent writes `<case>_<child>_{west,east,south,north}.nc`, each child
+  runs with BPREFIX = the parent's case title and SRCDIR = the parent's output directory (which also holds
+  the deformation file, APREFIX bottomdefBP9, quake = 1) and stops when its feed ends (freeze flag 0).
+
+`analyze(source, ...)` computes the same measures from either (`NativeOutputs`, `CliffsOutputs`).
 """
 import csv
 import json
 import math
 import os
 import shutil
+import subprocess
+import time as _time
 
 import numpy as np
 import netCDF4
@@ -22,23 +32,56 @@ import plotting as P
 HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "data", "bp09_okushiri")
 GRIDS = os.path.join(DATA, "cliffs_grids")
+NATIVE_CASE = os.path.join(HERE, "..", "cases", "bp09.toml")
 EARTH_R = 6371009.0
-# (case title, BPREFIX, parameter file, grid file)
+# (case title, BPREFIX, parameter file, grid file) of the two-stage Cliffs chain
 CHAIN = [("OK30", "0", "paramsOK30s.txt", "OK30s_SSL2.1.nc"),
          ("OK10", "OK30", "paramsOK10s.txt", "OK10s_SSL2.1.nc"),
          ("OK03", "OK10", "paramsOK03s.txt", "OK03s_ssl.nc"),
          ("AO15", "OK03", "paramsAO15m.txt", "AO15m_SSL2.1.nc"),
          ("MB06", "OK03", "paramsMB06m.txt", "MB06m_SSL2.1.nc")]
+GRID_FILES = {title: gridfile for title, _, _, gridfile in CHAIN}
+NATIVE_NAMES = {"OK30": "OK30s", "OK10": "OK10s", "OK03": "OK03s", "AO15": "AO15m", "MB06": "MB06m"}
 # Registration offsets (deg lon, deg lat) that SWALS adds to the survey coordinates (README)
 OFFSETS = {"Tohoku": (0.001819, -0.011240), "UJNR": (0.000225, -0.011496), "Tsuji": (0.005152, -0.013185)}
 SEARCH_RADIUS = {"MB06": 20.0, "AO15": 50.0, "OK03": 150.0}   # m, about 1.5-5 cells
 MAX_SHORE_DISTANCE = 300.0                                    # m (SWALS: points farther are dropped)
 RUNUP_THRESHOLD = 0.20
 AONAE_PENINSULA = dict(lat_max=42.055, lon=(139.445, 139.465))   # grid coordinates (AO15m)
+# Aonae timing probes (also the Aonae-west / Aonae-east gauges of cases/bp09.toml): the AO15m water nodes of
+# 5-15 m still depth nearest to Tsuji's (registered) Aonae point on the west and on the east side of the
+# peninsula, within 0.003 deg of its latitude
+AONAE_PROBES = {"west": (139.4450617, 42.0467407), "east": (139.4596296, 42.0479259)}
+# the tide gauges: (grid, gauge name in cases/bp09.toml); the nodes are those of Cliffs' parameter files
+TIDE_GAUGES = {"Iwanai": "OK30", "Esashi": "OK10"}
 CLIFFS = dict(runup=0.15, hamatsumae=13.0, aonae=12.5, monai=21.0)
 
 
-def run(scarp, workdir, log=print, threads=None, only=None):
+def _env(threads):
+    env = dict(os.environ)
+    if threads:
+        env["OMP_NUM_THREADS"] = str(threads)
+    return env
+
+
+def run_native(scarp, workdir, log=print, threads=None):
+    """The benchmark's run: `scarp run cases/bp09.toml --out WORKDIR`. Returns {label: wall time (s)}."""
+    os.makedirs(workdir, exist_ok=True)
+    cmd = [scarp, "run", os.path.abspath(NATIVE_CASE), "--out", workdir, "--quiet"]
+    t0 = _time.time()
+    res = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=_env(threads))
+    wall = _time.time() - t0
+    log(f"  $ {' '.join(cmd)}  [wall {wall:.1f} s]")
+    if res.returncode != 0:
+        raise RuntimeError(f"scarp run failed ({res.returncode}) for {NATIVE_CASE}:\n{res.stdout}")
+    walls = {"one command, 5 grids, 1 h": wall}
+    with open(os.path.join(workdir, "timing.json"), "w") as f:
+        json.dump(walls, f)
+    return walls
+
+
+def run_cliffs(scarp, workdir, log=print, threads=None, only=None):
+    """The cross-check: Cliffs' two-stage chain through `scarp cliffs`. Returns {grid: wall time (s)}."""
     os.makedirs(workdir, exist_ok=True)
     defo = os.path.join(workdir, "bottomdefBP9_h.nc")
     if not os.path.exists(defo):
@@ -120,14 +163,34 @@ def read_field_all_rows():
 # ------------------------------------------------------------------ model fields
 
 class Grid:
-    def __init__(self, workdir, title, gridfile):
+    """One grid's maxima: lon (deg E, index i), lat (deg N, index j), dep(j, i) still-water depth after the
+    deformation (m, negative on land), maxe(j, i) maximum water level (m; on land ground + flow depth;
+    NaN where the node was never wet, i.e. never deeper than h_min)."""
+
+    def __init__(self, title, lon, lat, dep, maxe):
         self.title = title
-        self.lon, self.lat, dep0 = cio.read_grid(os.path.join(GRIDS, gridfile))
-        _, _, self.maxe, _ = cio.read_maxwave(os.path.join(workdir, f"{title}_maxwave.nc"))
-        self.dep = dep0 - deformation(self.lon, self.lat)    # quake = 1: final depth (numerics.md 4.2)
+        self.lon, self.lat = np.asarray(lon, np.float64), np.asarray(lat, np.float64)
+        self.dep = np.asarray(dep, np.float64)
+        self.maxe = np.asarray(maxe, np.float64)
         self.flooded = np.isfinite(self.maxe) & (self.dep < 0)
         self.ground = -self.dep
         self.shore = shoreline(self.lon, self.lat, self.dep)
+
+    @classmethod
+    def from_cliffs(cls, workdir, title):
+        """From `<title>_maxwave.nc` of the two-stage run; the depth is the grid file's minus the deformation
+        (quake = 1: the final depth, numerics.md 4.2)."""
+        lon, lat, dep0 = cio.read_grid(os.path.join(GRIDS, GRID_FILES[title]))
+        _, _, maxe, _ = cio.read_maxwave(os.path.join(workdir, f"{title}_maxwave.nc"))
+        return cls(title, lon, lat, dep0 - deformation(lon, lat), maxe)
+
+    @classmethod
+    def from_native(cls, workdir, title):
+        """From `<grid>_maxima.nc` of the one-command run (its `depth` has the deformation applied)."""
+        with netCDF4.Dataset(os.path.join(workdir, f"{NATIVE_NAMES[title]}_maxima.nc")) as nc:
+            nc.set_auto_mask(False)
+            return cls(title, nc["lon"][:], nc["lat"][:], np.array(nc["depth"][:], np.float64),
+                       np.array(nc["max_elevation"][:], np.float64))
 
     def contains(self, lon, lat):
         return self.lon[0] <= lon <= self.lon[-1] and self.lat[0] <= lat <= self.lat[-1]
@@ -143,6 +206,97 @@ class Grid:
         dx = np.radians(self.shore[:, 0] - lon) * EARTH_R * math.cos(math.radians(lat))
         dy = np.radians(self.shore[:, 1] - lat) * EARTH_R
         return float(np.hypot(dx, dy).min()) if self.shore.size else np.inf
+
+    def node(self, lon, lat):
+        """(j, i) of the node nearest to (lon, lat)."""
+        return int(np.argmin(np.abs(self.lat - lat))), int(np.argmin(np.abs(self.lon - lon)))
+
+
+class NativeOutputs:
+    """The one-command run's CF outputs in `workdir` (`scarp run cases/bp09.toml`)."""
+    label = "one command (`scarp run cases/bp09.toml`)"
+
+    def __init__(self, workdir):
+        self.dir = workdir
+
+    def grids(self):
+        return [Grid.from_native(self.dir, t) for t in ("MB06", "AO15", "OK03")]
+
+    def _gauges(self, title):
+        with netCDF4.Dataset(os.path.join(self.dir, f"{NATIVE_NAMES[title]}_gauges.nc")) as nc:
+            nc.set_auto_mask(False)
+            names = [str(s) for s in nc["station_name"][:]]
+            return dict(names=names, time=np.array(nc["time"][:]), eta=np.array(nc["eta"][:], np.float64),
+                        lon=np.array(nc["lon"][:]), lat=np.array(nc["lat"][:]), depth=np.array(nc["depth"][:]))
+
+    def probes(self):
+        """t (min), {side: eta(t)} at the Aonae probes, {side: (lon, lat, depth)} of the recorded nodes."""
+        g = self._gauges("AO15")
+        series, where = {}, {}
+        for side in ("west", "east"):
+            k = g["names"].index(f"Aonae-{side}")
+            series[side] = g["eta"][k]
+            where[side] = (float(g["lon"][k]), float(g["lat"][k]), float(g["depth"][k]))
+        return g["time"] / 60.0, series, where
+
+    def aonae_frames(self):
+        """t (min), lon, lat, eta(t, lat, lon) of AO15m (NaN where dry)."""
+        with netCDF4.Dataset(os.path.join(self.dir, "AO15m_frames.nc")) as nc:
+            nc.set_auto_mask(False)
+            return (np.array(nc["time"][:]) / 60.0, np.array(nc["lon"][:]), np.array(nc["lat"][:]),
+                    np.array(nc["eta"][:], np.float64))
+
+    def flood_time(self, ao):
+        """Minutes at which each AO15m node first got wet (maxima `arrival_time` is the flooding time on
+        land; NaN never), checked at every step."""
+        with netCDF4.Dataset(os.path.join(self.dir, "AO15m_maxima.nc")) as nc:
+            nc.set_auto_mask(False)
+            return np.array(nc["arrival_time"][:], np.float64) / 60.0
+
+    def tide(self, name):
+        g = self._gauges(TIDE_GAUGES[name])
+        k = g["names"].index(name)
+        return g["time"] / 60.0, g["eta"][k], (float(g["lon"][k]), float(g["lat"][k]))
+
+
+class CliffsOutputs:
+    """The two-stage Cliffs workflow's outputs in `workdir` (`scarp cliffs` per grid)."""
+    label = "two-stage Cliffs workflow (`scarp cliffs`, Cliffs' parameter files and time steps)"
+
+    def __init__(self, workdir):
+        self.dir = workdir
+        self._frames = None
+
+    def grids(self):
+        return [Grid.from_cliffs(self.dir, t) for t in ("MB06", "AO15", "OK03")]
+
+    def aonae_frames(self):
+        """t (min), lon, lat, eta(t, lat, lon) of the AO15m screenshots (every 15 s; NaN where dry)."""
+        if self._frames is None:
+            sh = cio.Screens(os.path.join(self.dir, "AO15_sea_h.nc"))
+            data = np.array(sh.var[:, :, :], dtype=np.float64)
+            data[data < -1e30] = np.nan
+            self._frames = (sh.time / 60.0, np.array(sh.x), np.array(sh.y), data)
+            sh.close()
+        return self._frames
+
+    def probes(self):
+        t, lon, lat, data = self.aonae_frames()
+        series, where = {}, {}
+        for side, (x, y) in AONAE_PROBES.items():
+            j, i = int(np.argmin(np.abs(lat - y))), int(np.argmin(np.abs(lon - x)))
+            series[side] = data[:, j, i]
+            where[side] = (float(lon[i]), float(lat[j]), None)
+        return t, series, where
+
+    def flood_time(self, ao):
+        t, _, _, data = self.aonae_frames()
+        wet = np.isfinite(data[1:])
+        return np.where(wet.any(axis=0), t[1:][np.argmax(wet, axis=0)], np.nan)
+
+    def tide(self, name):
+        G = cio.read_gauges(os.path.join(self.dir, f"{TIDE_GAUGES[name]}_gages.nc"))
+        return G["time"] / 60.0, G["eta"][:, 0], (float(G["x"][0]), float(G["y"][0]))
 
 
 def shoreline(lon, lat, dep):
@@ -269,33 +423,77 @@ def _find(pts, ds, key):
     raise KeyError(key)
 
 
-def aonae_timing(workdir, figdir, tag, ao):
-    """Water level west and east of the Aonae peninsula (AO15m screenshots) and an arrival-time map."""
-    sh = cio.Screens(os.path.join(workdir, "AO15_sea_h.nc"))
-    data = np.array(sh.var[:, :, :], dtype=np.float64)
-    data[data < -1e30] = np.nan
-    t = sh.time / 60.0
-    lon, lat = sh.x, sh.y
-    sh.close()
-    dep = ao.dep
-    # probes: the water nodes of 5-15 m still depth nearest to the Aonae survey point on the west and on
-    # the east side of the peninsula, within +-0.003 deg latitude of it
-    pa = ao_point = ao.aonae_point
-    LON, LAT = np.meshgrid(lon, lat)
-    cand = (dep >= 5.0) & (dep <= 15.0) & (np.abs(LAT - pa[1]) <= 0.003)
-    dist = np.hypot((LON - pa[0]) * math.cos(math.radians(pa[1])), LAT - pa[1])
-    jw, iw = np.unravel_index(np.argmin(np.where(cand & (LON < pa[0]), dist, np.inf)), dep.shape)
-    je, ie = np.unravel_index(np.argmin(np.where(cand & (LON > pa[0]), dist, np.inf)), dep.shape)
+def runup_sensitivity(grids, pts):
+    """Mean |e_k| and mean e_k over the same points (those kept by model_runup) for other choices the
+    benchmark leaves open: one fixed search radius for every grid (no widening; nothing flooded -> 0) and
+    the highest ground or the highest water level (MaxE) on the flooded nodes found. Returns a list of
+    dicts (radius None = the default per-grid radii with widening)."""
+    kept = []
+    for p in pts:
+        lon, lat = p["lon"] + OFFSETS[p["set"]][0], p["lat"] + OFFSETS[p["set"]][1]
+        g = _finest(grids, lon, lat)
+        if g is None or g.shore_dist(lon, lat) > MAX_SHORE_DISTANCE:
+            continue
+        kept.append((p, g, g.dist(lon, lat)))
+    out = []
+    for radius in (None, 50.0, 100.0, 150.0, 200.0, 300.0):
+        for what in ("ground", "water level"):
+            errs = []
+            for p, g, d in kept:
+                radii = (SEARCH_RADIUS[g.title], 2 * SEARCH_RADIUS[g.title], MAX_SHORE_DISTANCE) \
+                    if radius is None else (radius,)
+                val = 0.0
+                for r in radii:
+                    s = (d <= r) & g.flooded
+                    if s.any():
+                        val = float((g.ground if what == "ground" else g.maxe)[s].max())
+                        break
+                errs.append(M.field_runup_error(val, p["lo"], p["hi"]))
+            e = np.array(errs)
+            out.append(dict(radius=radius, what=what, n=int(e.size), mean_abs=float(np.abs(e).mean()),
+                            mean_signed=float(e.mean()), within20=float(np.mean(np.abs(e) <= RUNUP_THRESHOLD))))
+    return out
+
+
+def survey_scatter(pts, within=200.0):
+    """How much the survey itself varies locally: over the pairs of (registered) points less than `within` m
+    apart, the ratio of the larger to the smaller height (the middle of a Tsuji range). A model that matched
+    one point of a pair exactly would be off by 1 - 1/ratio or ratio - 1 at the other."""
+    xy = [(p["lon"] + OFFSETS[p["set"]][0], p["lat"] + OFFSETS[p["set"]][1], 0.5 * (p["lo"] + p["hi"])) for p in pts]
+    ratios = []
+    for a in range(len(xy)):
+        for b in range(a + 1, len(xy)):
+            (x1, y1, h1), (x2, y2, h2) = xy[a], xy[b]
+            d = EARTH_R * math.hypot(math.radians(x1 - x2) * math.cos(math.radians(0.5 * (y1 + y2))),
+                                     math.radians(y1 - y2))
+            if 0.0 < d <= within:          # points at the same coordinates are repeated readings
+                ratios.append(max(h1, h2) / min(h1, h2))
+    r = np.array(ratios)
+    return dict(within_m=within, pairs=int(r.size), median_ratio=float(np.median(r)),
+                share_over_1_5=float(np.mean(r > 1.5)), share_over_2=float(np.mean(r > 2.0)))
+
+
+def aida(per):
+    """Aida's (1978) geometric mean ratio K = exp(mean ln(O/M)) and spread kappa = exp(std ln(O/M)) over the
+    points with a flooded model value (O: observed, the middle of a Tsuji range). K = 1 is no bias; the
+    Japan Society of Civil Engineers (2002) guideline asks 0.95 < K < 1.05 and kappa < 1.45."""
+    r = [math.log(0.5 * (q["lo"] + q["hi"]) / q["model"]) for q in per if q["model"]]
+    r = np.array(r)
+    return dict(n=int(r.size), K=float(math.exp(r.mean())), kappa=float(math.exp(r.std())))
+
+
+def aonae_timing(src, ao, figdir, tag, figures=True):
+    """Water level west and east of the Aonae peninsula, the order in which its shores flood, and a map of
+    the first 0.5 m rise over AO15m (METRICS.md 5)."""
+    t, series, where = src.probes()
     base = lambda s: s - s[0]                       # noqa: E731  (initial level incl. the deformation)
-    west = base(data[:, jw, iw])
-    east = base(data[:, je, ie])
+    west, east = base(series["west"]), base(series["east"])
 
     def first(s):
         k = np.where(s > 0.5)[0]
         return float(t[k[0]]) if k.size else None
 
     arr_w, arr_e = first(west), first(east)
-    # second major peak at the east probe after the first west arrival
     # crest of the first major wave at each probe: the highest water within 8 min after its arrival
     peaks = {}
     for name, s, a in (("west", west, arr_w), ("east", east, arr_e)):
@@ -305,27 +503,29 @@ def aonae_timing(workdir, figdir, tag, ao):
         sel = (t >= a) & (t <= a + 8.0) & np.isfinite(s)
         k = int(np.argmax(np.where(sel, s, -np.inf)))
         peaks[name] = (float(t[k]), float(s[k]))
-    rise = data - np.nan_to_num(data[0])[None, :, :]
-    hit = rise > 0.5
-    any_hit = hit.any(axis=0)
-    arrival = np.where(any_hit, t[np.argmax(hit, axis=0)], np.nan)
-    fig = P.bp09_aonae_arrival(figdir, tag, t, west, east, arr_w, arr_e, lon, lat, dep, arrival,
-                               (float(lon[iw]), float(lat[jw])), (float(lon[ie]), float(lat[je])))
-    # order of wetting along the peninsula's west and east shores (land nodes next to water)
+    # order of flooding along the peninsula's west and east shores (land nodes next to water) near Aonae
+    pa = ao.aonae_point
+    dep = ao.dep
     lw = dep < 0
     west_shore = lw & ~np.roll(lw, 1, axis=1)
     east_shore = lw & ~np.roll(lw, -1, axis=1)
-    box = (np.abs(lat[:, None] - pa[1]) < 0.01) & (np.abs(lon[None, :] - pa[0]) < 0.01)
-    wet = np.isfinite(data[1:])
-    first_wet = np.where(wet.any(axis=0), t[1:][np.argmax(wet, axis=0)], np.nan)
-    fw = first_wet[west_shore & box]
-    fe = first_wet[east_shore & box]
-    return dict(arrival_west_min=arr_w, arrival_east_min=arr_e, peak_west=peaks["west"], peak_east=peaks["east"],
-                probe_west=(float(lon[iw]), float(lat[jw])), probe_east=(float(lon[ie]), float(lat[je])),
-                probe_depth=(float(dep[jw, iw]), float(dep[je, ie])),
-                first_wet_west_shore_min=float(np.nanmedian(fw)) if np.isfinite(fw).any() else None,
-                first_wet_east_shore_min=float(np.nanmedian(fe)) if np.isfinite(fe).any() else None,
-                figure=fig, ao_point=ao_point)
+    box = (np.abs(ao.lat[:, None] - pa[1]) < 0.01) & (np.abs(ao.lon[None, :] - pa[0]) < 0.01)
+    first_wet = src.flood_time(ao)
+    fw, fe = first_wet[west_shore & box], first_wet[east_shore & box]
+    out = dict(arrival_west_min=arr_w, arrival_east_min=arr_e, peak_west=peaks["west"], peak_east=peaks["east"],
+               probe_west=where["west"][:2], probe_east=where["east"][:2],
+               probe_depth=tuple(float(ao.dep[ao.node(*where[s][:2])]) for s in ("west", "east")),
+               first_wet_west_shore_min=float(np.nanmedian(fw)) if np.isfinite(fw).any() else None,
+               first_wet_east_shore_min=float(np.nanmedian(fe)) if np.isfinite(fe).any() else None,
+               ao_point=pa, figure=None)
+    if figures:
+        tf, lon, lat, data = src.aonae_frames()
+        hit = (data - np.nan_to_num(data[0])[None, :, :]) > 0.5
+        arrival = np.where(hit.any(axis=0), tf[np.argmax(hit, axis=0)], np.nan)
+        out["frame_step_min"] = float(tf[1] - tf[0])
+        out["figure"] = P.bp09_aonae_arrival(figdir, tag, t, west, east, arr_w, arr_e, lon, lat, dep, arrival,
+                                             where["west"][:2], where["east"][:2])
+    return out
 
 
 def _first_crest(t, s, level):
@@ -337,13 +537,27 @@ def _first_crest(t, s, level):
     return None
 
 
-def analyze(workdir, figdir):
-    res = dict(figures=[])
-    tag = "bp09"
-    mb = Grid(workdir, "MB06", "MB06m_SSL2.1.nc")
-    ao = Grid(workdir, "AO15", "AO15m_SSL2.1.nc")
-    ok = Grid(workdir, "OK03", "OK03s_ssl.nc")
-    grids = [mb, ao, ok]
+def tide_gauge(src, name, figdir, tag, figures=True):
+    """Model series at Cliffs' gauge node against the digitised record: extremes and first crest over the
+    first 60 min, and the NRMSD of the model interpolated to the record's times (qualitative)."""
+    t, eta, node = src.tide(name)
+    obs = np.loadtxt(os.path.join(DATA, f"FieldData_{name}.csv"), delimiter=",", skiprows=1)
+    sel = t <= 60.0
+    on_obs = M.interp_no_extrap(t, eta, obs[:, 0])
+    out = dict(node=node, model_max_60=float(np.nanmax(eta[sel])), model_min_60=float(np.nanmin(eta[sel])),
+               obs_max=float(obs[:, 1].max()), obs_min=float(obs[:, 1].min()),
+               first_crest_model=_first_crest(t, eta, 0.5), first_crest_obs=_first_crest(obs[:, 0], obs[:, 1], 0.5),
+               nrmsd=M.nrmsd(on_obs, obs[:, 1]), n_obs=int(np.isfinite(on_obs).sum()), figure=None)
+    if figures:
+        out["figure"] = P.bp09_tide(figdir, tag, name, t, eta, obs[:, 0], obs[:, 1])
+    return out
+
+
+def analyze(src, figdir, tag="bp09", figures=True):
+    """All BP9 measures from one run's outputs (src: NativeOutputs or CliffsOutputs). figures=False
+    (the cross-check) writes no file."""
+    res = dict(figures=[], label=src.label)
+    mb, ao, ok = grids = src.grids()
     pts = read_field()
     pts_all = read_field_all_rows()
     res["registration"] = registration_check(grids, pts)
@@ -377,6 +591,12 @@ def analyze(workdir, figdir):
                          mean_signed=float(np.mean([q["err"] for q in used])) if used else np.nan,
                          within20=float(np.mean(ae <= 0.2)) if ae.size else np.nan)
     res["stats"] = stats
+    res["by_grid"] = {g.title: dict(n=len(e), mean_abs=float(np.mean(np.abs(e))), mean_signed=float(np.mean(e)))
+                      for g in grids for e in [[q["err"] for q in per if q["grid"] == g.title and q["err"] is not None]]
+                      if e}
+    res["aida"] = aida([q for q in per if q["err"] is not None])
+    res["sensitivity"] = runup_sensitivity(grids, pts)
+    res["survey_scatter"] = survey_scatter(pts)
     # named sites
     ts_aonae = _find(pts, "Tsuji", "Aonae")
     ts_cliff = _find(pts, "Tsuji", "Hind cliff")
@@ -409,21 +629,12 @@ def analyze(workdir, figdir):
     u14 = next(q for q in per if q["set"] == "UJNR" and q["name"].startswith("UJNR 14 "))
     sites["Monai valley head (UJNR 14)"] = dict(point=u14)
     res["sites"] = sites
-    # timing at Aonae
-    res["aonae"] = aonae_timing(workdir, figdir, tag, ao)
-    res["figures"].append(res["aonae"]["figure"])
-    # tide gauges
-    for title, name in (("OK30", "Iwanai"), ("OK10", "Esashi")):
-        G = cio.read_gauges(os.path.join(workdir, f"{title}_gages.nc"))
-        obs = np.loadtxt(os.path.join(DATA, f"FieldData_{name}.csv"), delimiter=",", skiprows=1)
-        res["figures"].append(P.bp09_tide(figdir, tag, name, G["time"] / 60.0, G["eta"][:, 0], obs[:, 0], obs[:, 1]))
-        sel = G["time"] <= 3600
-        res[name.lower()] = dict(node=(float(G["x"][0]), float(G["y"][0])),
-                                 model_max_60=float(np.nanmax(G["eta"][sel, 0])),
-                                 model_min_60=float(np.nanmin(G["eta"][sel, 0])),
-                                 obs_max=float(obs[:, 1].max()), obs_min=float(obs[:, 1].min()),
-                                 first_crest_model=_first_crest(G["time"] / 60.0, G["eta"][:, 0], 0.5),
-                                 first_crest_obs=_first_crest(obs[:, 0], obs[:, 1], 0.5))
+    res["aonae"] = aonae_timing(src, ao, figdir, tag, figures)
+    for name in TIDE_GAUGES:
+        res[name.lower()] = tide_gauge(src, name, figdir, tag, figures)
+    if not figures:
+        return res
+    res["figures"] += [res["aonae"]["figure"], res["iwanai"]["figure"], res["esashi"]["figure"]]
     # maps and profiles
     for g, fname, title, vmax in ((ao, f"{tag}_map_aonae.png", "BP9 Aonae (AO15m): flooded land and survey points", 15),
                                   (mb, f"{tag}_map_monai.png", "BP9 Monai valley (MB06m): flooded land and survey points", 32),
@@ -439,7 +650,7 @@ def analyze(workdir, figdir):
         res["figures"].append(P.bp09_runup_profile(figdir, tag, [q["lat_reg"] for q in qs],
                                                    [0.5 * (q["lo"] + q["hi"]) for q in qs],
                                                    [q["lat_reg"] for q in qs], [q["model"] for q in qs], coast))
-    with open(os.path.join(figdir, "bp09_runup_points.csv"), "w", newline="") as f:
+    with open(os.path.join(figdir, f"{tag}_runup_points.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["set", "name", "lon_surveyed", "lat_surveyed", "lon_registered", "lat_registered",
                     "obs_lo_m", "obs_hi_m", "model_m", "grid", "search_radius_m", "error", "model_maxe_m",
@@ -474,6 +685,10 @@ def rows(res):
         d = s[ds]
         out.append(("BP9", f"field runup, {ds}: mean |e_k|, mean e_k, share |e_k| <= 20% ({d['used']}/{d['n']} points)",
                     f"{pa(d['mean_abs'])}, {pc(d['mean_signed'])}, {pa(d['within20'])}", "reported", "—", "—"))
+    k = res["aida"]
+    out.append(("BP9", f"field runup, all sets: Aida's K (geometric mean of observed/model) and kappa (its spread), "
+                f"{k['n']} points with flooded land",
+                f"K = {k['K']:.2f}, kappa = {k['kappa']:.2f}", "reported (JSCE 2002: 0.95-1.05, < 1.45)", "—", "—"))
     for name in ("Hamatsumae", "Aonae", "Monai"):
         st = res["sites"][name]
         out.append(("BP9", f"max runup at {name} ({st['region']}); observed {st['obs']}",
@@ -503,5 +718,32 @@ def rows(res):
         out.append(("BP9", f"{name.capitalize()} tide gauge, first 60 min: model max / min vs record; "
                     "first crest above 0.5 m, model vs record",
                     f"{g['model_max_60']:.2f} / {g['model_min_60']:.2f} m vs {g['obs_max']:.2f} / {g['obs_min']:.2f} m; "
-                    f"{_m(g['first_crest_model'])} vs {_m(g['first_crest_obs'])} min", "qualitative", "—", "—"))
+                    f"{_m(g['first_crest_model'])} vs {_m(g['first_crest_obs'])} min; NRMSD at the record's "
+                    f"{g['n_obs']} times {pa(g['nrmsd'])}", "qualitative", "—", "—"))
+    return out
+
+
+def cross_check_rows(a, b):
+    """The headline figures of the one-command run (a) next to the two-stage Cliffs workflow's (b):
+    (quantity, a, b)."""
+    pa = lambda v: f"{100 * v:.1f}%"           # noqa: E731
+    out = []
+    for ds in ("all", "Tohoku", "UJNR", "Tsuji"):
+        x, y = a["stats"][ds], b["stats"][ds]
+        out.append((f"field runup mean \|e_k\|, {ds} ({x['used']} / {y['used']} points)", pa(x["mean_abs"]),
+                    pa(y["mean_abs"])))
+    out.append(("field runup mean e_k, all", f"{100 * a['stats']['all']['mean_signed']:+.1f}%",
+                f"{100 * b['stats']['all']['mean_signed']:+.1f}%"))
+    for name in ("Hamatsumae", "Aonae", "Monai"):
+        out.append((f"max runup at {name}", f"{a['sites'][name]['model'][0]:.2f} m", f"{b['sites'][name]['model'][0]:.2f} m"))
+    for side in ("west", "east"):
+        out.append((f"Aonae {side}: first rise of 0.5 m / crest", 
+                    f"{_m(a['aonae'][f'arrival_{side}_min'])} min / {_m(a['aonae'][f'peak_{side}'][1])} m at "
+                    f"{_m(a['aonae'][f'peak_{side}'][0])} min",
+                    f"{_m(b['aonae'][f'arrival_{side}_min'])} min / {_m(b['aonae'][f'peak_{side}'][1])} m at "
+                    f"{_m(b['aonae'][f'peak_{side}'][0])} min"))
+    for name in ("iwanai", "esashi"):
+        x, y = a[name], b[name]
+        out.append((f"{name.capitalize()}: max / min in 60 min", f"{x['model_max_60']:.2f} / {x['model_min_60']:.2f} m",
+                    f"{y['model_max_60']:.2f} / {y['model_min_60']:.2f} m"))
     return out

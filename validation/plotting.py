@@ -159,7 +159,7 @@ def bp09_tide(figdir, tag, name, t_min, eta, obs_t, obs_eta):
     fig, ax = plt.subplots(figsize=(8, 3))
     ax.plot(t_min, eta, "r-", lw=1, label="scarp (Cliffs gauge node)")
     ax.plot(obs_t, obs_eta, "ko-", ms=3, lw=0.8, label="tide gauge (digitised)")
-    ax.set_xlim(0, 120)
+    ax.set_xlim(0, max(np.nanmax(t_min), np.nanmax(obs_t)))
     ax.set_xlabel("minutes after the earthquake")
     ax.set_ylabel("eta (m)")
     ax.grid(alpha=0.3)
