@@ -1,6 +1,6 @@
 // commands.cpp — native-mode subcommands:
 //   scarp run [--backend B] [--device D] [--quiet] [--out DIR] CASE.toml
-//   scarp convert-cliffs [-o CASE.toml] OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMS [notes...]
+//   scarp convert-cliffs [-o CASE.toml] [--child PARAMS]... OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMS [notes...]
 #include <fmt/format.h>
 
 #include <memory>
@@ -34,6 +34,9 @@ void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions
   auto* convert = app.add_subcommand("convert-cliffs",
                                      "Write the TOML case of a Cliffs run (the arguments of `scarp cliffs`)");
   convert->add_option("-o,--output", convert_options->case_path, "the case file to write (default: CASETITLE.toml)");
+  convert->add_option("--child", convert_options->child_params,
+                      "the parameter file of a nested grid (repeat for each, any depth): the nest becomes one case")
+      ->allow_extra_args(false);  // one file per --child, so the positional arguments stay positional
   convert->add_option("args", convert_options->cliffs_args,
                       "OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]")
       ->required();

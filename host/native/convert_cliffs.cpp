@@ -1,8 +1,11 @@
 // convert_cliffs.cpp — a Cliffs run (its arguments and parameter file) written as a `scarp run` case.
 #include "convert_cliffs.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include <fmt/format.h>
 
@@ -62,12 +65,144 @@ std::string initial_field(const std::string& path, const std::string& relative_p
   return t + " }";
 }
 
+// One grid of the converted case: its parameter file, its name, its parent (-1: the root) and its time step.
+struct ConvertedGrid {
+  CliffsParams params;
+  std::string name;
+  int parent = -1;
+  double dt = 0;       // the case's time step: Cliffs' own, or the nearest one below it that divides the parent's
+  std::string notes;   // comment lines for the grid's table (what differs from the Cliffs run)
+};
+
+fs::path same_file_key(const std::string& path) { return fs::weakly_canonical(fs::absolute(path)); }
+
+// The nest of a Cliffs run: the root's parameter file and those of its nested grids (any order, any depth), each
+// nested grid attached to the parameter file whose list of enclosed grids names its grid file. Errors: a nested
+// grid's file that no parameter file lists, or that two list; a listed grid without a parameter file; two grids
+// of one name; a nested grid whose deformation flag differs from the root's (a case has one [initial]).
+std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector<std::string>& child_files) {
+  std::vector<ConvertedGrid> grids{{root, root.master_stem(), -1, root.dt, ""}};
+  std::vector<ConvertedGrid> pending;
+  for (const auto& f : child_files) {
+    CliffsParams c = read_cliffs_params(f);
+    pending.push_back({c, c.master_stem(), -1, 0, ""});
+  }
+  // Which parameter file lists which grid file: (listing grid's index in `all`, the listed file).
+  auto listed_by = [](const CliffsParams& p) {
+    std::vector<fs::path> files;
+    for (const auto& line : p.children) files.push_back(same_file_key(p.indir + line));
+    return files;
+  };
+  std::vector<CliffsParams> all{root};
+  for (const auto& g : pending) all.push_back(g.params);
+  for (size_t k = 0; k < pending.size(); ++k) {
+    const CliffsParams& c = pending[k].params;
+    const fs::path mine = same_file_key(c.indir + c.master_grid);
+    int parent = -1;
+    for (size_t q = 0; q < all.size(); ++q) {
+      if (q == k + 1) continue;
+      for (const auto& f : listed_by(all[q]))
+        if (f == mine) {
+          if (parent >= 0)
+            throw Error(c.file + ": its grid " + c.master_grid + " is listed as a nested grid by both " +
+                        all[static_cast<size_t>(parent)].file + " and " + all[q].file);
+          parent = static_cast<int>(q);
+        }
+    }
+    if (parent < 0)
+      throw Error(c.file + ": its grid " + c.master_grid + " is not among the nested grids of " + root.file +
+                  " or of the other --child parameter files (their lists of enclosed grids)");
+    if (c.quake != root.quake)
+      throw Error(c.file + ": deformation flag " + std::to_string(c.quake) + " differs from the root's (" +
+                  std::to_string(root.quake) + " in " + root.file +
+                  "): the case applies one [initial] deformation to every grid");
+    pending[k].parent = parent;  // an index into `all` for now
+  }
+  for (size_t q = 0; q < all.size(); ++q)
+    for (size_t l = 0; l < all[q].children.size(); ++l) {
+      const fs::path f = listed_by(all[q])[l];
+      const bool given = std::any_of(pending.begin(), pending.end(), [&](const ConvertedGrid& g) {
+        return same_file_key(g.params.indir + g.params.master_grid) == f;
+      });
+      if (!given)
+        throw Error(all[q].file + ": nested grid " + all[q].children[l] +
+                    " has no parameter file: give it with --child PARAMFILE (a case computes every grid it lists)");
+    }
+  // Tree order: the root, then every grid after its parent. `all` index 0 is the root, k + 1 is pending[k].
+  std::vector<int> position(all.size(), -1);
+  position[0] = 0;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (size_t k = 0; k < pending.size(); ++k) {
+      if (position[k + 1] >= 0 || position[static_cast<size_t>(pending[k].parent)] < 0) continue;
+      ConvertedGrid g = pending[k];
+      g.parent = position[static_cast<size_t>(pending[k].parent)];
+      position[k + 1] = static_cast<int>(grids.size());
+      grids.push_back(g);
+      progress = true;
+    }
+  }
+  for (size_t k = 0; k < pending.size(); ++k)
+    if (position[k + 1] < 0)
+      throw Error(pending[k].params.file + ": its chain of enclosing grids does not reach the root " + root.file);
+  for (size_t a = 0; a < grids.size(); ++a)
+    for (size_t b = a + 1; b < grids.size(); ++b)
+      if (grids[a].name == grids[b].name)
+        throw Error(grids[b].params.file + ": grid name \"" + grids[b].name + "\" (its file's stem) is also the name of " +
+                    grids[a].params.file + "'s grid");
+  // Time steps: a nested grid takes a whole number of steps per parent step (numerics.md §15); Cliffs' own steps
+  // need not divide, so the step becomes the largest one at most Cliffs' that divides the parent's.
+  for (size_t k = 1; k < grids.size(); ++k) {
+    ConvertedGrid& g = grids[k];
+    const double parent_dt = grids[static_cast<size_t>(g.parent)].dt;
+    const double r = parent_dt / g.params.dt;
+    const long n = std::lround(r);
+    if (n >= 1 && std::fabs(r - static_cast<double>(n)) <= 1e-9 * r) {
+      g.dt = g.params.dt;
+    } else {
+      const long m = std::max(1L, static_cast<long>(std::ceil(r - 1e-9 * r)));
+      g.dt = parent_dt / static_cast<double>(m);
+      g.notes += fmt::format("# time step: Cliffs' {} s does not divide the parent's {} s; {} step{} per parent step\n",
+                             g.params.dt, parent_dt, m, m == 1 ? "" : "s");
+    }
+    if (g.params.freeze_flag == 0)
+      g.notes += "# (Cliffs' freeze flag 0, stop when the feed ends: a nested grid runs to the end of the run)\n";
+  }
+  return grids;
+}
+
+// The [[grid]] table of one grid; physics keys where they differ from the root's [physics].
+std::string grid_table(const ConvertedGrid& g, const std::vector<ConvertedGrid>& grids,
+                       const std::function<std::string(const std::string&)>& relative) {
+  const CliffsParams& P = g.params;
+  const CliffsParams& root = grids.front().params;
+  const std::string grid_path = P.indir + P.master_grid;
+  // The grid, by ID as Cliffs reads it (§2.3): dims 1, 2 = x, y; variables 1, 2, 3 = x, y, depth; a 4th = zeta.
+  NcFile f(grid_path, NcFile::Mode::read);
+  if (f.ndims() < 2 || f.nvars() < 3)
+    throw Error(grid_path + ": a Cliffs grid needs 2 dimensions and 3 variables (x, y, depth)");
+  std::string t = "[[grid]]\n" + g.notes + "name = " + quoted(g.name) + "\n";
+  if (g.parent >= 0) t += "parent = " + quoted(grids[static_cast<size_t>(g.parent)].name) + "\n";
+  t += "file = " + quoted(relative(grid_path)) + "\n";
+  t += fmt::format("time_step_s = {}\ncoordinates = {}\n", g.dt, quoted(P.spherical() ? "spherical" : "cartesian"));
+  t += "x_variable = " + quoted(f.var_name(0)) + "\ny_variable = " + quoted(f.var_name(1)) + "\n";
+  t += "depth_variable = " + quoted(f.var_name(2)) + "\ndepth_positive = \"down\"\n";
+  if (f.nvars() > 3) t += "zeta_variable = " + quoted(f.var_name(f.nvars() - 1)) + "\n";
+  if (P.itopo == 0) t += fmt::format("walls_at_depth_m = {}\n", P.dwall);
+  if (g.parent >= 0) {
+    if (P.ground != root.ground) t += fmt::format("min_flow_depth_m = {}\n", P.ground);
+    if (P.crough != root.crough) t += fmt::format("manning_n_squared = {}\n", P.crough);
+    if (P.cuke != root.cuke) t += fmt::format("still_sea_threshold_m = {}\n", P.cuke);
+  }
+  return t + "\n";
+}
+
 }  // namespace
 
 std::string convert_cliffs(const ConvertOptions& opt) {
   const auto& a = opt.cliffs_args;
   if (a.size() < 5)
-    throw Error("usage: scarp convert-cliffs [-o CASE.toml] OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 "
+    throw Error("usage: scarp convert-cliffs [-o CASE.toml] [--child PARAMS]... OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 "
                 "PARAMDIR/PARAMFILE [notes...]");
   const auto [outdir, casetitle] = split_at_last_slash(a[0]);
   if (casetitle.empty()) throw Error("argument 1 '" + a[0] + "': the case title after the last '/' is empty");
@@ -77,11 +212,11 @@ std::string convert_cliffs(const ConvertOptions& opt) {
   if (bprefix == "0" && aprefix == "0") throw Error("no input of any kind (BPREFIX and APREFIX are both 0)");
 
   const CliffsParams P = read_cliffs_params(a[4]);
-  if (!P.children.empty())
+  if (!P.children.empty() && opt.child_params.empty())
     throw Error(P.file + ": " + std::to_string(P.children.size()) +
-                " nested grid(s): convert-cliffs converts one grid; convert each grid's parameter file on its own "
-                "and join them as [[grid]] tables naming their 'parent' (docs/case-file.md, Nested grids; "
-                "cases/bp09.toml is an example)");
+                " nested grid(s): give the parameter file of each nested grid (at any depth) with --child "
+                "PARAMFILE, and the nest becomes one case (docs/case-file.md, Nested grids)");
+  const std::vector<ConvertedGrid> grids = read_nest(P, opt.child_params);
   const std::string case_path = opt.case_path.empty() ? casetitle + ".toml" : opt.case_path;
   const fs::path case_dir = fs::absolute(case_path).parent_path();
   // Paths relative to the case file, unless the two have nothing but the root in common.
@@ -92,29 +227,29 @@ std::string convert_cliffs(const ConvertOptions& opt) {
     return target.lexically_relative(case_dir.lexically_normal()).generic_string();
   };
 
-  // The grid, by ID as Cliffs reads it (§2.3): dims 1, 2 = x, y; variables 1, 2, 3 = x, y, depth; a 4th = zeta.
-  const std::string grid_path = P.indir + P.master_grid;
-  NcFile g(grid_path, NcFile::Mode::read);
-  if (g.ndims() < 2 || g.nvars() < 3)
-    throw Error(grid_path + ": a Cliffs grid needs 2 dimensions and 3 variables (x, y, depth)");
-  const size_t nx = g.dim_len(0), ny = g.dim_len(1);
+  size_t nx = 0, ny = 0;
+  {
+    NcFile g(P.indir + P.master_grid, NcFile::Mode::read);
+    if (g.ndims() >= 2) nx = g.dim_len(0), ny = g.dim_len(1);
+  }
 
   std::string t;
   t += "# Converted by `scarp convert-cliffs` from the Cliffs run\n";
   t += "#   scarp cliffs";
   for (const auto& arg : a) t += " " + arg;
-  t += "\n# Every key is described in docs/case-file.md; paths are relative to this file.\n";
+  t += "\n";
+  if (grids.size() > 1) {
+    t += "# and its nested grids' runs (one case: the parents feed their children in memory, docs/case-file.md,\n"
+         "# Nested grids), with the parameter files\n";
+    for (size_t k = 1; k < grids.size(); ++k) t += "#   " + grids[k].params.file + "\n";
+    t += "# The nested grids' steps and cadences follow the root's: every grid writes its records at the same times.\n";
+  }
+  t += "# Every key is described in docs/case-file.md; paths are relative to this file.\n";
   t += "title = " + quoted(notes.empty() ? casetitle : casetitle + ": " + notes) + "\n\n";
   t += fmt::format("[run]\nsteps = {}\n\n", P.steps_total);
   t += fmt::format("[physics]\nmin_flow_depth_m = {}\nmanning_n_squared = {}\nstill_sea_threshold_m = {}\n\n", P.ground,
                    P.crough, P.cuke);
-  t += "[[grid]]\nname = " + quoted(P.master_stem()) + "\nfile = " + quoted(relative(grid_path)) + "\n";
-  t += fmt::format("time_step_s = {}\ncoordinates = {}\n", P.dt, quoted(P.spherical() ? "spherical" : "cartesian"));
-  t += "x_variable = " + quoted(g.var_name(0)) + "\ny_variable = " + quoted(g.var_name(1)) + "\n";
-  t += "depth_variable = " + quoted(g.var_name(2)) + "\ndepth_positive = \"down\"\n";
-  if (g.nvars() > 3) t += "zeta_variable = " + quoted(g.var_name(g.nvars() - 1)) + "\n";
-  if (P.itopo == 0) t += fmt::format("walls_at_depth_m = {}\n", P.dwall);
-  t += "\n";
+  for (const auto& g : grids) t += grid_table(g, grids, relative);
 
   bool any_ic = false;
   if (aprefix != "0") {
@@ -152,10 +287,26 @@ std::string convert_cliffs(const ConvertOptions& opt) {
   t += fmt::format("[output.frames]\nevery_steps = {}\nsubsample_x = {}\nsubsample_y = {}\n\n", P.seaout, P.lonsub,
                    P.latsub);
   t += fmt::format("[output.maxima]\nevery_steps = {}\n", P.maxout);
-  if (!P.gauges.empty()) {
-    t += fmt::format("\n[output.gauges]\nevery_steps = {}\n", P.gout);
-    for (auto [I, J] : P.gauges) t += fmt::format("\n[[gauge]]\nname = \"node_{}_{}\"\ni = {}\nj = {}\n", I, J, I, J);
+  // Gauges: one cadence for every grid, in root steps; the root's, else that of the first grid with gauges,
+  // as the nearest whole number of root steps to its interval.
+  const ConvertedGrid* first = nullptr;
+  for (const auto& g : grids)
+    if (!first && !g.params.gauges.empty()) first = &g;
+  if (first) {
+    const long every =
+        first == &grids.front()
+            ? P.gout
+            : std::max(1L, std::lround(static_cast<double>(first->params.gout) * first->dt / grids.front().dt));
+    t += fmt::format("\n[output.gauges]\nevery_steps = {}\n", every);
   }
+  for (const auto& g : grids)
+    for (auto [I, J] : g.params.gauges) {
+      if (&g == &grids.front())
+        t += fmt::format("\n[[gauge]]\nname = \"node_{}_{}\"\ni = {}\nj = {}\n", I, J, I, J);
+      else
+        t += fmt::format("\n[[gauge]]\nname = \"{}_node_{}_{}\"\ngrid = {}\ni = {}\nj = {}\n", g.name, I, J,
+                         quoted(g.name), I, J);
+    }
 
   std::ofstream out(case_path);
   if (!out) throw Error(case_path + ": cannot create the case file");

@@ -2,7 +2,8 @@
 // command through NestTree.
 //   * Two levels, child refined 2x with nodes not on the parent's: the native run equals, bit for bit, Cliffs'
 //     two-stage workflow (`scarp cliffs` for the parent writing the child's feed files, then `scarp cliffs` for
-//     the child reading them), in the child's gauges and both grids' maxima.
+//     the child reading them), in the child's gauges and both grids' maxima; so does the case that
+//     `scarp convert-cliffs --child` makes of the two parameter files.
 //   * Three levels (a grandchild): every grid writes its files, on cadences of the same simulated interval.
 //   * The errors of a nest tree: one line naming the case file and key, exit status 1, nothing written.
 #include <cstring>
@@ -108,26 +109,63 @@ class NativeNesting : public ScratchTest {
   std::vector<double> xp_, yp_;
 };
 
-TEST_F(NativeNesting, TwoLevelsEqualCliffsTwoStageWorkflowBitForBit) {
-  // The child: 50 m spacing, dt 0.5 s, nodes half-way between the parent's.
-  write_basin_grid(dir_ / "child.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
-  std::vector<std::pair<int, int>> gauges;
-  for (int j : {1, 9, 13, 25})  // whole rows: the boundary, the shoreline and the island
-    for (int i = 1; i <= 31; ++i) gauges.emplace_back(i, j);
-  const long parent_steps = 320;
+// The two-level setup of the equivalence tests: a child at 50 m spacing, dt 0.5 s, nodes half-way between the
+// parent's, with whole rows of gauges (the boundary, the shoreline and the island), run first as Cliffs' two-stage
+// workflow into out/P_* and out/C_*. The child's gauges every 2 of its steps = every parent step, as the native
+// cadence of 1 root step; the child gets the same initial surface (from srcdir, as Cliffs wants it) at its start.
+class TwoLevelNest : public NativeNesting {
+ protected:
+  static constexpr long kParentSteps = 320;
+  void SetUp() override {
+    NativeNesting::SetUp();
+    write_basin_grid(dir_ / "child.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
+    for (int j : {1, 9, 13, 25})
+      for (int i = 1; i <= 31; ++i) gauges_.emplace_back(i, j);
+    write_text(dir_ / "parent_params.txt", cliffs_params("parent.nc", "child.nc", 1.0, kParentSteps, 1, 1, {}));
+    write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.5, 100000, 0, 2, gauges_));
+    fs::create_directories(dir_ / "out");
+    fs::copy_file(dir_ / "hump_h.nc", dir_ / "out/hump_h.nc");
+    Outcome p = run_scarp(dir_, "cliffs --quiet out/P ./ 0 hump ./parent_params.txt");
+    ASSERT_EQ(p.exit_code, 0) << p.err;
+    Outcome c = run_scarp(dir_, "cliffs --quiet out/C out/ P hump ./child_params.txt");
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+  }
 
-  // Cliffs' two-stage workflow. The child's gauges every 2 of its steps = every parent step, as the native
-  // cadence of 1 root step; the child gets the same initial surface (from srcdir, as Cliffs wants it) at its start.
-  write_text(dir_ / "parent_params.txt", cliffs_params("parent.nc", "child.nc", 1.0, parent_steps, 1, 1, {}));
-  write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.5, 100000, 0, 2, gauges));
-  fs::create_directories(dir_ / "out");
-  fs::copy_file(dir_ / "hump_h.nc", dir_ / "out/hump_h.nc");
-  Outcome p = run_scarp(dir_, "cliffs --quiet out/P ./ 0 hump ./parent_params.txt");
-  ASSERT_EQ(p.exit_code, 0) << p.err;
-  Outcome c = run_scarp(dir_, "cliffs --quiet out/C out/ P hump ./child_params.txt");
-  ASSERT_EQ(c.exit_code, 0) << c.err;
+  // Expects the native outputs in `native` (grids named "parent" and "child", the child's gauges in the order
+  // of gauges_) to equal the two-stage workflow's, bit for bit: the child's gauge series and both grids' maxima.
+  void expect_equal_to_two_stage(const fs::path& native) {
+    const fs::path g = native / "child_gauges.nc";
+    const std::vector<double> times = read_all(dir_ / "out/C_gages.nc", "time");
+    ASSERT_GT(times.size(), 100u);
+    EXPECT_EQ(read_all(g, "time"), times);
+    auto cliffs = [&](const char* v) {  // (time, gauge) -> (gauge, time)
+      const std::vector<double> a = read_all(dir_ / "out/C_gages.nc", v);
+      std::vector<double> t(a.size());
+      for (size_t r = 0; r < times.size(); ++r)
+        for (size_t q = 0; q < gauges_.size(); ++q) t[q * times.size() + r] = a[r * gauges_.size() + q];
+      return t;
+    };
+    EXPECT_EQ(differences(cliffs("gage"), read_all(g, "eta")), 0);
+    EXPECT_EQ(differences(cliffs("u"), read_all(g, "u"), true), 0);
+    EXPECT_EQ(differences(cliffs("v"), read_all(g, "v"), true), 0);
+    for (const char* grid : {"C", "P"}) {
+      const fs::path nm = native / (std::string(grid) == "C" ? "child_maxima.nc" : "parent_maxima.nc");
+      const fs::path cm = dir_ / "out" / (std::string(grid) + "_maxwave.nc");
+      EXPECT_EQ(differences(read_all(cm, "MaxE"), read_all(nm, "max_elevation")), 0) << grid;
+      EXPECT_EQ(differences(read_all(cm, "MaxV"), read_all(nm, "max_speed")), 0) << grid;
+    }
+    // The wave reached the child and moved its shoreline at some gauge.
+    const std::vector<double> eta = read_all(g, "eta");
+    const double peak = *std::max_element(eta.begin(), eta.end(), [](double a, double b) {
+      return (std::isnan(a) ? -1e9 : a) < (std::isnan(b) ? -1e9 : b);
+    });
+    EXPECT_GT(peak, 0.05);
+    EXPECT_LT(peak, 2.0);
+  }
+  std::vector<std::pair<int, int>> gauges_;
+};
 
-  // The same as one native case.
+TEST_F(TwoLevelNest, NativeCaseEqualsCliffsTwoStageWorkflowBitForBit) {
   std::string more = R"(
 [[grid]]
 name = "child"
@@ -138,41 +176,29 @@ time_step_s = 0.5
 [output.gauges]
 every_steps = 1
 )";
-  for (auto [i, j] : gauges)
+  for (auto [i, j] : gauges_)
     more += "\n[[gauge]]\nname = \"n" + std::to_string(i) + "_" + std::to_string(j) + "\"\ngrid = \"child\"\ni = " +
             std::to_string(i) + "\nj = " + std::to_string(j) + "\n";
-  write_text(dir_ / "case.toml", basin_case(parent_steps, more));
+  write_text(dir_ / "case.toml", basin_case(kParentSteps, more));
   Outcome n = run_scarp(dir_, "run --quiet case.toml");
   ASSERT_EQ(n.exit_code, 0) << n.err;
   EXPECT_NE(n.out.find("grid 'child' in 'parent'"), std::string::npos) << n.out;
+  expect_equal_to_two_stage(dir_ / "native");
+}
 
-  const fs::path g = dir_ / "native/child_gauges.nc";
-  const std::vector<double> times = read_all(dir_ / "out/C_gages.nc", "time");
-  ASSERT_GT(times.size(), 100u);
-  EXPECT_EQ(read_all(g, "time"), times);
-  auto cliffs = [&](const char* v) {  // (time, gauge) -> (gauge, time)
-    const std::vector<double> a = read_all(dir_ / "out/C_gages.nc", v);
-    std::vector<double> t(a.size());
-    for (size_t r = 0; r < times.size(); ++r)
-      for (size_t q = 0; q < gauges.size(); ++q) t[q * times.size() + r] = a[r * gauges.size() + q];
-    return t;
-  };
-  EXPECT_EQ(differences(cliffs("gage"), read_all(g, "eta")), 0);
-  EXPECT_EQ(differences(cliffs("u"), read_all(g, "u"), true), 0);
-  EXPECT_EQ(differences(cliffs("v"), read_all(g, "v"), true), 0);
-  for (const char* grid : {"C", "P"}) {
-    const fs::path nm = dir_ / "native" / (std::string(grid) == "C" ? "child_maxima.nc" : "parent_maxima.nc");
-    const fs::path cm = dir_ / "out" / (std::string(grid) + "_maxwave.nc");
-    EXPECT_EQ(differences(read_all(cm, "MaxE"), read_all(nm, "max_elevation")), 0) << grid;
-    EXPECT_EQ(differences(read_all(cm, "MaxV"), read_all(nm, "max_speed")), 0) << grid;
-  }
-  // The wave reached the child and moved its shoreline at some gauge.
-  const std::vector<double> eta = read_all(g, "eta");
-  const double peak = *std::max_element(eta.begin(), eta.end(), [](double a, double b) {
-    return (std::isnan(a) ? -1e9 : a) < (std::isnan(b) ? -1e9 : b);
-  });
-  EXPECT_GT(peak, 0.05);
-  EXPECT_LT(peak, 2.0);
+// `scarp convert-cliffs --child`: the two-stage workflow's parameter files become one nested case that computes
+// the same numbers.
+TEST_F(TwoLevelNest, ConvertedTwoStageWorkflowEqualsItBitForBit) {
+  Outcome c = run_scarp(dir_, "convert-cliffs -o conv.toml --child ./child_params.txt conv/P ./ 0 hump "
+                              "./parent_params.txt");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const std::string text = slurp(dir_ / "conv.toml");
+  for (const char* w : {"name = \"child\"\nparent = \"parent\"", "time_step_s = 0.5\n", "[output.gauges]\nevery_steps = 1\n",
+                        "name = \"child_node_31_25\"\ngrid = \"child\"", "./child_params.txt"})
+    EXPECT_NE(text.find(w), std::string::npos) << w << " not in\n" << text;
+  Outcome n = run_scarp(dir_, "run --quiet conv.toml");
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  expect_equal_to_two_stage(dir_ / "conv/P");
 }
 
 TEST_F(NativeNesting, ThreeLevelsWriteEveryGridsOutputsOnTheSameIntervals) {
@@ -321,6 +347,50 @@ TEST_F(NativeNestingErrors, UnknownKeyAndBadOverrideInAGrid) {
                      {"unknown key 'grid[2].h_min'", "min_flow_depth_m"});
   expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.5\nmin_flow_depth_m = 0"),
                      {"'grid[2].min_flow_depth_m' (h_min) must be > 0, found 0"});
+}
+
+// Converting a nest: a child time step that does not divide its parent's becomes the largest one below it that
+// does (said in a comment), and the case runs.
+TEST_F(NativeNestingErrors, ConvertedNestGetsDividingTimeSteps) {
+  write_text(dir_ / "parent_params.txt", cliffs_params("parent.nc", "child.nc", 1.0, 10, 1, 1, {}));
+  write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.3, 100, 0, 1, {}));
+  Outcome c = run_scarp(dir_, "convert-cliffs -o conv.toml --child child_params.txt conv/P ./ 0 hump parent_params.txt");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const std::string text = slurp(dir_ / "conv.toml");
+  EXPECT_NE(text.find("# time step: Cliffs' 0.3 s does not divide the parent's 1 s; 4 steps per parent step\n"),
+            std::string::npos) << text;
+  EXPECT_NE(text.find("time_step_s = 0.25\n"), std::string::npos) << text;
+  Outcome n = run_scarp(dir_, "run --quiet conv.toml");
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  EXPECT_NE(n.out.find("dt = 0.25 s"), std::string::npos) << n.out;
+}
+
+// The errors of converting a nest: one line naming the parameter file, exit status 1, no case file.
+TEST_F(NativeNestingErrors, ConvertingANestNeedsEveryNestedGridsParameters) {
+  write_text(dir_ / "parent_params.txt", cliffs_params("parent.nc", "child.nc", 1.0, 10, 1, 1, {}));
+  write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.5, 100, 0, 1, {}));
+  write_basin_grid(dir_ / "other.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
+  write_text(dir_ / "other_params.txt", cliffs_params("other.nc", "", 0.5, 100, 0, 1, {}));
+  std::string quake = cliffs_params("child.nc", "", 0.5, 100, 0, 1, {});
+  quake.replace(quake.find("\n100\n0\n") + 5, 1, "1");  // the deformation flag after the step count
+  write_text(dir_ / "quake_params.txt", quake);
+  const struct {
+    const char* children;
+    std::vector<std::string> what;
+  } cases[] = {
+      {"", {"parent_params.txt: 1 nested grid(s): give the parameter file of each nested grid", "--child"}},
+      {"--child child_params.txt --child other_params.txt",
+       {"other_params.txt: its grid other.nc is not among the nested grids of parent_params.txt"}},
+      {"--child quake_params.txt", {"quake_params.txt: deformation flag 1 differs from the root's (0"}},
+  };
+  for (const auto& k : cases) {
+    const Outcome o = run_scarp(dir_, std::string("convert-cliffs -o conv.toml ") + k.children +
+                                          " conv/P ./ 0 hump parent_params.txt");
+    EXPECT_EQ(o.exit_code, 1) << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    for (const auto& w : k.what) EXPECT_NE(o.err.find(w), std::string::npos) << "error should name '" << w << "': " << o.err;
+    EXPECT_FALSE(fs::exists(dir_ / "conv.toml")) << k.children;
+  }
 }
 
 TEST_F(NativeNestingErrors, GaugeOutsideItsGrid) {

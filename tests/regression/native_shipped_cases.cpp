@@ -1,7 +1,11 @@
 // The example cases shipped in cases/ run through `scarp run` and give their benchmark's numbers; cases/bp01.toml
-// is the README's default case. Checked on its outputs: the maximum runup of the original program (numerics.md
+// is the README's default case; cases/bp09.toml is checked against Cliffs' parameter files. Checked on its outputs: the maximum runup of the original program (numerics.md
 // §13.1: MaxE = 0.0851290524 at node 287), the runup-law comparison of the summary, the gauges placed by
 // coordinates at their nearest nodes, the frame cadence of every_s = 0.09, and the first-arrival times.
+#include <map>
+#include <toml++/toml.h>
+
+#include "host/cliffs_params.hpp"
 #include "native_support.hpp"
 #include "support/precision.hpp"
 
@@ -81,6 +85,88 @@ TEST_F(ShippedCases, Bp09NestStarts) {
   EXPECT_EQ(read_all(dir_ / "out/OK30s_gauges.nc", "node_i"), std::vector<double>{265});
   EXPECT_EQ(read_all(dir_ / "out/OK10s_gauges.nc", "node_j"), std::vector<double>{94});
   EXPECT_NE(o.out.find("grid 'MB06m' in 'OK03s'"), std::string::npos) << o.out;
+}
+
+// cases/bp09.toml follows Cliffs' parameter files of the Okushiri example (data/bp09_okushiri/cliffs_grids/
+// params*.txt): `scarp convert-cliffs --child` makes one case of the five files, and per grid file the two cases
+// have the same parent, walls, h_min, n^2, still-sea threshold and gauge nodes; the shipped case's time steps are
+// at most Cliffs' own (read from the parameter files) and, as the conversion's, divide their parents'.
+TEST_F(ShippedCases, Bp09CaseFollowsCliffsParameterFiles) {
+  const fs::path params = fs::path(SCARP_DATA_DIR) / "bp09_okushiri/cliffs_grids";
+  auto p = [&](const char* f) { return "'" + (params / f).string() + "'"; };
+  fs::copy_file(fs::path(SCARP_DATA_DIR) / "bp09_okushiri/bottomdefBP9_h.nc", dir_ / "bottomdefBP9_h.nc");
+  const Outcome c = run_scarp(dir_, "convert-cliffs -o converted.toml --child " + p("paramsMB06m.txt") + " --child " +
+                                        p("paramsAO15m.txt") + " --child " + p("paramsOK03s.txt") + " --child " +
+                                        p("paramsOK10s.txt") + " out/OK30 ./ 0 bottomdefBP9 " + p("paramsOK30s.txt"));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+
+  // Per grid file name: parent's file name, walls, h_min, n^2, threshold, time step, gauge nodes (i, j).
+  struct GridFacts {
+    std::string parent;
+    double walls = -1, hmin = 0, n2 = 0, cuke = 0, dt = 0;
+    std::vector<std::pair<long, long>> gauges;
+  };
+  auto facts = [](const fs::path& file) {
+    const toml::table t = toml::parse_file(file.string());
+    const toml::table& phys = *t["physics"].as_table();
+    std::map<std::string, std::string> file_of;  // grid name -> its file name
+    std::map<std::string, GridFacts> out;
+    const toml::array& grids = *t["grid"].as_array();
+    for (const auto& g : grids)
+      file_of[g.as_table()->at("name").value<std::string>().value()] =
+          fs::path(g.as_table()->at("file").value<std::string>().value()).filename().string();
+    std::string root;
+    for (const auto& node : grids) {
+      const toml::table& g = *node.as_table();
+      GridFacts f;
+      const std::string name = g["name"].value<std::string>().value();
+      if (auto par = g["parent"].value<std::string>())
+        f.parent = file_of.at(*par);
+      else
+        root = name;
+      auto num = [&](const char* key, const toml::table& dflt) {
+        auto v = g[key].value<double>();
+        return v ? *v : *dflt[key].value<double>();
+      };
+      f.walls = g["walls_at_depth_m"].value<double>().value_or(-1);
+      f.hmin = num("min_flow_depth_m", phys);
+      f.n2 = num("manning_n_squared", phys);
+      f.cuke = num("still_sea_threshold_m", phys);
+      f.dt = *g["time_step_s"].value<double>();
+      out[file_of.at(name)] = f;
+    }
+    for (const auto& node : *t["gauge"].as_array()) {
+      const toml::table& g = *node.as_table();
+      if (!g.contains("i")) continue;  // gauges placed by coordinates (the shipped case's Aonae probes)
+      const std::string grid = g["grid"].value<std::string>().value_or(root);
+      out[file_of.at(grid)].gauges.emplace_back(*g["i"].value<long>(), *g["j"].value<long>());
+    }
+    return out;
+  };
+  const auto converted = facts(dir_ / "converted.toml");
+  const auto shipped = facts(kCases / "bp09.toml");
+  ASSERT_EQ(converted.size(), 5u);
+  ASSERT_EQ(shipped.size(), 5u);
+  for (const auto& [file, cv] : converted) {
+    SCOPED_TRACE(file);
+    ASSERT_TRUE(shipped.count(file));
+    const GridFacts& sh = shipped.at(file);
+    EXPECT_EQ(sh.parent, cv.parent);
+    EXPECT_EQ(sh.walls, cv.walls);
+    EXPECT_EQ(sh.hmin, cv.hmin);
+    EXPECT_EQ(sh.n2, cv.n2);
+    EXPECT_EQ(sh.cuke, cv.cuke);
+    EXPECT_EQ(sh.gauges, cv.gauges);
+    const std::string stem = file.substr(0, 4);  // OK30, OK10, OK03, AO15, MB06 -> paramsOK30s.txt, ...
+    const fs::path pf = params / (stem == "AO15" || stem == "MB06" ? "params" + stem + "m.txt" : "params" + stem + "s.txt");
+    const double cliffs_dt = scarp::read_cliffs_params(pf.string()).dt;
+    EXPECT_LE(sh.dt, cliffs_dt);
+    EXPECT_LE(cv.dt, cliffs_dt);
+    if (!sh.parent.empty()) {
+      const double r = shipped.at(sh.parent).dt / sh.dt;
+      EXPECT_NEAR(r, std::round(r), 1e-9 * r);
+    }
+  }
 }
 
 }  // namespace
