@@ -424,7 +424,7 @@ def _find(pts, ds, key):
 
 
 def runup_sensitivity(grids, pts):
-    """Mean |e_k| and mean e_k over the same points (those kept by model_runup) for other choices the
+    """Mean |e_k|, mean e_k and NRMSD over the same points (those kept by model_runup) for other choices the
     benchmark leaves open: one fixed search radius for every grid (no widening; nothing flooded -> 0) and
     the highest ground or the highest water level (MaxE) on the flooded nodes found. Returns a list of
     dicts (radius None = the default per-grid radii with widening)."""
@@ -438,7 +438,7 @@ def runup_sensitivity(grids, pts):
     out = []
     for radius in (None, 50.0, 100.0, 150.0, 200.0, 300.0):
         for what in ("ground", "water level"):
-            errs = []
+            errs, vals = [], []
             for p, g, d in kept:
                 radii = (SEARCH_RADIUS[g.title], 2 * SEARCH_RADIUS[g.title], MAX_SHORE_DISTANCE) \
                     if radius is None else (radius,)
@@ -449,8 +449,10 @@ def runup_sensitivity(grids, pts):
                         val = float((g.ground if what == "ground" else g.maxe)[s].max())
                         break
                 errs.append(M.field_runup_error(val, p["lo"], p["hi"]))
+                vals.append(val)
             e = np.array(errs)
-            out.append(dict(radius=radius, what=what, n=int(e.size), mean_abs=float(np.abs(e).mean()),
+            nr, _ = M.field_nrmsd(vals, [p["lo"] for p, _, _ in kept], [p["hi"] for p, _, _ in kept])
+            out.append(dict(radius=radius, what=what, n=int(e.size), mean_abs=float(np.abs(e).mean()), nrmsd=nr,
                             mean_signed=float(e.mean()), within20=float(np.mean(np.abs(e) <= RUNUP_THRESHOLD))))
     return out
 
@@ -578,7 +580,10 @@ def analyze(src, figdir, tag="bp09", figures=True):
         ae = np.array([abs(q["err"]) for q in used])
         aem = np.array([q["err_maxe"] for q in used])
         flooded = [abs(q["err"]) for q in used if q["status"] == "ok"]
-        stats[ds] = dict(n=len(sel), used=len(used), dropped=len(sel) - len(used),
+        lo, hi = [q["lo"] for q in used], [q["hi"] for q in used]
+        nr, nr_max = M.field_nrmsd([q["model"] for q in used], lo, hi)
+        nr_maxe, _ = M.field_nrmsd([q["model_maxe"] for q in used], lo, hi)
+        stats[ds] = dict(nrmsd=nr, nrmsd_max=nr_max, nrmsd_maxe=nr_maxe,n=len(sel), used=len(used), dropped=len(sel) - len(used),
                          no_coords=sum(1 for p in pts_all if p["set"] == ds or ds == "all") - len(sel),
                          outside=sum(q["status"] == "outside grids" for q in sel),
                          far=sum(q["status"] == "far from shore" for q in sel),
@@ -594,6 +599,10 @@ def analyze(src, figdir, tag="bp09", figures=True):
     res["by_grid"] = {g.title: dict(n=len(e), mean_abs=float(np.mean(np.abs(e))), mean_signed=float(np.mean(e)))
                       for g in grids for e in [[q["err"] for q in per if q["grid"] == g.title and q["err"] is not None]]
                       if e}
+    res["by_height"] = []       # mean |e_k| by observed height (m; the middle of a Tsuji range)
+    for lo, hi in ((0.0, 5.0), (5.0, 8.0), (8.0, 12.0), (12.0, 40.0)):
+        e = [abs(q["err"]) for q in per if q["err"] is not None and lo <= 0.5 * (q["lo"] + q["hi"]) < hi]
+        res["by_height"].append(dict(lo=lo, hi=hi, n=len(e), mean_abs=float(np.mean(e)) if e else np.nan))
     res["aida"] = aida([q for q in per if q["err"] is not None])
     res["sensitivity"] = runup_sensitivity(grids, pts)
     res["survey_scatter"] = survey_scatter(pts)
@@ -676,15 +685,20 @@ def rows(res):
     out = []
     s = res["stats"]
     a = s["all"]
+    cliffs = f"{pa(CLIFFS['runup'])} (measure not stated)"
     out.append(("BP9", f"field runup, all sets: mean |e_k| ({a['used']} points incl. {a['not_flooded']} not flooded "
                 f"(e_k = -100%); {a['dropped']} dropped: {a['far']} > 300 m from the shoreline, "
                 f"{a['outside']} outside OK03; {a['no_coords']} rows without coordinates or height not counted)",
-                pa(a["mean_abs"]), "<= 20%", "PASS" if a["mean_abs"] <= RUNUP_THRESHOLD else "FAIL",
-                pa(CLIFFS["runup"])))
+                pa(a["mean_abs"]), "<= 20%", "PASS" if a["mean_abs"] <= RUNUP_THRESHOLD else "FAIL", cliffs))
+    out.append(("BP9", f"field runup, all sets: NRMSD over the same {a['used']} points (METRICS.md 2, Cliffs' "
+                "N.St.D.: RMS of the e_k numerators / range of the observations); in brackets NRMSD_max",
+                f"{pa(a['nrmsd'])} ({pa(a['nrmsd_max'])})", "<= 20%",
+                "PASS" if a["nrmsd"] <= RUNUP_THRESHOLD else "FAIL", cliffs))
     for ds in ("Tohoku", "UJNR", "Tsuji"):
         d = s[ds]
-        out.append(("BP9", f"field runup, {ds}: mean |e_k|, mean e_k, share |e_k| <= 20% ({d['used']}/{d['n']} points)",
-                    f"{pa(d['mean_abs'])}, {pc(d['mean_signed'])}, {pa(d['within20'])}", "reported", "—", "—"))
+        out.append(("BP9", f"field runup, {ds}: mean |e_k|, mean e_k, share |e_k| <= 20%, NRMSD ({d['used']}/{d['n']} "
+                    "points)", f"{pa(d['mean_abs'])}, {pc(d['mean_signed'])}, {pa(d['within20'])}, {pa(d['nrmsd'])}",
+                    "reported", "—", "—"))
     k = res["aida"]
     out.append(("BP9", f"field runup, all sets: Aida's K (geometric mean of observed/model) and kappa (its spread), "
                 f"{k['n']} points with flooded land",
@@ -734,6 +748,9 @@ def cross_check_rows(a, b):
                     pa(y["mean_abs"])))
     out.append(("field runup mean e_k, all", f"{100 * a['stats']['all']['mean_signed']:+.1f}%",
                 f"{100 * b['stats']['all']['mean_signed']:+.1f}%"))
+    out.append(("field runup NRMSD, all (water-level estimate)",
+                f"{pa(a['stats']['all']['nrmsd'])} ({pa(a['stats']['all']['nrmsd_maxe'])})",
+                f"{pa(b['stats']['all']['nrmsd'])} ({pa(b['stats']['all']['nrmsd_maxe'])})"))
     for name in ("Hamatsumae", "Aonae", "Monai"):
         out.append((f"max runup at {name}", f"{a['sites'][name]['model'][0]:.2f} m", f"{b['sites'][name]['model'][0]:.2f} m"))
     for side in ("west", "east"):

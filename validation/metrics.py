@@ -82,3 +82,16 @@ def field_runup_error(r_model, r_obs_lo, r_obs_hi=None):
         return 0.0
     ref = lo if r_model < lo else hi
     return (r_model - ref) / ref
+
+
+def field_nrmsd(r_model, r_obs_lo, r_obs_hi):
+    """NRMSD (section 2) of field runup over survey points, and NRMSD_max: the deviation of a point is its e_k's
+    numerator (0 inside an observed range a-b, else the distance to the nearer end; METRICS.md 4) and the
+    normaliser is the range (max - min) of the observations, or their maximum. Returns (nrmsd, nrmsd_max)."""
+    m = np.asarray(r_model, np.float64)
+    lo = np.asarray(r_obs_lo, np.float64)
+    hi = np.asarray(r_obs_hi, np.float64)
+    if m.size == 0:
+        return np.nan, np.nan
+    rms = float(np.sqrt(np.mean((m - np.clip(m, lo, hi)) ** 2)))
+    return rms / float(hi.max() - lo.min()), rms / float(hi.max())

@@ -364,12 +364,22 @@ def bp09_section(res, cross, summary):
              "radius is used for every grid without widening, nothing flooded within it counting as 0; "
              "\"water level\" takes the highest maximum water level instead of the highest ground on the same "
              "flooded nodes):\n")
-    L.append("| search radius | runup taken as | mean \\|e_k\\| | mean e_k | share \\|e_k\\| <= 20% |\n|---|---|---|---|---|")
+    L.append("| search radius | runup taken as | mean \\|e_k\\| | mean e_k | share \\|e_k\\| <= 20% | NRMSD |\n"
+             "|---|---|---|---|---|---|")
     for v in res["sensitivity"]:
         rad = "20 / 50 / 150 m, widened (the rule above)" if v["radius"] is None else f"{v['radius']:.0f} m"
         L.append(f"| {rad} | {v['what']} | {100 * v['mean_abs']:.1f}% | {100 * v['mean_signed']:+.1f}% | "
-                 f"{100 * v['within20']:.0f}% |")
+                 f"{100 * v['within20']:.0f}% | {100 * v['nrmsd']:.1f}% |")
     best = min(v["mean_abs"] for v in res["sensitivity"])
+    fails = [v for v in res["sensitivity"] if v["nrmsd"] > bp09.RUNUP_THRESHOLD]
+    if fails:
+        L.append(f"\nThe NRMSD is below 20% with {len(res['sensitivity']) - len(fails)} of these "
+                 f"{len(res['sensitivity'])} choices; it is above with "
+                 + ", ".join(f"{v['radius']:.0f} m ({v['what']}, {100 * v['nrmsd']:.1f}%)" if v["radius"] else
+                             f"the rule above ({v['what']}, {100 * v['nrmsd']:.1f}%)" for v in fails)
+                 + ": a circle of 50-100 m holds at most a few nodes of the 93 m OK03 grid (where most points lie), "
+                 "and with the registration error (median distance to the shoreline about 100 m, above) often no "
+                 "flooded one, so the point counts as not flooded.")
     sc = res["survey_scatter"]
     L.append(f"\nNo choice brings the mean |e_k| below {100 * best:.0f}%, and the signed mean changes sign across "
              "the choices: the misfit is scatter more than bias. Part of it is the survey's own local scatter, "
@@ -415,7 +425,18 @@ def bp09_section(res, cross, summary):
     k = res["aida"]
     bg = res["by_grid"]
     L.append(
-        f"Notes. The field-runup criterion fails: mean |e_k| = {100 * st['mean_abs']:.0f}% over {st['used']} points "
+        "Notes. **The two measures of the field runup disagree, and METRICS.md leaves the one behind the 20% level "
+        "open** (\"how NTHMP (2012) combined the BP9 runup errors could not be confirmed\"): the NRMSD over the "
+        f"survey points, the normalised RMS deviation of METRICS.md 2 that Cliffs reports (as N.St.D.) for the "
+        f"profiles and gauges of BP1, BP4 and BP6 and for the BP6 runup, is {100 * st['nrmsd']:.1f}% (PASS; "
+        f"{100 * st['nrmsd_maxe']:.1f}% with the water level instead of the highest flooded ground, next to Cliffs' "
+        f"15%), while the mean per-point error is {100 * st['mean_abs']:.0f}% (FAIL). The NRMSD divides by the range "
+        "of the observations (1.4-31.7 m), so it weighs the errors in metres, where the high runups (Monai, "
+        "Hamatsumae) dominate; the mean |e_k| weighs every point alike, and the low points have the largest "
+        "relative errors (mean |e_k| by observed height: "
+        + ", ".join(f"{b['lo']:.0f}-{b['hi']:.0f} m {100 * b['mean_abs']:.0f}% ({b['n']} points)"
+                    for b in res["by_height"]) + "). "
+        f"Mean |e_k| = {100 * st['mean_abs']:.0f}% over {st['used']} points "
         f"(mean signed error {100 * st['mean_signed']:+.0f}%, {100 * st['within20']:.0f}% of the points within 20%; "
         f"Aida's K = {k['K']:.2f}, kappa = {k['kappa']:.2f}). By grid: MB06m {100 * bg['MB06']['mean_abs']:.0f}% "
         f"({bg['MB06']['n']} points), AO15m {100 * bg['AO15']['mean_abs']:.0f}% ({bg['AO15']['n']}), OK03 "
@@ -423,9 +444,9 @@ def bp09_section(res, cross, summary):
         f"{st['not_flooded']} of the points lie within 300 m of the shoreline but no land near them is flooded "
         "(R_model = 0); leaving them out (a choice that depends on the model result) would give "
         f"{100 * st['mean_abs_flooded_only']:.0f}% over {st['n_flooded_only']} points. "
-        "How Cliffs arrived at its 15% is not known (METRICS.md: the NTHMP 2012 combination rule was not "
-        "found); the two-stage run above is Cliffs' own workflow with Cliffs' parameter files and gives the "
-        "same figure, so the difference is in the measure, not in the model. The highest flooded ground is a "
+        "How Cliffs arrived at its 15% is not stated; the two-stage run above is Cliffs' own workflow with "
+        "Cliffs' parameter files and gives the same figures as the one command, so a difference from Cliffs' "
+        "15% is in the measure, not in the model. The highest flooded ground is a "
         "lower bound of the runup on a grid whose shoreline moves node by node (most survey points north of "
         "the Aonae grid lie in the 3 arc-second grid, about 93 m, h_min = 0.5 m, where one node on a steep "
         "coast spans several metres of height); the highest water level is an upper bound (it includes the "
