@@ -547,7 +547,7 @@ def tide_gauge(src, name, figdir, tag, figures=True):
     sel = t <= 60.0
     on_obs = M.interp_no_extrap(t, eta, obs[:, 0])
     out = dict(node=node, model_max_60=float(np.nanmax(eta[sel])), model_min_60=float(np.nanmin(eta[sel])),
-               obs_max=float(obs[:, 1].max()), obs_min=float(obs[:, 1].min()),
+               obs_max=float(obs[obs[:, 0] <= 60.0, 1].max()), obs_min=float(obs[obs[:, 0] <= 60.0, 1].min()),
                first_crest_model=_first_crest(t, eta, 0.5), first_crest_obs=_first_crest(obs[:, 0], obs[:, 1], 0.5),
                nrmsd=M.nrmsd(on_obs, obs[:, 1]), n_obs=int(np.isfinite(on_obs).sum()), figure=None)
     if figures:
@@ -583,7 +583,10 @@ def analyze(src, figdir, tag="bp09", figures=True):
         lo, hi = [q["lo"] for q in used], [q["hi"] for q in used]
         nr, nr_max = M.field_nrmsd([q["model"] for q in used], lo, hi)
         nr_maxe, _ = M.field_nrmsd([q["model_maxe"] for q in used], lo, hi)
-        stats[ds] = dict(nrmsd=nr, nrmsd_max=nr_max, nrmsd_maxe=nr_maxe,n=len(sel), used=len(used), dropped=len(sel) - len(used),
+        # the same measure for a "model" that predicts the observations' mean everywhere (a baseline)
+        mean_obs = float(np.mean([0.5 * (a + b) for a, b in zip(lo, hi)])) if used else np.nan
+        nr_const, _ = M.field_nrmsd([mean_obs] * len(used), lo, hi)
+        stats[ds] = dict(nrmsd=nr, nrmsd_max=nr_max, nrmsd_maxe=nr_maxe, nrmsd_constant=nr_const, mean_obs=mean_obs,n=len(sel), used=len(used), dropped=len(sel) - len(used),
                          no_coords=sum(1 for p in pts_all if p["set"] == ds or ds == "all") - len(sel),
                          outside=sum(q["status"] == "outside grids" for q in sel),
                          far=sum(q["status"] == "far from shore" for q in sel),
@@ -691,9 +694,10 @@ def rows(res):
                 f"{a['outside']} outside OK03; {a['no_coords']} rows without coordinates or height not counted)",
                 pa(a["mean_abs"]), "<= 20%", "PASS" if a["mean_abs"] <= RUNUP_THRESHOLD else "FAIL", cliffs))
     out.append(("BP9", f"field runup, all sets: NRMSD over the same {a['used']} points (METRICS.md 2, Cliffs' "
-                "N.St.D.: RMS of the e_k numerators / range of the observations); in brackets NRMSD_max",
-                f"{pa(a['nrmsd'])} ({pa(a['nrmsd_max'])})", "<= 20%",
-                "PASS" if a["nrmsd"] <= RUNUP_THRESHOLD else "FAIL", cliffs))
+                "N.St.D.: RMS of the e_k numerators / range of the observations), in brackets NRMSD_max; baseline: "
+                f"the NRMSD of a constant {a['mean_obs']:.1f} m (the observations' mean) at every point",
+                f"{pa(a['nrmsd'])} ({pa(a['nrmsd_max'])}); baseline {pa(a['nrmsd_constant'])}",
+                "reported (no better than the baseline: not a test)", "—", cliffs))
     for ds in ("Tohoku", "UJNR", "Tsuji"):
         d = s[ds]
         out.append(("BP9", f"field runup, {ds}: mean |e_k|, mean e_k, share |e_k| <= 20%, NRMSD ({d['used']}/{d['n']} "

@@ -105,6 +105,8 @@ def full(args):
     os.makedirs(work, exist_ok=True)
     os.makedirs(out, exist_ok=True)
     only = set((args.only or ",".join(ALL)).split(","))
+    if "bp09cliffs" in only and "bp09" not in only:
+        raise SystemExit("run_suite.py: --only: bp09cliffs is the cross-check of bp09; give both")
     if only - set(ALL):
         raise SystemExit(f"run_suite.py: --only: unknown benchmark(s) {', '.join(sorted(only - set(ALL)))}; "
                          f"known: {', '.join(ALL)}")
@@ -311,9 +313,11 @@ def bp09_section(res, cross, summary):
         "seafloor deformation (applied at t = 0) and the Iwanai / Esashi gauge nodes are those of Cliffs' "
         "parameter files (`data/bp09_okushiri/cliffs_grids/params*.txt`; as the README notes, the OK30 file "
         "puts the wall at 5 m depth and h_min at 1 m, the issue and the seed say 1 m for both outer grids: "
-        "the files are followed). One difference is forced by the nesting rule (a nested grid takes a whole "
+        "the files are followed). One difference comes from the nesting rule (a nested grid takes a whole "
         "number of steps per step of its parent): the time steps are 4 / 1 / 0.5 / 0.5 / 1/6 s instead of "
-        "Cliffs' 4 / 1.5 / 0.6 / 0.5 / 0.2 s, which do not divide. The cross-check is Cliffs' own two-stage "
+        "Cliffs' 4 / 1.5 / 0.6 / 0.5 / 0.2 s, which do not divide (these are one choice of dividing steps at most "
+        "Cliffs'; `scarp convert-cliffs --child` of the parameter files picks 4 / 1.333 / 0.444 / 0.444 / 0.148 s). "
+        "The cross-check is Cliffs' own two-stage "
         "workflow (`scarp cliffs` per grid, the parameter files unchanged, Cliffs' time steps, feed files "
         "between the stages; table below).\n")
     L.append(
@@ -378,12 +382,18 @@ def bp09_section(res, cross, summary):
                  + ", ".join(f"{v['radius']:.0f} m ({v['what']}, {100 * v['nrmsd']:.1f}%)" if v["radius"] else
                              f"the rule above ({v['what']}, {100 * v['nrmsd']:.1f}%)" for v in fails)
                  + ": a circle of 50-100 m holds at most a few nodes of the 93 m OK03 grid (where most points lie), "
-                 "and with the registration error (median distance to the shoreline about 100 m, above) often no "
-                 "flooded one, so the point counts as not flooded.")
+                 "and with the registration error (median distance to the shoreline "
+                 + "-".join(f"{v['offset']['median_shore_m']:.0f}" for v in res["registration"].values())
+                 + " m, above) often no flooded one, so the point counts as not flooded. The NRMSD is not a test "
+                 "here, though: it divides by the range of the observations, and a constant prediction of the "
+                 f"observations' mean ({res['stats']['all']['mean_obs']:.1f} m) at every point scores "
+                 f"{100 * res['stats']['all']['nrmsd_constant']:.1f}%.")
     sc = res["survey_scatter"]
-    L.append(f"\nNo choice brings the mean |e_k| below {100 * best:.0f}%, and the signed mean changes sign across "
-             "the choices: the misfit is scatter more than bias. Part of it is the survey's own local scatter, "
-             "which is of the order of the 20% criterion itself: of the "
+    L.append(f"\nNo choice brings the mean |e_k| below {100 * best:.0f}%. With the rule above the model is low "
+             f"(mean e_k {100 * res['stats']['all']['mean_signed']:+.0f}%, Aida's K = {res['aida']['K']:.2f}); the "
+             f"water-level estimate, an upper bound, is high (mean e_k {100 * res['stats']['all']['mean_signed_maxe']:+.0f}%); "
+             "with either, the spread remains. "
+             "Part of the spread is the survey's own local scatter, of the order of the 20% criterion itself: of the "
              f"{sc['pairs']} pairs of survey points less than {sc['within_m']:.0f} m apart (registered, repeated "
              f"readings at one position left out), the larger height is a median {sc['median_ratio']:.2f} times the "
              f"smaller, {100 * sc['share_over_1_5']:.0f}% of the pairs differ by more than a factor 1.5 and "
@@ -414,8 +424,7 @@ def bp09_section(res, cross, summary):
         f"The median time at which the land nodes along the west shore near Aonae flood (maxima file "
         f"`arrival_time`, checked every step) is {_m(t['first_wet_west_shore_min'])} min, along the east shore "
         f"{_m(t['first_wet_east_shore_min'])} min. The map shows, for every AO15m node, the first frame (every "
-        f"{t.get('frame_step_min', 1):.0f} min) in which the water stands 0.5 m above its initial level: the "
-        "wave reaches the west side first and wraps round the peninsula's tip to the east side.\n")
+        f"{t.get('frame_step_min', 1):.0f} min) in which the water stands 0.5 m above its initial level.\n")
     for name in ("iwanai", "esashi"):
         g = res[name]
         L.append(f"{name.capitalize()}: Cliffs' gauge node at {g['node'][0]:.4f} E, {g['node'][1]:.4f} N.")
@@ -425,15 +434,14 @@ def bp09_section(res, cross, summary):
     k = res["aida"]
     bg = res["by_grid"]
     L.append(
-        "Notes. **The two measures of the field runup disagree, and METRICS.md leaves the one behind the 20% level "
-        "open** (\"how NTHMP (2012) combined the BP9 runup errors could not be confirmed\"): the NRMSD over the "
-        f"survey points, the normalised RMS deviation of METRICS.md 2 that Cliffs reports (as N.St.D.) for the "
-        f"profiles and gauges of BP1, BP4 and BP6 and for the BP6 runup, is {100 * st['nrmsd']:.1f}% (PASS; "
-        f"{100 * st['nrmsd_maxe']:.1f}% with the water level instead of the highest flooded ground, next to Cliffs' "
-        f"15%), while the mean per-point error is {100 * st['mean_abs']:.0f}% (FAIL). The NRMSD divides by the range "
-        "of the observations (1.4-31.7 m), so it weighs the errors in metres, where the high runups (Monai, "
-        "Hamatsumae) dominate; the mean |e_k| weighs every point alike, and the low points have the largest "
-        "relative errors (mean |e_k| by observed height: "
+        f"Notes. **The field-runup criterion fails**: the mean per-point error is {100 * st['mean_abs']:.0f}%. "
+        "METRICS.md leaves open how the BP9 errors are combined for the 20% level (\"how NTHMP (2012) combined the "
+        "BP9 runup errors could not be confirmed\"), and it does not say which measure Cliffs' 15% is. The NRMSD "
+        "(METRICS.md 2; Cliffs' N.St.D. of its other benchmarks) over the same points is "
+        f"{100 * st['nrmsd']:.1f}% ({100 * st['nrmsd_maxe']:.1f}% with the water level), near Cliffs' 15%, but it is no "
+        f"test: a constant {st['mean_obs']:.1f} m everywhere scores {100 * st['nrmsd_constant']:.1f}%, because the "
+        "range of the observations (its normaliser) is wide. The mean |e_k| weighs every point alike, and the low "
+        "points have the largest relative errors (mean |e_k| by observed height: "
         + ", ".join(f"{b['lo']:.0f}-{b['hi']:.0f} m {100 * b['mean_abs']:.0f}% ({b['n']} points)"
                     for b in res["by_height"]) + "). "
         f"Mean |e_k| = {100 * st['mean_abs']:.0f}% over {st['used']} points "
@@ -444,9 +452,10 @@ def bp09_section(res, cross, summary):
         f"{st['not_flooded']} of the points lie within 300 m of the shoreline but no land near them is flooded "
         "(R_model = 0); leaving them out (a choice that depends on the model result) would give "
         f"{100 * st['mean_abs_flooded_only']:.0f}% over {st['n_flooded_only']} points. "
-        "How Cliffs arrived at its 15% is not stated; the two-stage run above is Cliffs' own workflow with "
-        "Cliffs' parameter files and gives the same figures as the one command, so a difference from Cliffs' "
-        "15% is in the measure, not in the model. The highest flooded ground is a "
+        "How Cliffs arrived at its 15% is not stated. The two-stage run above follows Cliffs' own workflow and "
+        "parameter files through `scarp cliffs` (bit for bit with the original program on numerics.md 13.1, not "
+        "compared with it on BP9) and agrees with the one command on these statistics, so the one-command nesting "
+        "with its other time steps does not change them. The highest flooded ground is a "
         "lower bound of the runup on a grid whose shoreline moves node by node (most survey points north of "
         "the Aonae grid lie in the 3 arc-second grid, about 93 m, h_min = 0.5 m, where one node on a steep "
         "coast spans several metres of height); the highest water level is an upper bound (it includes the "

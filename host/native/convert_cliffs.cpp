@@ -65,6 +65,10 @@ std::string initial_field(const std::string& path, const std::string& relative_p
   return t + " }";
 }
 
+// Relative difference below which a time step written in a parameter file with a few digits counts as the n-th
+// part of its parent's (1.3333 s under 4 s, 0.1667 s under 0.5 s).
+constexpr double kPrintedPrecision = 1e-4;
+
 // One grid of the converted case: its parameter file, its name, its parent (-1: the root) and its time step.
 struct ConvertedGrid {
   CliffsParams params;
@@ -85,6 +89,11 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
   std::vector<ConvertedGrid> pending;
   for (const auto& f : child_files) {
     CliffsParams c = read_cliffs_params(f);
+    for (const auto& other : pending)
+      if (same_file_key(other.params.file) == same_file_key(f))
+        throw Error(f + ": given twice with --child");
+    if (same_file_key(f) == same_file_key(root.file))
+      throw Error(f + ": given with --child, but it is the root's parameter file (the last argument)");
     pending.push_back({c, c.master_stem(), -1, 0, ""});
   }
   // Which parameter file lists which grid file: (listing grid's index in `all`, the listed file).
@@ -159,6 +168,10 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
     const long n = std::lround(r);
     if (n >= 1 && std::fabs(r - static_cast<double>(n)) <= 1e-9 * r) {
       g.dt = g.params.dt;
+    } else if (n >= 1 && std::fabs(r - static_cast<double>(n)) <= kPrintedPrecision * r) {
+      // a step written with a few digits (1.3333 under 4 s): the n-th part of the parent's, exactly
+      g.dt = parent_dt / static_cast<double>(n);
+      g.notes += fmt::format("# time step: Cliffs' {} s, taken as the parent's {} s / {}\n", g.params.dt, parent_dt, n);
     } else {
       const long m = std::max(1L, static_cast<long>(std::ceil(r - 1e-9 * r)));
       g.dt = parent_dt / static_cast<double>(m);
@@ -207,6 +220,10 @@ std::string convert_cliffs(const ConvertOptions& opt) {
   const auto [outdir, casetitle] = split_at_last_slash(a[0]);
   if (casetitle.empty()) throw Error("argument 1 '" + a[0] + "': the case title after the last '/' is empty");
   const std::string srcdir = a[1], bprefix = a[2], aprefix = a[3];
+  for (const auto& arg : a)
+    if (arg == "--child" || arg == "-o" || arg == "--output" || arg.rfind("--child=", 0) == 0)
+      throw Error("'" + arg + "' among the arguments of the Cliffs run: the options (-o, --child) go before "
+                  "OUTDIR/CASETITLE");
   std::string notes;
   for (size_t k = 5; k < a.size(); ++k) notes += (k > 5 ? " " : "") + a[k];
   if (bprefix == "0" && aprefix == "0") throw Error("no input of any kind (BPREFIX and APREFIX are both 0)");
@@ -296,7 +313,8 @@ std::string convert_cliffs(const ConvertOptions& opt) {
     const long every =
         first == &grids.front()
             ? P.gout
-            : std::max(1L, std::lround(static_cast<double>(first->params.gout) * first->dt / grids.front().dt));
+            : std::max(1L, std::lround(static_cast<double>(first->params.gout) * first->params.dt /
+                                       grids.front().dt));  // Cliffs' interval gout x dt, in root steps
     t += fmt::format("\n[output.gauges]\nevery_steps = {}\n", every);
   }
   for (const auto& g : grids)

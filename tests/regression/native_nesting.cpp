@@ -363,6 +363,13 @@ TEST_F(NativeNestingErrors, ConvertedNestGetsDividingTimeSteps) {
   Outcome n = run_scarp(dir_, "run --quiet conv.toml");
   ASSERT_EQ(n.exit_code, 0) << n.err;
   EXPECT_NE(n.out.find("dt = 0.25 s"), std::string::npos) << n.out;
+  // A step written with a few digits (0.3333 s under 1 s) is the parent's third, not a step of 0.25 s.
+  write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.3333, 100, 0, 1, {}));
+  c = run_scarp(dir_, "convert-cliffs -o conv.toml --child child_params.txt conv/P ./ 0 hump parent_params.txt");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const std::string third = slurp(dir_ / "conv.toml");
+  EXPECT_NE(third.find("# time step: Cliffs' 0.3333 s, taken as the parent's 1 s / 3\n"), std::string::npos) << third;
+  EXPECT_NE(third.find("time_step_s = 0.3333333333333333\n"), std::string::npos) << third;
 }
 
 // The errors of converting a nest: one line naming the parameter file, exit status 1, no case file.
@@ -374,18 +381,24 @@ TEST_F(NativeNestingErrors, ConvertingANestNeedsEveryNestedGridsParameters) {
   std::string quake = cliffs_params("child.nc", "", 0.5, 100, 0, 1, {});
   quake.replace(quake.find("\n100\n0\n") + 5, 1, "1");  // the deformation flag after the step count
   write_text(dir_ / "quake_params.txt", quake);
+  // a child that lists a grandchild whose parameter file is not given
+  write_text(dir_ / "mid_params.txt", cliffs_params("child.nc", "grand.nc", 0.5, 100, 0, 1, {}));
   const struct {
     const char* children;
     std::vector<std::string> what;
+    const char* after = "";  // arguments after the Cliffs run's
   } cases[] = {
       {"", {"parent_params.txt: 1 nested grid(s): give the parameter file of each nested grid", "--child"}},
       {"--child child_params.txt --child other_params.txt",
        {"other_params.txt: its grid other.nc is not among the nested grids of parent_params.txt"}},
       {"--child quake_params.txt", {"quake_params.txt: deformation flag 1 differs from the root's (0"}},
+      {"--child mid_params.txt", {"mid_params.txt: nested grid grand.nc has no parameter file", "--child PARAMFILE"}},
+      {"--child child_params.txt --child ./child_params.txt", {"./child_params.txt: given twice with --child"}},
+      {"", {"'--child' among the arguments of the Cliffs run", "go before OUTDIR/CASETITLE"}, " --child child_params.txt"},
   };
   for (const auto& k : cases) {
     const Outcome o = run_scarp(dir_, std::string("convert-cliffs -o conv.toml ") + k.children +
-                                          " conv/P ./ 0 hump parent_params.txt");
+                                          " conv/P ./ 0 hump parent_params.txt" + k.after);
     EXPECT_EQ(o.exit_code, 1) << o.err;
     EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
     for (const auto& w : k.what) EXPECT_NE(o.err.find(w), std::string::npos) << "error should name '" << w << "': " << o.err;

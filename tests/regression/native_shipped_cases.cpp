@@ -162,9 +162,11 @@ TEST_F(ShippedCases, Bp09CaseFollowsCliffsParameterFiles) {
     const double cliffs_dt = scarp::read_cliffs_params(pf.string()).dt;
     EXPECT_LE(sh.dt, cliffs_dt);
     EXPECT_LE(cv.dt, cliffs_dt);
-    if (!sh.parent.empty()) {
-      const double r = shipped.at(sh.parent).dt / sh.dt;
-      EXPECT_NEAR(r, std::round(r), 1e-9 * r);
+    if (!sh.parent.empty()) {  // both cases' steps divide their parents'
+      for (const auto* c : {&shipped, &converted}) {
+        const double r = c->at(sh.parent).dt / c->at(file).dt;
+        EXPECT_NEAR(r, std::round(r), 1e-9 * r) << (c == &shipped ? "cases/bp09.toml" : "converted");
+      }
     }
   }
 }
