@@ -70,6 +70,9 @@ struct State;
 // Throws std::invalid_argument("<backend> backend: ...") unless every array of the state has nx*ny values.
 void check_state_size(const State& s, const SweepGeometry& g, const char* backend);
 
+// The host copy of the backend's arrival times: SCARP_NOT_ARRIVED becomes NaN.
+void arrival_to_host(const scarp_real* arrival, size_t n, std::vector<double>& out);
+
 // Per-line flags of the swept lines (index 0 = first swept line) as a vector over all line indices (nx lines
 // in the y-sweep, ny in the x-sweep), 0 for lines not swept: PassFields::line_wet.
 std::vector<unsigned char> line_flags_by_index(const SweepGeometry& g, Direction dir, const unsigned char* swept);
@@ -142,6 +145,12 @@ class Backend {
   virtual void sweep(Direction dir, const SweepForcing& forcing) = 0;
   // Max-wave tracking after both sweeps (numerics.md §8).
   virtual void update_max() = 0;
+  // First arrival (kernels/sweep.h scarp_arrival_node): every node not yet arrived that is wet with |eta| above
+  // threshold_m gets the time t (s). The times stay on the backend (none arrived at construction), so a check
+  // costs no copy of the state to the host.
+  virtual void update_arrival(double t, double threshold_m) = 0;
+  // The arrival times, s, NaN where not arrived; nx*ny values, node (i,j) at j*nx + i.
+  virtual void download_arrival(std::vector<double>& arrival) = 0;
   // With an observer, sweeps run pass by pass over the whole grid and report every field after every pass
   // (slow; for tracing a divergence between backends). Null switches it off.
   virtual void set_pass_observer(PassObserver* observer) = 0;

@@ -32,6 +32,11 @@ void check_state_size(const State& s, const SweepGeometry& g, const char* backen
       throw std::invalid_argument(std::string(backend) + " backend: state array size does not match the grid");
 }
 
+void arrival_to_host(const scarp_real* arrival, size_t n, std::vector<double>& out) {
+  out.resize(n);
+  for (size_t k = 0; k < n; ++k) out[k] = arrival[k] == SCARP_NOT_ARRIVED ? NAN : static_cast<double>(arrival[k]);
+}
+
 std::vector<unsigned char> line_flags_by_index(const SweepGeometry& g, Direction dir, const unsigned char* swept) {
   const SweepLines L = sweep_lines(g, dir);
   std::vector<unsigned char> wet(static_cast<size_t>(std::max(g.nx, g.ny)), 0);

@@ -55,5 +55,6 @@ typedef double scarp_real;
 #define SCARP_EARTH_R ((scarp_real)6371009.0)   /* Earth radius, m */
 #define SCARP_SQRT2 ((scarp_real)1.41421356f)   /* sqrt(2) of the shoreline limiter (= 1.41421353816986084) */
 #define SCARP_CLIFFS_FILL ((scarp_real)-1e32f)  /* Cliffs' "dry / never wet" fill value (not IEEE NaN) */
+#define SCARP_NOT_ARRIVED ((scarp_real)-1e30f)  /* first-arrival time of a node not yet reached (not IEEE NaN) */
 
 #endif /* SCARP_PORTABLE_H */

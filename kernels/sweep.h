@@ -216,4 +216,16 @@ SCARP_FN void scarp_max_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL co
   if (a > velmax[i]) velmax[i] = a;
 }
 
+/* First arrival (the maxima file of native mode, docs/case-file.md [output.maxima]): arrival[i] is the model
+ * time t (s) of the first check at which node i was wet (cel > celmin) with |eta| > threshold (m), eta the
+ * water level cel*cel/g - dep (on land: ground + flow depth); SCARP_NOT_ARRIVED (portable.h) until then. */
+SCARP_FN void scarp_arrival_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL const scarp_real* dep,
+                                 SCARP_GLOBAL scarp_real* arrival, scarp_real celmin, scarp_real threshold,
+                                 scarp_real t, scarp_index i) {
+  scarp_real eta;
+  if (arrival[i] != SCARP_NOT_ARRIVED || !(cel[i] > celmin)) return;
+  eta = (cel[i] * cel[i]) / SCARP_G - dep[i];
+  if (eta > threshold || -eta > threshold) arrival[i] = t; /* |eta| > threshold, without fabs */
+}
+
 #endif /* SCARP_SWEEP_H */

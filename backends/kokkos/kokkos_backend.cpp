@@ -32,6 +32,7 @@ using ByteView = Kokkos::View<unsigned char*>;
 
 struct KokkosBackend::Impl {
   RealView cel, xvel, yvel, dep, hmax, velmax;  // state, nx*ny
+  RealView arrival;                             // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet)
   RealView fc, fu, fv;                          // post-front scratch, grid layout
   ByteView flg, line_wet;                       // per-node flags; per-line "has a wet node"
   RealView s1, s2, zeta, zeros;                 // metrics (as SweepGeometry); zeros: x-sweep curvature
@@ -84,6 +85,8 @@ KokkosBackend::KokkosBackend(const SweepGeometry& geometry) : impl_(std::make_un
   m.fv = RealView("front_v", n);
   m.flg = ByteView("front_flags", n);
   m.line_wet = ByteView("line_wet", longest);
+  m.arrival = RealView("arrival", n);
+  Kokkos::deep_copy(m.arrival, SCARP_NOT_ARRIVED);
   m.s1 = view_of("s1", geo_.s1);
   m.s2 = view_of("s2", geo_.s2);
   m.zeta = view_of("zeta", geo_.zeta);
@@ -243,6 +246,25 @@ void KokkosBackend::update_max() {
   Kokkos::fence();
   if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (observer_) report(m, geo_, observer_, Direction::y, "max");
+}
+
+void KokkosBackend::update_arrival(double t, double threshold_m) {
+  Impl& m = *impl_;
+  const long nodes = static_cast<long>(geo_.nx) * geo_.ny;
+  const scarp_real *cel = m.cel.data(), *dep = m.dep.data();
+  scarp_real* arrival = m.arrival.data();
+  const scarp_real celmin = static_cast<scarp_real>(geo_.celmin()), threshold = static_cast<scarp_real>(threshold_m),
+                   time = static_cast<scarp_real>(t);
+  Kokkos::parallel_for("scarp_arrival", Kokkos::RangePolicy<>(0, nodes), KOKKOS_LAMBDA(const long i) {
+    scarp_arrival_node(cel, dep, arrival, celmin, threshold, time, i);
+  });
+  Kokkos::fence();
+}
+
+void KokkosBackend::download_arrival(std::vector<double>& arrival) {
+  auto h = Kokkos::create_mirror_view(impl_->arrival);
+  Kokkos::deep_copy(h, impl_->arrival);
+  arrival_to_host(h.data(), h.extent(0), arrival);
 }
 
 }  // namespace scarp

@@ -108,19 +108,23 @@ struct OpenCLBackend::Impl {
   cl_context context = nullptr;
   cl_command_queue queue = nullptr;
   cl_program program = nullptr;
-  cl_kernel k_flag = nullptr, k_front = nullptr, k_update = nullptr, k_shore = nullptr, k_edge = nullptr, k_max = nullptr;
+  cl_kernel k_flag = nullptr, k_front = nullptr, k_update = nullptr, k_shore = nullptr, k_edge = nullptr, k_max = nullptr,
+            k_arrival = nullptr;
   // Device buffers: state (nx*ny doubles each), scratch (grid layout), metrics, forcing, per-line flags.
   cl_mem cel = nullptr, xvel = nullptr, yvel = nullptr, dep = nullptr, hmax = nullptr, velmax = nullptr;
+  cl_mem arrival = nullptr;  // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny
   cl_mem fc = nullptr, fu = nullptr, fv = nullptr, flg = nullptr, line_wet = nullptr;
   cl_mem s1 = nullptr, s2 = nullptr, zeta = nullptr, zeros = nullptr, force_low = nullptr, force_high = nullptr;
   std::string name;
   RealVector staging;                    // upload/download/report: one state array as scarp_real, nx*ny
+  RealVector arrival_h;                  // download_arrival: the arrival times as stored, nx*ny
   RealVector force_low_h, force_high_h;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny)
 
   ~Impl() {
-    for (cl_mem m : {cel, xvel, yvel, dep, hmax, velmax, fc, fu, fv, flg, line_wet, s1, s2, zeta, zeros, force_low, force_high})
+    for (cl_mem m : {cel, xvel, yvel, dep, hmax, velmax, arrival, fc, fu, fv, flg, line_wet, s1, s2, zeta, zeros,
+                     force_low, force_high})
       if (m) clReleaseMemObject(m);
-    for (cl_kernel k : {k_flag, k_front, k_update, k_shore, k_edge, k_max})
+    for (cl_kernel k : {k_flag, k_front, k_update, k_shore, k_edge, k_max, k_arrival})
       if (k) clReleaseKernel(k);
     if (program) clReleaseProgram(program);
     if (queue) clReleaseCommandQueue(queue);
@@ -273,12 +277,17 @@ OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& s
   m.k_shore = m.kernel("scarp_cl_shore");
   m.k_edge = m.kernel("scarp_cl_edge");
   m.k_max = m.kernel("scarp_cl_max");
+  m.k_arrival = m.kernel("scarp_cl_arrival");
 
   const size_t bytes = nodes * sizeof(scarp_real);
   const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
   for (cl_mem* b : {&m.cel, &m.xvel, &m.yvel, &m.dep, &m.hmax, &m.velmax, &m.fc, &m.fu, &m.fv}) *b = m.buffer(bytes);
   m.flg = m.buffer(nodes);
   m.line_wet = m.buffer(longest);
+  {
+    const RealVector none(nodes, SCARP_NOT_ARRIVED);
+    m.arrival = m.buffer(bytes, none.data());
+  }
   const RealVector s1 = to_real(geo_.s1), s2 = to_real(geo_.s2), zeta = to_real(geo_.zeta);
   m.s1 = m.buffer(s1.size() * sizeof(scarp_real), s1.empty() ? nullptr : s1.data());
   m.s2 = m.buffer(s2.size() * sizeof(scarp_real), s2.empty() ? nullptr : s2.data());
@@ -414,6 +423,24 @@ void OpenCLBackend::update_max() {
   check(clFinish(m.queue), "clFinish after max");
   if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (observer_) report(m, geo_, observer_, Direction::y, "max");
+}
+
+void OpenCLBackend::update_arrival(double t, double threshold_m) {
+  Impl& m = *impl_;
+  const cl_long nodes = static_cast<cl_long>(geo_.nx) * geo_.ny;
+  const scarp_real celmin = static_cast<scarp_real>(geo_.celmin()), threshold = static_cast<scarp_real>(threshold_m),
+                   time = static_cast<scarp_real>(t);
+  set_args(m.k_arrival, "scarp_cl_arrival", m.cel, m.dep, m.arrival, celmin, threshold, time, nodes);
+  launch(m.queue, m.k_arrival, "scarp_cl_arrival", static_cast<size_t>(nodes));
+  check(clFinish(m.queue), "clFinish after the arrival check");
+}
+
+void OpenCLBackend::download_arrival(std::vector<double>& arrival) {
+  Impl& m = *impl_;
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  m.arrival_h.resize(n);
+  m.read(m.arrival, m.arrival_h.data(), n * sizeof(scarp_real));
+  arrival_to_host(m.arrival_h.data(), n, arrival);
 }
 
 }  // namespace scarp

@@ -38,6 +38,7 @@ int thread_id() {
 OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   for (auto* a : {&s_.dep, &s_.cel, &s_.xvel, &s_.yvel, &s_.hmax, &s_.velmax}) a->assign(n, 0);
+  arrival_.assign(n, SCARP_NOT_ARRIVED);
   to_real(s1_, geo_.s1);
   to_real(s2_, geo_.s2);
   to_real(zeta_, geo_.zeta);
@@ -297,6 +298,21 @@ void OpenMPBackend::update_max() {
   for (scarp_index i = 0; i < n; ++i) scarp_max_node(cel, xv, yv, hmax, vmax, i);
   if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (observer_) report(Direction::y, "max");
+}
+
+void OpenMPBackend::update_arrival(double t, double threshold_m) {
+  const scarp_index n = static_cast<scarp_index>(geo_.nx) * geo_.ny;
+  const scarp_real* cel = s_.cel.data();
+  const scarp_real* dep = s_.dep.data();
+  scarp_real* arrival = arrival_.data();
+  const scarp_real celmin = static_cast<scarp_real>(geo_.celmin()), threshold = static_cast<scarp_real>(threshold_m),
+                   time = static_cast<scarp_real>(t);
+#pragma omp parallel for schedule(static) if (n >= kMinNodesForThreads)
+  for (scarp_index i = 0; i < n; ++i) scarp_arrival_node(cel, dep, arrival, celmin, threshold, time, i);
+}
+
+void OpenMPBackend::download_arrival(std::vector<double>& arrival) {
+  arrival_to_host(arrival_.data(), arrival_.size(), arrival);
 }
 
 }  // namespace scarp

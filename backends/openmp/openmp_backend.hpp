@@ -14,6 +14,8 @@ class OpenMPBackend final : public Backend {
   void download(State& state) override;
   void sweep(Direction dir, const SweepForcing& forcing) override;
   void update_max() override;
+  void update_arrival(double t, double threshold_m) override;
+  void download_arrival(std::vector<double>& arrival) override;
   void set_pass_observer(PassObserver* observer) override;
   void set_pass_timer(PassTimes* timer) override;
 
@@ -30,6 +32,7 @@ class OpenMPBackend final : public Backend {
   };
   SweepGeometry geo_;
   RealState s_;                     // the state, owned by the backend
+  RealVector arrival_;              // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny
   RealVector s1_, s2_, zeta_;       // geo_'s metrics as scarp_real
   RealVector zeros_;                // curvature factor of the x-sweep (none): max(nx,ny) zeros
   RealVector force_low_, force_high_;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny) each

@@ -172,11 +172,6 @@ void FramesWriter::write(double t, const State& s, double celmin, double water_v
 
 // ---- Arrival and maxima ---------------------------------------------------------------------------------
 
-void ArrivalTracker::update(double t, const State& s, double celmin) {
-  for (size_t k = 0; k < time_.size(); ++k)
-    if (std::isnan(time_[k]) && s.cel[k] > celmin && std::fabs(eta_of(s, k)) > threshold_) time_[k] = t;
-}
-
 MaximaWriter::MaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m,
                            const CfContext& cf)
     : grid_(grid), file_(create_cf_file(path, cf, "maxima and first arrival")) {
@@ -216,7 +211,7 @@ MaximaWriter::MaximaWriter(const std::string& path, const Grid& grid, double arr
   file_.write_float(depth_var, {0, 0}, {ny, nx}, buf_.data());
 }
 
-void MaximaWriter::write(const State& s, double celmin, const ArrivalTracker& arrival) {
+void MaximaWriter::write(const State& s, double celmin, const std::vector<double>& arrival_s) {
   const std::vector<size_t> start = {0, 0};
   const std::vector<size_t> count = {static_cast<size_t>(grid_.ny), static_cast<size_t>(grid_.nx)};
   auto put = [&](int var, auto value_at) {
@@ -231,7 +226,7 @@ void MaximaWriter::write(const State& s, double celmin, const ArrivalTracker& ar
     return s.dep[k] <= 0 ? static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G) : NAN;
   });
   put(speed_var_, [&](size_t k) { return static_cast<float>(std::sqrt(s.velmax[k])); });
-  file_.write_double(arrival_var_, start, count, arrival.times().data());
+  file_.write_double(arrival_var_, start, count, arrival_s.data());
 }
 
 // ---- Gauges ---------------------------------------------------------------------------------------------

@@ -49,24 +49,12 @@ class FramesWriter {
   std::vector<float> buf_;  // one frame, (js_.size() x is_.size()), x fastest
 };
 
-// First arrival per node: the first model time at which |eta| > threshold on a wet node.
-class ArrivalTracker {
- public:
-  ArrivalTracker(size_t nodes, double threshold_m) : time_(nodes, NAN), threshold_(threshold_m) {}
-  void update(double t, const State& s, double celmin);
-  const std::vector<double>& times() const { return time_; }  // s, NaN where not (yet) arrived
-  double threshold() const { return threshold_; }
-
- private:
-  std::vector<double> time_;
-  double threshold_;
-};
-
 // The maxima of one grid (numerics.md §8), rewritten whole at each call.
 class MaximaWriter {
  public:
   MaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m, const CfContext& cf);
-  void write(const State& s, double celmin, const ArrivalTracker& arrival);
+  // arrival_s: the first-arrival time of every node, s, NaN where not arrived (Backend::download_arrival).
+  void write(const State& s, double celmin, const std::vector<double>& arrival_s);
   void sync() { file_.sync(); }
   void close() { file_.close(); }
 

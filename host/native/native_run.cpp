@@ -328,7 +328,7 @@ struct GridOutputs {
   std::unique_ptr<FramesWriter> frames;
   std::unique_ptr<MaximaWriter> maxima;
   std::unique_ptr<GaugesWriter> gauges;  // null: no gauge in this grid
-  std::unique_ptr<ArrivalTracker> arrival;
+  std::vector<double> arrival_s;  // host copy of the backend's first-arrival times, s (NaN: not arrived)
   // Cadences in this grid's steps: the case's (in root steps) times its steps per root step.
   long frames_every = 1, maxima_every = 1, gauges_every = 1, arrival_every = 1;
   // This grid's steps from the run's start to its own start: output times are the same on every grid because
@@ -379,7 +379,6 @@ RunSummary run_case(const RunOptions& opt) {
       o.maxima = std::make_unique<MaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
       if (!gi.gauges.empty())
         o.gauges = std::make_unique<GaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
-      o.arrival = std::make_unique<ArrivalTracker>(grid.size(), c.output.arrival_threshold_m);
       const long r = gi.spec->steps_per_root_step;
       o.frames_every = c.output.frames_every_steps * r;
       o.maxima_every = c.output.maxima_every_steps * r;
@@ -411,11 +410,12 @@ RunSummary run_case(const RunOptions& opt) {
       } add_io{profile, io_start};
       GridOutputs& o = out[static_cast<size_t>(g)];
       const double celmin = tree.solver(g).celmin();
-      if (step > 0) {  // fetch the state from the backend only when an output is due
+      Backend& backend = tree.solver(g).backend();
+      const double arrival_threshold = c.output.arrival_threshold_m;
+      if (step > 0) {  // the arrival check runs on the backend; the state is fetched only when an output is due
         const long n = o.step_offset + step;  // steps since the run's start
-        if (n % o.arrival_every != 0 && n % o.frames_every != 0 && !(o.gauges && n % o.gauges_every == 0) &&
-            n % o.maxima_every != 0)
-          return;
+        if (n % o.arrival_every == 0) backend.update_arrival(t, arrival_threshold);
+        if (n % o.frames_every != 0 && !(o.gauges && n % o.gauges_every == 0) && n % o.maxima_every != 0) return;
       }
       const State& now = tree.solver(g).state();
       if (step == 0) {
@@ -428,14 +428,16 @@ RunSummary run_case(const RunOptions& opt) {
         o.volume_start = water_volume(tree.grid(g), now, celmin);
         write_frame(g, t);
         if (o.gauges) o.gauges->write(t, now, celmin);
-        o.arrival->update(t, now, celmin);
+        backend.update_arrival(t, arrival_threshold);
         return;
       }
       const long n = o.step_offset + step;  // steps since the run's start
-      if (n % o.arrival_every == 0) o.arrival->update(t, now, celmin);
       if (n % o.frames_every == 0) write_frame(g, t);
       if (o.gauges && n % o.gauges_every == 0) o.gauges->write(t, now, celmin);
-      if (n % o.maxima_every == 0) o.maxima->write(now, celmin, *o.arrival);
+      if (n % o.maxima_every == 0) {
+        backend.download_arrival(o.arrival_s);
+        o.maxima->write(now, celmin, o.arrival_s);
+      }
     });
     // Files are synced (readable even if the program is killed) after each maxima rewrite and at most every 5 s
     // otherwise: an HDF5 flush per record would cost more than the time step of a small grid.
@@ -511,7 +513,8 @@ RunSummary run_case(const RunOptions& opt) {
       if (s.started) {
         const State& now = tree.solver(g).state();
         const double celmin = tree.solver(g).celmin();
-        o.maxima->write(now, celmin, *o.arrival);
+        tree.solver(g).backend().download_arrival(o.arrival_s);
+        o.maxima->write(now, celmin, o.arrival_s);
         s.t_end = tree.time(g);
         s.t_start = s.t_end - s.steps * s.dt;
         s.volume_start = o.volume_start;

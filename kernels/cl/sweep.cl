@@ -67,3 +67,11 @@ __kernel void scarp_cl_max(__global const scarp_real* cel, __global const scarp_
   if (i >= nodes) return;
   scarp_max_node(cel, xvel, yvel, hmax, velmax, i);
 }
+
+__kernel void scarp_cl_arrival(__global const scarp_real* cel, __global const scarp_real* dep,
+                               __global scarp_real* arrival, scarp_real celmin, scarp_real threshold, scarp_real t,
+                               long nodes) {
+  long i = (long)get_global_id(0);
+  if (i >= nodes) return;
+  scarp_arrival_node(cel, dep, arrival, celmin, threshold, t, i);
+}

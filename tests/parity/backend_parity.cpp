@@ -3,6 +3,7 @@
 // OpenCL device) FAILS the test: CI runs these on PoCL and must not skip them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <tuple>
@@ -63,6 +64,15 @@ struct Capture : scarp::PassObserver {
   }
 };
 
+// The first-arrival rule of docs/case-file.md ([output.maxima] arrival_threshold_m), written on the host from
+// the documentation: the reference for Backend::update_arrival. arrival: s, NaN where not arrived.
+void host_arrival(std::vector<double>& arrival, const State& s, double celmin, double threshold, double t) {
+  for (size_t k = 0; k < arrival.size(); ++k) {
+    const double eta = (s.cel[k] * s.cel[k]) / SCARP_G - s.dep[k];
+    if (std::isnan(arrival[k]) && s.cel[k] > celmin && std::fabs(eta) > threshold) arrival[k] = t;
+  }
+}
+
 class BackendParity : public ::testing::TestWithParam<std::string> {
  protected:
   std::unique_ptr<Backend> candidate(const scarp::SweepGeometry& geo) {
@@ -74,7 +84,9 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
     }
   }
 
-  // Runs `steps` steps on the reference and the candidate from the same state and compares after every step.
+  // Runs `steps` steps on the reference and the candidate from the same state and compares after every step
+  // (the states every 10 steps; the first-arrival times, checked at every step, at the end, also against the
+  // host's rule in the double build).
   void compare_runs(const Grid& g, const State& start, double dt, double ground, double crough, int steps,
                     const std::vector<double>* west = nullptr, const std::vector<double>* east = nullptr,
                     const std::vector<double>* south = nullptr, const std::vector<double>* north = nullptr,
@@ -89,11 +101,20 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
     scarp::SweepForcing fx, fy;
     if (west) fx = {west->data(), east->data()};
     if (south) fy = {south->data(), north->data()};
+    const double threshold = 0.01;  // m
+    std::vector<double> arrival_host(g.size(), NAN);
+    host_arrival(arrival_host, start, geo.celmin(), threshold, 0.0);
+    for (auto* be : {ref.get(), cand.get()}) be->update_arrival(0.0, threshold);
     for (int s = 1; s <= steps; ++s) {
       for (auto* be : {ref.get(), cand.get()}) {
         be->sweep(Direction::x, fx);
         be->sweep(Direction::y, fy);
         be->update_max();
+        be->update_arrival(s * dt, threshold);
+      }
+      if (scarp::kRealIsDouble) {
+        ref->download(a);
+        host_arrival(arrival_host, a, geo.celmin(), threshold, s * dt);
       }
       if (s % 10 == 0 || s == steps) {
         ref->download(a);
@@ -102,6 +123,20 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
         if (::testing::Test::HasFatalFailure()) return;
       }
     }
+    std::vector<double> arrival_ref, arrival_cand;
+    ref->download_arrival(arrival_ref);
+    cand->download_arrival(arrival_cand);
+    const long k = first_bit_difference(arrival_ref, arrival_cand);
+    EXPECT_EQ(k, -1) << "arrival times differ first at " << where(g, k) << ": " << arrival_ref[k] << " vs "
+                     << arrival_cand[k];
+    if (scarp::kRealIsDouble) {
+      const long h = first_bit_difference(arrival_host, arrival_ref);
+      EXPECT_EQ(h, -1) << "arrival time differs from the host rule first at " << where(g, h) << ": "
+                       << arrival_host[h] << " vs " << arrival_ref[h];
+    }
+    const long arrived = std::count_if(arrival_ref.begin(), arrival_ref.end(), [](double v) { return !std::isnan(v); });
+    RecordProperty("arrived_nodes", static_cast<int>(arrived));
+    EXPECT_GT(arrived, 0) << "the wave should reach some node";
     // The run must have exercised the shoreline: some node changed wet/dry status.
     int changed = 0;
     for (size_t k = 0; k < g.size(); ++k) changed += (start.cel[k] > geo.celmin()) != (a.hmax[k] > geo.celmin());
