@@ -65,11 +65,15 @@ struct Capture : scarp::PassObserver {
 };
 
 // The first-arrival rule of docs/case-file.md ([output.maxima] arrival_threshold_m), written on the host from
-// the documentation: the reference for Backend::update_arrival. arrival: s, NaN where not arrived.
+// the documentation, in the kernels' precision (the host state holds scarp_real values exactly): the reference
+// for Backend::update_arrival. arrival: s, NaN where not arrived.
 void host_arrival(std::vector<double>& arrival, const State& s, double celmin, double threshold, double t) {
+  const scarp_real cm = static_cast<scarp_real>(celmin), th = static_cast<scarp_real>(threshold);
   for (size_t k = 0; k < arrival.size(); ++k) {
-    const double eta = (s.cel[k] * s.cel[k]) / SCARP_G - s.dep[k];
-    if (std::isnan(arrival[k]) && s.cel[k] > celmin && std::fabs(eta) > threshold) arrival[k] = t;
+    const scarp_real c = static_cast<scarp_real>(s.cel[k]);
+    const scarp_real eta = (c * c) / SCARP_G - static_cast<scarp_real>(s.dep[k]);
+    if (std::isnan(arrival[k]) && c > cm && std::fabs(eta) > th)
+      arrival[k] = static_cast<double>(static_cast<scarp_real>(t));
   }
 }
 
@@ -86,7 +90,7 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
 
   // Runs `steps` steps on the reference and the candidate from the same state and compares after every step
   // (the states every 10 steps; the first-arrival times, checked at every step, at the end, also against the
-  // host's rule in the double build).
+  // host's rule).
   void compare_runs(const Grid& g, const State& start, double dt, double ground, double crough, int steps,
                     const std::vector<double>* west = nullptr, const std::vector<double>* east = nullptr,
                     const std::vector<double>* south = nullptr, const std::vector<double>* north = nullptr,
@@ -112,10 +116,8 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
         be->update_max();
         be->update_arrival(s * dt, threshold);
       }
-      if (scarp::kRealIsDouble) {
-        ref->download(a);
-        host_arrival(arrival_host, a, geo.celmin(), threshold, s * dt);
-      }
+      ref->download(a);
+      host_arrival(arrival_host, a, geo.celmin(), threshold, s * dt);
       if (s % 10 == 0 || s == steps) {
         ref->download(a);
         cand->download(b);
@@ -129,11 +131,9 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
     const long k = first_bit_difference(arrival_ref, arrival_cand);
     EXPECT_EQ(k, -1) << "arrival times differ first at " << where(g, k) << ": " << arrival_ref[k] << " vs "
                      << arrival_cand[k];
-    if (scarp::kRealIsDouble) {
-      const long h = first_bit_difference(arrival_host, arrival_ref);
-      EXPECT_EQ(h, -1) << "arrival time differs from the host rule first at " << where(g, h) << ": "
-                       << arrival_host[h] << " vs " << arrival_ref[h];
-    }
+    const long h = first_bit_difference(arrival_host, arrival_ref);
+    EXPECT_EQ(h, -1) << "arrival time differs from the host rule first at " << where(g, h) << ": " << arrival_host[h]
+                     << " vs " << arrival_ref[h];
     const long arrived = std::count_if(arrival_ref.begin(), arrival_ref.end(), [](double v) { return !std::isnan(v); });
     RecordProperty("arrived_nodes", static_cast<int>(arrived));
     EXPECT_GT(arrived, 0) << "the wave should reach some node";

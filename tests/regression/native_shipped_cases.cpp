@@ -51,6 +51,42 @@ TEST_F(ShippedCases, Bp01DefaultCase) {
   EXPECT_TRUE(std::isnan(arrival[280]));  // never wet
 }
 
+// The first-arrival check on its cadence (arrival_every_steps = 3 of dt = 0.03 s): every arrival time is a check
+// time (a multiple of 0.09 s), at or after the node's arrival checked every step, and within one cadence of it
+// where the wave, once above the threshold, stays above it for 3 steps. Exercises the run's wiring of
+// Backend::update_arrival (the parity tests check the kernel itself).
+TEST_F(ShippedCases, Bp01ArrivalChecksOnTheirCadence) {
+  std::string text = slurp(kCases / "bp01.toml");
+  for (size_t k = text.find("\"../data/"); k != std::string::npos; k = text.find("\"../data/", k))
+    text.replace(k + 1, 7, std::string(SCARP_DATA_DIR) + "/");
+  write_text(dir_ / "every.toml", text);
+  const size_t at = text.find("arrival_threshold_m = 0.001");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "arrival_every_steps = 3\n");
+  write_text(dir_ / "third.toml", text);
+  ASSERT_EQ(run_scarp(dir_, "run --quiet --out every every.toml").exit_code, 0);
+  ASSERT_EQ(run_scarp(dir_, "run --quiet --out third third.toml").exit_code, 0);
+  const std::vector<double> a1 = read_all(dir_ / "every/beach_maxima.nc", "arrival_time");
+  const std::vector<double> a3 = read_all(dir_ / "third/beach_maxima.nc", "arrival_time");
+  ASSERT_EQ(a1.size(), a3.size());
+  int arrived = 0, within_one_cadence = 0;
+  for (size_t k = 0; k < a1.size(); ++k) {
+    if (std::isnan(a3[k])) continue;
+    ++arrived;
+#if defined(SCARP_REAL_FLOAT)
+    const double tolerance = 1e-4;  // the float build stores the times as float (docs/case-file.md)
+#else
+    const double tolerance = 1e-9;
+#endif
+    EXPECT_NEAR(a3[k] / 0.09, std::round(a3[k] / 0.09), tolerance) << "node " << k + 1 << ": " << a3[k];
+    ASSERT_FALSE(std::isnan(a1[k])) << "node " << k + 1;
+    EXPECT_GE(a3[k], a1[k] - tolerance) << "node " << k + 1;
+    within_one_cadence += a3[k] - a1[k] < 0.09 - tolerance;
+  }
+  EXPECT_GT(arrived, 50);
+  EXPECT_GT(within_one_cadence, arrived * 9 / 10);
+}
+
 TEST_F(ShippedCases, Bp04NonBreaking) {
   const Outcome o = run_case("bp04_nonbreaking");
   ASSERT_EQ(o.exit_code, 0) << o.err;
