@@ -33,6 +33,7 @@ using ByteView = Kokkos::View<unsigned char*>;
 struct KokkosBackend::Impl {
   RealView cel, xvel, yvel, dep, hmax, velmax;  // state, nx*ny
   RealView arrival;                             // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet)
+  RealView::HostMirror arrival_h;               // its host copy for download_arrival (the view itself on host spaces)
   RealView fc, fu, fv;                          // post-front scratch, grid layout
   ByteView flg, line_wet;                       // per-node flags; per-line "has a wet node"
   RealView s1, s2, zeta, zeros;                 // metrics (as SweepGeometry); zeros: x-sweep curvature
@@ -87,6 +88,7 @@ KokkosBackend::KokkosBackend(const SweepGeometry& geometry) : impl_(std::make_un
   m.line_wet = ByteView("line_wet", longest);
   m.arrival = RealView("arrival", n);
   Kokkos::deep_copy(m.arrival, SCARP_NOT_ARRIVED);
+  m.arrival_h = Kokkos::create_mirror_view(m.arrival);
   m.s1 = view_of("s1", geo_.s1);
   m.s2 = view_of("s2", geo_.s2);
   m.zeta = view_of("zeta", geo_.zeta);
@@ -262,9 +264,9 @@ void KokkosBackend::update_arrival(double t, double threshold_m) {
 }
 
 void KokkosBackend::download_arrival(std::vector<double>& arrival) {
-  auto h = Kokkos::create_mirror_view(impl_->arrival);
-  Kokkos::deep_copy(h, impl_->arrival);
-  arrival_to_host(h.data(), h.extent(0), arrival);
+  Impl& m = *impl_;
+  Kokkos::deep_copy(m.arrival_h, m.arrival);
+  arrival_to_host(m.arrival_h.data(), m.arrival_h.extent(0), arrival);
 }
 
 }  // namespace scarp
