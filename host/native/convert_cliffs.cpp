@@ -180,6 +180,11 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
     }
     if (g.params.freeze_flag == 0)
       g.notes += "# (Cliffs' freeze flag 0, stop when the feed ends: a nested grid runs to the end of the run)\n";
+    const long feed_every = grids[static_cast<size_t>(g.parent)].params.bndout;
+    if (feed_every != 1)  // the case feeds after every parent step; Cliffs interpolates between sparser records
+      g.notes += fmt::format("# feed: Cliffs' parent writes it every {} of its steps; here it comes after every "
+                             "parent step (the numbers differ from Cliffs')\n",
+                             feed_every);
   }
   return grids;
 }

@@ -370,6 +370,16 @@ TEST_F(NativeNestingErrors, ConvertedNestGetsDividingTimeSteps) {
   const std::string third = slurp(dir_ / "conv.toml");
   EXPECT_NE(third.find("# time step: Cliffs' 0.3333 s, taken as the parent's 1 s / 3\n"), std::string::npos) << third;
   EXPECT_NE(third.find("time_step_s = 0.3333333333333333\n"), std::string::npos) << third;
+  EXPECT_EQ(third.find("# feed:"), std::string::npos) << third;
+  // A parent feeding its child every 4 steps (bndout): the case feeds every step, and says so.
+  std::string sparse = cliffs_params("parent.nc", "child.nc", 1.0, 10, 1, 1, {});
+  const size_t bnd = sparse.find("\n100000\n1\n1\n1\n100000\n");  // seaout, lonsub, latsub, bndout, maxout
+  ASSERT_NE(bnd, std::string::npos);
+  sparse.replace(bnd + 12, 1, "4");
+  write_text(dir_ / "parent_params.txt", sparse);
+  c = run_scarp(dir_, "convert-cliffs -o conv.toml --child child_params.txt conv/P ./ 0 hump parent_params.txt");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(slurp(dir_ / "conv.toml").find("# feed: Cliffs' parent writes it every 4 of its steps"), std::string::npos);
 }
 
 // The errors of converting a nest: one line naming the parameter file, exit status 1, no case file.
