@@ -51,6 +51,7 @@ add_library(scarp_core STATIC
   backends/openmp/openmp_backend.cpp
   host/netcdf.cpp
   host/grid.cpp
+  host/cliffs_tan.cpp
   host/cliffs_params.cpp
   host/cliffs_inputs.cpp
   host/cliffs_outputs.cpp
@@ -61,6 +62,14 @@ add_library(scarp_core STATIC
   host/nesting.cpp
 )
 target_include_directories(scarp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# glibc's vector math library: the original Cliffs computes its latitude tangents with it (host/cliffs_tan.hpp).
+find_library(SCARP_LIBMVEC mvec)
+if(SCARP_LIBMVEC AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_link_libraries(scarp_core PUBLIC ${SCARP_LIBMVEC})
+  target_compile_definitions(scarp_core PRIVATE SCARP_HAVE_LIBMVEC=1)
+else()
+  message(WARNING "scarp: libmvec not found: geographic grids use the scalar tan and may differ from Cliffs in the last bits")
+endif()
 target_link_libraries(scarp_core PUBLIC scarp_flags OpenMP::OpenMP_CXX PkgConfig::NETCDF fmt::fmt CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_definitions(scarp_core PUBLIC SCARP_VERSION="${PROJECT_VERSION}"
   SCARP_BUILD_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} -ffp-contract=off"

@@ -23,6 +23,7 @@ struct CommonOptions {
   std::string backend = "openmp";  // --backend, or the SCARP_BACKEND environment variable
   BackendOptions backend_options;  // --device (OpenCL), or SCARP_OPENCL_DEVICE
   std::string dump_dir;            // --dump-dir: every field after every pass, for tracing divergences
+  std::string dump_steps;          // --dump-steps FIRST:LAST: only these time steps are dumped
   bool quiet = false;              // --quiet: no progress line
   bool profile = false;            // --profile: per-phase timer table at the end
 };

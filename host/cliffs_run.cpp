@@ -79,7 +79,8 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   Solver solver(grid, P.dt, P.ground, P.crough, opt.backend, opt.backend_options);
   std::unique_ptr<PassDumper> dumper;
   if (!opt.dump_dir.empty()) {
-    dumper = std::make_unique<PassDumper>(opt.dump_dir, grid.nx, grid.ny);
+    const auto [first, last] = opt.dump_steps.empty() ? std::pair<long, long>{1, -1} : parse_dump_steps(opt.dump_steps);
+    dumper = std::make_unique<PassDumper>(opt.dump_dir, grid.nx, grid.ny, first, last);
     solver.backend().set_pass_observer(dumper.get());
   }
   const double celmin = solver.celmin();

@@ -14,6 +14,7 @@ struct CliffsRunOptions {
   std::string backend = "openmp";
   BackendOptions backend_options;  // OpenCL device choice
   std::string dump_dir;            // if set: every field after every pass is written there (pass_dump.hpp)
+  std::string dump_steps;          // "FIRST:LAST": only these time steps are dumped ("" = all)
   bool quiet = false;              // no progress line
   bool profile = false;            // time every phase of the time loop and print the table
 };

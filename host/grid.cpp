@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "../kernels/portable.h"
+#include "cliffs_tan.hpp"
 #include "netcdf.hpp"
 
 namespace scarp {
@@ -113,7 +114,10 @@ SweepGeometry make_geometry(const Grid& g, double dt, double ground, double crou
     s.zeta.assign(static_cast<size_t>(g.ny), 0.0);
     if (g.spherical) {
       const double f = 0.125 / R;
-      for (int j = 0; j < g.ny; ++j) s.zeta[j] = f * std::tan((pi / 180.0) * g.y[j]);
+      std::vector<double> phi(static_cast<size_t>(g.ny));
+      for (int j = 0; j < g.ny; ++j) phi[j] = (pi / 180.0) * g.y[j];
+      const std::vector<double> tan_phi = cliffs_loop_tan(phi);  // Cliffs' vectorised tan (cliffs_tan.hpp)
+      for (int j = 0; j < g.ny; ++j) s.zeta[j] = f * tan_phi[j];
     }
     if (g.zeta_override) s.zeta = *g.zeta_override;
   }

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
   auto* cliffs = app.add_subcommand("cliffs", "Run a case with Cliffs' own arguments, parameter file and file layout");
   add_common_options(cliffs, common);
   cliffs->add_option("--dump-dir", common.dump_dir, "write every field after every pass to this directory (slow)");
+  cliffs->add_option("--dump-steps", common.dump_steps, "with --dump-dir: only time steps FIRST:LAST (1-based)");
   cliffs->add_option("args", cliffs_args, "OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]")
       ->required();
   cliffs->positionals_at_end();
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
     o.backend = common.backend;
     o.backend_options = common.backend_options;
     o.dump_dir = common.dump_dir;
+    o.dump_steps = common.dump_steps;
     o.quiet = common.quiet;
     o.profile = common.profile;
     auto s = run_cliffs(o);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -16,14 +17,18 @@ namespace fs = std::filesystem;
 
 namespace scarp {
 
-PassDumper::PassDumper(const std::string& dir, int nx, int ny) : dir_(dir), nx_(nx), ny_(ny) {
+PassDumper::PassDumper(const std::string& dir, int nx, int ny, long first_step, long last_step)
+    : dir_(dir), nx_(nx), ny_(ny), first_step_(first_step), last_step_(last_step) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error(dir + ": cannot create the dump directory: " + ec.message());
 }
 
 void PassDumper::pass(Direction dir, const char* pass, const PassFields& f) {
-  const std::string path = fmt::format("{}/{:06d}_{}_{}.bin", dir_, seq_++, dir == Direction::x ? "x" : "y", pass);
+  const long seq = seq_++, step = step_;
+  if (std::strcmp(pass, "max") == 0) ++step_;  // the last pass of a time step
+  if (step < first_step_ || (last_step_ >= 0 && step > last_step_)) return;
+  const std::string path = fmt::format("{}/{:06d}_{}_{}.bin", dir_, seq, dir == Direction::x ? "x" : "y", pass);
   std::ofstream out(path, std::ios::binary);
   if (!out) throw Error(path + ": cannot write the pass dump");
   const int64_t head[3] = {nx_, ny_, static_cast<int64_t>(f.line_wet.size())};
@@ -73,6 +78,16 @@ std::vector<std::string> dump_files(const std::string& dir) {
 }
 
 }  // namespace
+
+std::pair<long, long> parse_dump_steps(const std::string& text) {
+  long a = 0, b = 0;
+  char extra = 0;
+  const int n = std::sscanf(text.c_str(), "%ld:%ld%c", &a, &b, &extra);
+  if (n == 1 && text.find(':') == std::string::npos) b = a;
+  else if (n != 2) a = 0;
+  if (a < 1 || b < a) throw Error("--dump-steps '" + text + "': expected FIRST:LAST, time steps 1 <= FIRST <= LAST");
+  return {a, b};
+}
 
 std::string first_dump_difference(const std::string& dir_a, const std::string& dir_b) {
   const auto a = dump_files(dir_a), b = dump_files(dir_b);
