@@ -18,6 +18,7 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
     Node& n = nodes_[g];
     n.setup = std::move(grids[g]);
     const GridSetup& s = n.setup;
+    if (!(s.dt > 0)) throw Error(fmt::format("grid '{}': its time step must be > 0, found {} s", s.name, s.dt));
     if (g > 0) {
       if (s.parent < 0 || static_cast<size_t>(s.parent) >= g)
         throw Error("grid '" + s.name + "': its parent must be listed before it");
@@ -27,11 +28,6 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
       if (s.grid.spherical != p.setup.grid.spherical)
         throw Error("grid '" + s.name + "': a child must use the coordinates of its parent (metres in metres, "
                     "degrees in degrees)");
-      const double r = p.setup.dt / s.dt;
-      n.ratio = static_cast<int>(std::lround(r));
-      if (!(s.dt > 0) || n.ratio < 1 || std::fabs(r - n.ratio) > 1e-9 * r)
-        throw Error(fmt::format("grid '{}': its time step {} s does not divide its parent's {} s", s.name, s.dt,
-                                p.setup.dt));
       // Throws if the child is not inside its parent. The arrival test uses the parent's threshold and h_min, as
       // a Cliffs parent run writing the child's feed files does.
       n.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, p.setup.cuke, p.setup.ground);
@@ -50,7 +46,7 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
 
 void NestTree::start() {
   Node& root = nodes_[0];
-  root.t = t_start_;
+  root.t = root.t_start = t_start_;
   root.solver->set_state(root.setup.initial_state(root.t));
   root.started = true;
   if (hook_) hook_(0, 0, root.t);
@@ -79,7 +75,7 @@ void NestTree::advance_child(int c) {
   Node& ch = nodes_[static_cast<size_t>(c)];
   if (!ch.started) {
     if (!ch.input->started()) return;
-    ch.t = ch.input->start_time();
+    ch.t = ch.t_start = ch.input->start_time();
     ch.solver->set_state(ch.setup.initial_state(ch.t));
     ch.started = true;
     if (hook_) hook_(c, 0, ch.t);

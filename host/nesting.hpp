@@ -3,9 +3,12 @@
 // Each time a grid completes a step (and once at its start time), every child of it runs the §10.1 arrival
 // test on the parent's state; once the wave has arrived, the child receives the parent's values interpolated
 // onto its four boundary sides, as one more record of its in-memory boundary input. A child starts at the first
-// record whose max |eta| reaches its still-sea threshold, and then takes its own (smaller) steps as far as the
-// records reach, with the forcing interpolated linearly in time between records (§5.3). This is exactly what
-// Cliffs' two-stage workflow does with feed files written every parent step: the numbers are the same.
+// record whose max |eta| reaches its still-sea threshold, and then takes its own steps as far as the records
+// reach, with the forcing interpolated linearly in time between records (§5.3). This is exactly what Cliffs'
+// two-stage workflow does with feed files written every parent step: the numbers are the same. As in Cliffs, a
+// child's time step need not divide its parent's: a child takes whatever number of steps the records allow after
+// each parent step (none, one or several). A child steps only to times before its parent's latest record, so it
+// runs behind its parent by up to one of its own steps.
 #pragma once
 
 #include <functional>
@@ -28,7 +31,7 @@ class NestTree {
     std::string name;                 // for messages and output names
     Grid grid;                        // coordinates and (final) depth
     int parent = -1;                  // index of the parent grid in the list, -1 for the root
-    double dt = 0;                    // time step, s; a child's must divide its parent's
+    double dt = 0;                    // time step, s (> 0; a child's need not divide its parent's)
     double ground = 0;                // h_min, m
     double crough = 0;                // n^2
     // Still-sea threshold, m: the start of this grid's boundary input, and (as Cliffs' parent `cuke`) the arrival
@@ -52,10 +55,9 @@ class NestTree {
   const Grid& grid(int g) const { return nodes_[static_cast<size_t>(g)].setup.grid; }
   bool started(int g) const { return nodes_[static_cast<size_t>(g)].started; }
   double time(int g) const { return nodes_[static_cast<size_t>(g)].t; }
+  double start_time(int g) const { return nodes_[static_cast<size_t>(g)].t_start; }
   long steps(int g) const { return nodes_[static_cast<size_t>(g)].steps; }
   Solver& solver(int g) { return *nodes_[static_cast<size_t>(g)].solver; }
-  // Substeps of grid g per step of its parent.
-  int ratio(int g) const { return nodes_[static_cast<size_t>(g)].ratio; }
   int parent(int g) const { return nodes_[static_cast<size_t>(g)].setup.parent; }
   // Wall-clock seconds grid g has spent in its steps (forcing and sweeps), s.
   double step_seconds(int g) const { return nodes_[static_cast<size_t>(g)].step_seconds; }
@@ -79,8 +81,8 @@ class NestTree {
     std::unique_ptr<ChildFeed> feed;             // parent grid -> this grid's boundary (children only)
     std::shared_ptr<BoundaryInput> input;        // file input (root) or in-memory records (children)
     std::vector<int> children;
-    int ratio = 1;
     bool started = false;
+    double t_start = 0;  // the start time: the run's (root), the start record's (children)
     double t = 0;
     long steps = 0;
     double step_seconds = 0;

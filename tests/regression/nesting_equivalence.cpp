@@ -1,7 +1,9 @@
 // Nested grids in one process (NestTree) give the same numbers, bit for bit, as Cliffs' two-stage workflow:
 // a `scarp cliffs` parent run writing feed files for its child every step, then a `scarp cliffs` child run
-// reading them as boundary input (numerics.md §10, §15). The child here is refined 2x in space and time and
-// its nodes do not align with the parent's, so the space and time interpolation are both exercised.
+// reading them as boundary input (numerics.md §10, §15). The child here is refined 2x in space and its nodes do
+// not align with the parent's, so the space and time interpolation are both exercised; its time step is half the
+// parent's, or (as Cliffs allows) one that does not divide it: 0.3 s and 0.375 s under 1 s, and even 1.5 s (the
+// child then takes no step after some parent steps).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,7 +49,11 @@ void write_params(const std::string& path, const std::string& grid, const std::s
   }
 }
 
-TEST(Nesting, OneProcessTreeEqualsCliffsTwoStageBitForBit) {
+// The child's time step, s (the parent's is 1 s).
+class ChildTimeStep : public ::testing::TestWithParam<double> {};
+
+TEST_P(ChildTimeStep, OneProcessTreeEqualsCliffsTwoStageBitForBit) {
+  const double child_dt = GetParam();
   TempDir dir("nest");
   const auto xp = scarp_test::linspace(0, 100, 61), yp = scarp_test::linspace(0, 100, 51);
   const auto xc = scarp_test::linspace(1050, 50, 31), yc = scarp_test::linspace(1030, 50, 25);
@@ -63,7 +69,7 @@ TEST(Nesting, OneProcessTreeEqualsCliffsTwoStageBitForBit) {
     for (int i = 1; i <= 31; ++i) gauges.emplace_back(i, j);
   const long parent_steps = 320;
   write_params(dir / "parent_params.txt", "parent.nc", "child.nc", 1.0, parent_steps, 1, {});
-  write_params(dir / "child_params.txt", "child.nc", "", 0.5, 100000, 0, gauges);
+  write_params(dir / "child_params.txt", "child.nc", "", child_dt, 100000, 0, gauges);
   std::filesystem::create_directories(dir.path / "out");
 
   // Two-stage Cliffs workflow.
@@ -104,7 +110,7 @@ TEST(Nesting, OneProcessTreeEqualsCliffsTwoStageBitForBit) {
   setups[1].name = "child";
   setups[1].grid = child;
   setups[1].parent = 0;
-  setups[1].dt = 0.5;
+  setups[1].dt = child_dt;
   setups[1].initial_state = [&](double) {
     scarp::State s;
     s.resize(child.size());
@@ -113,7 +119,6 @@ TEST(Nesting, OneProcessTreeEqualsCliffsTwoStageBitForBit) {
     return s;
   };
   scarp::NestTree tree(setups, 0.0);
-  EXPECT_EQ(tree.ratio(1), 2);
   std::vector<double> t_rec, eta_rec, u_rec, v_rec;
   tree.set_step_hook([&](int g, long, double t) {
     if (g != 1) return;
@@ -149,11 +154,16 @@ TEST(Nesting, OneProcessTreeEqualsCliffsTwoStageBitForBit) {
   EXPECT_GT(peak, 0.05);
   EXPECT_LT(peak, 2.0);  // a 1 m hump: anything larger is an instability
   EXPECT_GT(wet_changes, 0);
-  std::cout << "child: " << g_time.size() << " records from t = " << g_time.front() << " to " << g_time.back()
-            << " s, peak eta at gauges " << peak << " m, " << wet_changes << " wet/dry changes at gauges\n";
+  std::cout << "child dt " << child_dt << " s: " << g_time.size() << " records from t = " << g_time.front()
+            << " to " << g_time.back() << " s, peak eta at gauges " << peak << " m, " << wet_changes
+            << " wet/dry changes at gauges\n";
 }
 
-TEST(Nesting, RejectsAChildOutsideItsParentAndABadTimeStep) {
+INSTANTIATE_TEST_SUITE_P(Nesting, ChildTimeStep, ::testing::Values(0.5, 0.3, 0.375, 1.5));
+
+// A child outside its parent and a time step that is not > 0 are errors; any positive step is not (Cliffs'
+// steps need not divide their parents').
+TEST(Nesting, RejectsAChildOutsideItsParentOrAStepNotAboveZero) {
   scarp::Grid a, b;
   a.nx = a.ny = 10;
   a.x = scarp_test::linspace(0, 1, 10);
@@ -172,13 +182,18 @@ TEST(Nesting, RejectsAChildOutsideItsParentAndABadTimeStep) {
   s[1].name = "outside";
   EXPECT_THROW(scarp::NestTree(s, 0.0), scarp::Error);
   s[1].grid = a;
-  s[1].dt = 0.3;
-  s[1].name = "bad_dt";
+  s[1].name = "inside";
+  for (double dt : {0.3, 1.5}) {
+    s[1].dt = dt;
+    EXPECT_NO_THROW(scarp::NestTree(s, 0.0)) << dt;
+  }
+  s[1].dt = 0;
+  s[1].name = "no_dt";
   try {
     scarp::NestTree t(s, 0.0);
-    FAIL() << "a time step of 0.3 s does not divide 1 s";
+    FAIL() << "a time step of 0 s";
   } catch (const scarp::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("does not divide"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("grid 'no_dt': its time step must be > 0"), std::string::npos) << e.what();
   }
 }
 
