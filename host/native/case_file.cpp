@@ -130,8 +130,7 @@ std::string grid_names(const std::vector<GridSpec>& grids) {
 }
 
 // Puts c.grids in tree order (the root first, then every grid after its parent, otherwise in the file's order)
-// and resolves parent_index and the step ratios. Errors: no root or two roots, an unknown parent, a cycle, a
-// time step that does not divide the parent's.
+// and resolves parent_index and the step ratios. Errors: no root or two roots, an unknown parent, a cycle.
 void resolve_nest_tree(Case& c) {
   std::vector<GridSpec> in = std::move(c.grids), out;
   const GridSpec* root = nullptr;
@@ -182,15 +181,8 @@ void resolve_nest_tree(Case& c) {
   for (auto& g : out) {
     if (g.parent_index < 0) continue;
     const GridSpec& p = out[static_cast<size_t>(g.parent_index)];
-    const double r = p.time_step_s / g.time_step_s;  // the test of NestTree
-    const long n = std::lround(r);
-    if (n < 1 || std::fabs(r - static_cast<double>(n)) > 1e-9 * r)
-      fail_at(c, g.key + ".time_step_s",
-              fmt::format("= {} s does not divide the time step of its parent \"{}\" ({} s): a nested grid takes a "
-                          "whole number of steps per parent step",
-                          g.time_step_s, p.name, p.time_step_s));
-    g.steps_per_parent_step = n;
-    g.steps_per_root_step = p.steps_per_root_step * n;
+    g.steps_per_parent_step = p.time_step_s / g.time_step_s;  // any ratio: as Cliffs, no step need divide
+    g.steps_per_root_step = out.front().time_step_s / g.time_step_s;
   }
   c.grids = std::move(out);
 }

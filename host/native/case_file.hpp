@@ -40,15 +40,15 @@ struct GridSpec {
   std::string name;                         // used in output file names; default: the grid file's stem
   std::string file;                         // NetCDF grid file, resolved
   std::string parent;                       // the parent grid's name; "" for the root grid
-  double time_step_s = 0;                   // time step, s (> 0); a nested grid's divides its parent's
+  double time_step_s = 0;                   // time step, s (> 0); a nested grid's need not divide its parent's
   // Per-grid overrides of [physics] as given (unset: the [physics] value), and the values that apply.
   std::optional<double> min_flow_depth_m, manning_n_squared, still_sea_threshold_m;
   GridPhysics physics;
   // The nest tree, resolved by read_case: Case::grids is in tree order (the root first, every parent before
   // its children).
   int parent_index = -1;                    // index of the parent in Case::grids; -1 for the root
-  long steps_per_parent_step = 1;           // parent time step / time step (1 for the root)
-  long steps_per_root_step = 1;             // root time step / time step: output cadences are multiplied by it
+  double steps_per_parent_step = 1;         // parent time step / time step (1 for the root; not always whole)
+  double steps_per_root_step = 1;           // root time step / time step (not always whole)
   std::string coordinates;                  // "cartesian", "spherical", or "" = from the x coordinate's units
   std::string depth_variable;               // "" = found by standard_name, then by name
   std::string depth_positive;               // "down" (depth), "up" (elevation), or "" = from the variable
@@ -67,8 +67,8 @@ struct GaugeSpec {
   int grid_index = 0;          // that grid's index in Case::grids (resolved by read_case)
 };
 
-// The cadences are in steps of the root grid; a nested grid's are N times its steps_per_root_step, the same
-// simulated interval.
+// The cadences are in steps of the root grid: N root steps are an interval of N x the root's time step seconds,
+// the same for every grid (native_run.cpp, Cadence; docs/case-file.md, [output]).
 struct OutputSpec {
   std::string directory;                     // resolved; "" = "<case file stem>-output" in the current directory
   long frames_every_steps = 0;               // sea-state frames: at the start and every N steps

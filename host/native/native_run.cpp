@@ -200,6 +200,12 @@ RunInputs read_inputs(const RunOptions& opt) {
   return in;
 }
 
+// A ratio of time steps for the log: "4", or "3.33333" when it is not whole.
+std::string ratio_text(double r) {
+  const double whole = std::round(r);
+  return std::fabs(r - whole) <= 1e-9 * r ? fmt::format("{}", static_cast<long>(whole)) : fmt::format("{:.6g}", r);
+}
+
 // The log's account of one grid: what was read, how, and how it runs.
 void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const SweepGeometry& geometry) {
   const GridSpec& spec = *g.spec;
@@ -212,7 +218,7 @@ void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const Sweep
                      r.depth_is_elevation ? ", an elevation: negated" : "", r.x_variable, r.y_variable);
   if (spec.parent_index >= 0)
     log << fmt::format("  nested in '{}': {} steps per parent step, {} per root step\n", spec.parent,
-                       spec.steps_per_parent_step, spec.steps_per_root_step);
+                       ratio_text(spec.steps_per_parent_step), ratio_text(spec.steps_per_root_step));
   const auto [s1lo, s1hi] = value_range(geometry.s1);
   const auto [s2lo, s2hi] = value_range(geometry.s2);
   const auto [dlo, dhi] = value_range(grid.dep);
@@ -227,12 +233,13 @@ void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const Sweep
   for (const auto& n : g.gauges)
     log << fmt::format("  gauge '{}' at node ({}, {}): x = {}, y = {}, depth {} m\n", n.name, n.i + 1, n.j + 1,
                        grid.x[static_cast<size_t>(n.i)], grid.y[static_cast<size_t>(n.j)], grid.dep[grid.at(n.i, n.j)]);
-  const long r_root = spec.steps_per_root_step;
+  // The cadences: intervals of simulated time, the same on every grid.
   const OutputSpec& o = c.output;
-  log << fmt::format("  frames every {} steps ({}), maxima every {} steps, gauges every {} steps, arrival checked every "
-                     "{} steps\n",
-                     o.frames_every_steps * r_root, fmt::join(g.frame_variables, ", "), o.maxima_every_steps * r_root,
-                     o.gauges_every_steps * r_root, o.arrival_every_steps * r_root);
+  const double dt_root = c.grids.front().time_step_s;
+  auto every = [&](long root_steps) { return fmt::format("{} s", static_cast<double>(root_steps) * dt_root); };
+  log << fmt::format("  frames every {} ({}), maxima every {}, gauges every {}, arrival checked every {}\n",
+                     every(o.frames_every_steps), fmt::join(g.frame_variables, ", "), every(o.maxima_every_steps),
+                     every(o.gauges_every_steps), every(o.arrival_every_steps));
 }
 
 // The log's account of the inputs.
@@ -323,17 +330,42 @@ std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
   }
 }
 
+// One output cadence of a grid: an interval of simulated time, N root steps being N x the root's time step
+// seconds, the same on every grid whatever its time step (docs/case-file.md, [output]). A record is due at the
+// grid's start and after the first of its steps whose time since the run's start reaches each next multiple of
+// the interval; a tolerance of 1e-9 intervals makes 59.99999999 s count as 60. With a whole number of steps per
+// root step this is every N x (steps per root step) of the grid's steps, counted from the run's start.
+class Cadence {
+ public:
+  explicit Cadence(double interval_s = 1) : interval_s_(interval_s) {}
+  // The grid starts `elapsed_s` after the run's start: its start record stands for the multiples reached by then.
+  void start(double elapsed_s) { next_ = multiples(elapsed_s) + 1; }
+  // After a step that ends `elapsed_s` after the run's start: whether a record is due (and if so, the next one).
+  bool due(double elapsed_s) {
+    const long reached = multiples(elapsed_s);
+    if (reached < next_) return false;
+    next_ = reached + 1;
+    return true;
+  }
+
+ private:
+  long multiples(double elapsed_s) const { return static_cast<long>(std::floor(elapsed_s / interval_s_ + 1e-9)); }
+  double interval_s_;
+  long next_ = 1;  // the multiple of the interval the next record waits for
+};
+
 // The outputs of one grid and what they track.
 struct GridOutputs {
   std::unique_ptr<FramesWriter> frames;
   std::unique_ptr<MaximaWriter> maxima;
   std::unique_ptr<GaugesWriter> gauges;  // null: no gauge in this grid
   std::vector<double> arrival_s;  // host copy of the backend's first-arrival times, s (NaN: not arrived)
-  // Cadences in this grid's steps: the case's (in root steps) times its steps per root step.
-  long frames_every = 1, maxima_every = 1, gauges_every = 1, arrival_every = 1;
-  // This grid's steps from the run's start to its own start: output times are the same on every grid because
-  // the cadences count steps from the run's start.
-  long step_offset = 0;
+  Cadence frames_due, maxima_due, gauges_due, arrival_due;
+  double dt = 0;  // the grid's time step, s
+  // Seconds from the run's start to this grid's start. Counted, as the parent's start plus its steps times its
+  // time step, rather than read from the accumulated clock, so that a long run's cadences do not drift.
+  double start_s = 0;
+  double elapsed_s(long step) const { return start_s + static_cast<double>(step) * dt; }
   double volume_start = 0;
 };
 
@@ -379,11 +411,12 @@ RunSummary run_case(const RunOptions& opt) {
       o.maxima = std::make_unique<MaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
       if (!gi.gauges.empty())
         o.gauges = std::make_unique<GaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
-      const long r = gi.spec->steps_per_root_step;
-      o.frames_every = c.output.frames_every_steps * r;
-      o.maxima_every = c.output.maxima_every_steps * r;
-      o.gauges_every = c.output.gauges_every_steps * r;
-      o.arrival_every = c.output.arrival_every_steps * r;
+      const double dt_root = c.grids.front().time_step_s;
+      o.frames_due = Cadence(static_cast<double>(c.output.frames_every_steps) * dt_root);
+      o.maxima_due = Cadence(static_cast<double>(c.output.maxima_every_steps) * dt_root);
+      o.gauges_due = Cadence(static_cast<double>(c.output.gauges_every_steps) * dt_root);
+      o.arrival_due = Cadence(static_cast<double>(c.output.arrival_every_steps) * dt_root);
+      o.dt = gi.spec->time_step_s;
     }
 
     auto write_frame = [&](int g, double t) {  // a frame, its mass balance in the file and the log, a finiteness check
@@ -412,29 +445,32 @@ RunSummary run_case(const RunOptions& opt) {
       const double celmin = tree.solver(g).celmin();
       Backend& backend = tree.solver(g).backend();
       const double arrival_threshold = c.output.arrival_threshold_m;
-      if (step > 0) {  // the arrival check runs on the backend; the state is fetched only when an output is due
-        const long n = o.step_offset + step;  // steps since the run's start
-        if (n % o.arrival_every == 0) backend.update_arrival(t, arrival_threshold);
-        if (n % o.frames_every != 0 && !(o.gauges && n % o.gauges_every == 0) && n % o.maxima_every != 0) return;
-      }
-      const State& now = tree.solver(g).state();
       if (step == 0) {
-        if (tree.parent(g) >= 0) {
-          // A nested grid starts at a step of its parent (its boundary input's start record), a whole number of
-          // its own steps after the run's start.
-          o.step_offset = std::lround((t - in.t0) / in.grids[static_cast<size_t>(g)].spec->time_step_s);
+        if (const int p = tree.parent(g); p >= 0) {
+          // A nested grid starts at a step of its parent (its boundary input's start record), whose number the
+          // clocks give to within far less than a step.
+          const GridOutputs& po = out[static_cast<size_t>(p)];
+          o.start_s = po.elapsed_s(std::lround((t - tree.start_time(p)) / po.dt));
           log << fmt::format("grid '{}' starts at t = {} s: the wave reached it\n", tree.name(g), t);
         }
+        for (Cadence* k : {&o.frames_due, &o.maxima_due, &o.gauges_due, &o.arrival_due}) k->start(o.start_s);
+        const State& now = tree.solver(g).state();
         o.volume_start = water_volume(tree.grid(g), now, celmin);
         write_frame(g, t);
         if (o.gauges) o.gauges->write(t, now, celmin);
         backend.update_arrival(t, arrival_threshold);
         return;
       }
-      const long n = o.step_offset + step;  // steps since the run's start
-      if (n % o.frames_every == 0) write_frame(g, t);
-      if (o.gauges && n % o.gauges_every == 0) o.gauges->write(t, now, celmin);
-      if (n % o.maxima_every == 0) {
+      // The arrival check runs on the backend; the state is fetched only when an output is due.
+      const double elapsed = o.elapsed_s(step);
+      if (o.arrival_due.due(elapsed)) backend.update_arrival(t, arrival_threshold);
+      const bool frame = o.frames_due.due(elapsed), maxima = o.maxima_due.due(elapsed);
+      const bool gauges = o.gauges_due.due(elapsed) && o.gauges;
+      if (!frame && !gauges && !maxima) return;
+      const State& now = tree.solver(g).state();
+      if (frame) write_frame(g, t);
+      if (gauges) o.gauges->write(t, now, celmin);
+      if (maxima) {
         backend.download_arrival(o.arrival_s);
         o.maxima->write(now, celmin, o.arrival_s);
       }
@@ -477,7 +513,8 @@ RunSummary run_case(const RunOptions& opt) {
       sync(istep % c.output.maxima_every_steps == 0);
       double nodes = 0;  // node-steps per root step
       for (int g = 0; g < n_grids; ++g)
-        if (tree.started(g)) nodes += static_cast<double>(tree.grid(g).size()) * in.grids[static_cast<size_t>(g)].spec->steps_per_root_step;
+        if (tree.started(g))
+          nodes += static_cast<double>(tree.grid(g).size()) * in.grids[static_cast<size_t>(g)].spec->steps_per_root_step;
       progress.update(istep, tree.time(0), nodes);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
@@ -516,7 +553,7 @@ RunSummary run_case(const RunOptions& opt) {
         tree.solver(g).backend().download_arrival(o.arrival_s);
         o.maxima->write(now, celmin, o.arrival_s);
         s.t_end = tree.time(g);
-        s.t_start = s.t_end - s.steps * s.dt;
+        s.t_start = tree.start_time(g);
         s.volume_start = o.volume_start;
         s.volume_end = water_volume(grid, now, celmin);
         find_runup(grid, now, celmin, s);

@@ -302,11 +302,6 @@ TEST_F(NativeNestingErrors, ChildNotInsideItsParent) {
                      {"case.toml:", "'grid[2].parent' = \"parent\"", "grid \"far\"", "is not inside its parent"});
 }
 
-TEST_F(NativeNestingErrors, TimeStepThatDoesNotDivideTheParents) {
-  expect_clean_error(child("parent = \"parent\"\ntime_step_s = 0.3"),
-                     {"case.toml:", "'grid[2].time_step_s' = 0.3 s does not divide the time step of its parent"});
-}
-
 TEST_F(NativeNestingErrors, UnknownParent) {
   expect_clean_error(child("parent = \"mother\"\ntime_step_s = 0.5"),
                      {"'grid[2].parent' = \"mother\" names no grid (the grids are \"parent\", \"child\")"});
