@@ -65,16 +65,12 @@ std::string initial_field(const std::string& path, const std::string& relative_p
   return t + " }";
 }
 
-// Relative difference below which a time step written in a parameter file with a few digits counts as the n-th
-// part of its parent's (1.3333 s under 4 s, 0.1667 s under 0.5 s).
-constexpr double kPrintedPrecision = 1e-4;
-
-// One grid of the converted case: its parameter file, its name, its parent (-1: the root) and its time step.
+// One grid of the converted case: its parameter file (with Cliffs' time step, which the case keeps), its name
+// and its parent (-1: the root).
 struct ConvertedGrid {
   CliffsParams params;
   std::string name;
   int parent = -1;
-  double dt = 0;       // the case's time step: Cliffs' own, or the nearest one below it that divides the parent's
   std::string notes;   // comment lines for the grid's table (what differs from the Cliffs run)
 };
 
@@ -85,7 +81,7 @@ fs::path same_file_key(const std::string& path) { return fs::weakly_canonical(fs
 // grid's file that no parameter file lists, or that two list; a listed grid without a parameter file; two grids
 // of one name; a nested grid whose deformation flag differs from the root's (a case has one [initial]).
 std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector<std::string>& child_files) {
-  std::vector<ConvertedGrid> grids{{root, root.master_stem(), -1, root.dt, ""}};
+  std::vector<ConvertedGrid> grids{{root, root.master_stem(), -1, ""}};
   std::vector<ConvertedGrid> pending;
   for (const auto& f : child_files) {
     CliffsParams c = read_cliffs_params(f);
@@ -94,7 +90,7 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
         throw Error(f + ": given twice with --child");
     if (same_file_key(f) == same_file_key(root.file))
       throw Error(f + ": given with --child, but it is the root's parameter file (the last argument)");
-    pending.push_back({c, c.master_stem(), -1, 0, ""});
+    pending.push_back({c, c.master_stem(), -1, ""});
   }
   // Which parameter file lists which grid file: (listing grid's index in `all`, the listed file).
   auto listed_by = [](const CliffsParams& p) {
@@ -159,25 +155,10 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
       if (grids[a].name == grids[b].name)
         throw Error(grids[b].params.file + ": grid name \"" + grids[b].name + "\" (its file's stem) is also the name of " +
                     grids[a].params.file + "'s grid");
-  // Time steps: a nested grid takes a whole number of steps per parent step (numerics.md §15); Cliffs' own steps
-  // need not divide, so the step becomes the largest one at most Cliffs' that divides the parent's.
+  // What a nested grid's table says differs from Cliffs' run. Its time step is Cliffs' own: as in Cliffs, it need
+  // not divide its parent's (numerics.md §15).
   for (size_t k = 1; k < grids.size(); ++k) {
     ConvertedGrid& g = grids[k];
-    const double parent_dt = grids[static_cast<size_t>(g.parent)].dt;
-    const double r = parent_dt / g.params.dt;
-    const long n = std::lround(r);
-    if (n >= 1 && std::fabs(r - static_cast<double>(n)) <= 1e-9 * r) {
-      g.dt = g.params.dt;
-    } else if (n >= 1 && std::fabs(r - static_cast<double>(n)) <= kPrintedPrecision * r) {
-      // a step written with a few digits (1.3333 under 4 s): the n-th part of the parent's, exactly
-      g.dt = parent_dt / static_cast<double>(n);
-      g.notes += fmt::format("# time step: Cliffs' {} s, taken as the parent's {} s / {}\n", g.params.dt, parent_dt, n);
-    } else {
-      const long m = std::max(1L, static_cast<long>(std::ceil(r - 1e-9 * r)));
-      g.dt = parent_dt / static_cast<double>(m);
-      g.notes += fmt::format("# time step: Cliffs' {} s does not divide the parent's {} s; {} step{} per parent step\n",
-                             g.params.dt, parent_dt, m, m == 1 ? "" : "s");
-    }
     if (g.params.freeze_flag == 0)
       g.notes += "# (Cliffs' freeze flag 0, stop when the feed ends: a nested grid runs to the end of the run)\n";
     const long feed_every = grids[static_cast<size_t>(g.parent)].params.bndout;
@@ -202,7 +183,7 @@ std::string grid_table(const ConvertedGrid& g, const std::vector<ConvertedGrid>&
   std::string t = "[[grid]]\n" + g.notes + "name = " + quoted(g.name) + "\n";
   if (g.parent >= 0) t += "parent = " + quoted(grids[static_cast<size_t>(g.parent)].name) + "\n";
   t += "file = " + quoted(relative(grid_path)) + "\n";
-  t += fmt::format("time_step_s = {}\ncoordinates = {}\n", g.dt, quoted(P.spherical() ? "spherical" : "cartesian"));
+  t += fmt::format("time_step_s = {}\ncoordinates = {}\n", P.dt, quoted(P.spherical() ? "spherical" : "cartesian"));
   t += "x_variable = " + quoted(f.var_name(0)) + "\ny_variable = " + quoted(f.var_name(1)) + "\n";
   t += "depth_variable = " + quoted(f.var_name(2)) + "\ndepth_positive = \"down\"\n";
   if (f.nvars() > 3) t += "zeta_variable = " + quoted(f.var_name(f.nvars() - 1)) + "\n";
@@ -264,7 +245,8 @@ std::string convert_cliffs(const ConvertOptions& opt) {
     t += "# and its nested grids' runs (one case: the parents feed their children in memory, docs/case-file.md,\n"
          "# Nested grids), with the parameter files\n";
     for (size_t k = 1; k < grids.size(); ++k) t += "#   " + grids[k].params.file + "\n";
-    t += "# The nested grids' steps and cadences follow the root's: every grid writes its records at the same times.\n";
+    t += "# Every grid keeps Cliffs' time step; the cadences are the root's (in its steps), the same interval of\n"
+         "# simulated time on every grid.\n";
   }
   t += "# Every key is described in docs/case-file.md; paths are relative to this file.\n";
   t += "title = " + quoted(notes.empty() ? casetitle : casetitle + ": " + notes) + "\n\n";
@@ -319,7 +301,7 @@ std::string convert_cliffs(const ConvertOptions& opt) {
         first == &grids.front()
             ? P.gout
             : std::max(1L, std::lround(static_cast<double>(first->params.gout) * first->params.dt /
-                                       grids.front().dt));  // Cliffs' interval gout x dt, in root steps
+                                       P.dt));  // Cliffs' interval gout x dt, in root steps
     t += fmt::format("\n[output.gauges]\nevery_steps = {}\n", every);
   }
   for (const auto& g : grids)

@@ -4,6 +4,8 @@
 //     two-stage workflow (`scarp cliffs` for the parent writing the child's feed files, then `scarp cliffs` for
 //     the child reading them), in the child's gauges and both grids' maxima; so does the case that
 //     `scarp convert-cliffs --child` makes of the two parameter files.
+//   * Three levels with time steps that do not divide their parents' (1 s, 0.3 s, 0.2 s, as Cliffs allows): the
+//     converted case equals Cliffs' three-stage workflow, and the gauges follow the cadence rule.
 //   * Three levels (a grandchild): every grid writes its files, on cadences of the same simulated interval.
 //   * The errors of a nest tree: one line naming the case file and key, exit status 1, nothing written.
 #include <cstring>
@@ -201,6 +203,86 @@ TEST_F(TwoLevelNest, ConvertedTwoStageWorkflowEqualsItBitForBit) {
   expect_equal_to_two_stage(dir_ / "conv/P");
 }
 
+// Three levels whose time steps do not divide their parents' (as Cliffs allows, and as BP9's do): parent 1 s,
+// child 0.3 s, grandchild 0.2 s on the island (0.3 / 0.2 is not 1.5 in binary). Cliffs' three-stage workflow,
+// each grid recording its gauges every one of its steps, runs first into out/P_*, out/C_*, out/G_*.
+class NonDividingNest : public NativeNesting {
+ protected:
+  void SetUp() override {
+    NativeNesting::SetUp();
+    write_basin_grid(dir_ / "child.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
+    write_basin_grid(dir_ / "grandchild.nc", lattice(1212.5, 25, 41), lattice(1112.5, 25, 33));
+    for (int i = 1; i <= 31; ++i) child_gauges_.emplace_back(i, 13);      // a row across the child
+    for (int j = 1; j <= 33; ++j) grand_gauges_.emplace_back(31, j);      // a column over the island
+    write_text(dir_ / "parent_params.txt", cliffs_params("parent.nc", "child.nc", 1.0, kParentSteps, 1, 1, {}));
+    write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "grandchild.nc", 0.3, 100000, 0, 1, child_gauges_));
+    write_text(dir_ / "grandchild_params.txt", cliffs_params("grandchild.nc", "", 0.2, 100000, 0, 1, grand_gauges_));
+    fs::create_directories(dir_ / "out");
+    fs::copy_file(dir_ / "hump_h.nc", dir_ / "out/hump_h.nc");
+    for (const char* stage : {"out/P ./ 0 hump ./parent_params.txt", "out/C out/ P hump ./child_params.txt",
+                              "out/G out/ C hump ./grandchild_params.txt"}) {
+      Outcome o = run_scarp(dir_, std::string("cliffs --quiet ") + stage);
+      ASSERT_EQ(o.exit_code, 0) << stage << ": " << o.err;
+    }
+  }
+
+  // Expects the native gauges of a grid (`native`, stations in the order of `gauges`) to be, bit for bit, Cliffs'
+  // records (`cliffs`, one per step) of the same times, and to be the records the cadence rule picks: the grid's
+  // start, then its first step at or past each whole second (gauges every root step of 1 s).
+  void expect_gauges_equal(const fs::path& native, const fs::path& cliffs, size_t gauges) {
+    const std::vector<double> tc = read_all(cliffs, "time"), tn = read_all(native, "time");
+    std::vector<size_t> picked;  // the Cliffs record of each native one
+    for (size_t r = 0; r < tc.size(); ++r)
+      if (r == 0 || std::floor(tc[r] + 1e-9) > std::floor(tc[r - 1] + 1e-9)) picked.push_back(r);
+    ASSERT_GT(picked.size(), 100u);
+    ASSERT_EQ(tn.size(), picked.size()) << native;
+    for (size_t k = 0; k < picked.size(); ++k) ASSERT_EQ(tn[k], tc[picked[k]]) << native << " record " << k;
+    for (const auto& [cv, nv] : {std::pair<const char*, const char*>{"gage", "eta"}, {"u", "u"}, {"v", "v"}}) {
+      const std::vector<double> a = read_all(cliffs, cv);  // (time, gauge)
+      std::vector<double> b(tn.size() * gauges);           // the picked records as (gauge, time)
+      for (size_t k = 0; k < tn.size(); ++k)
+        for (size_t q = 0; q < gauges; ++q) b[q * tn.size() + k] = a[picked[k] * gauges + q];
+      EXPECT_EQ(differences(b, read_all(native, nv), std::string(cv) != "gage"), 0) << native << " " << nv;
+    }
+  }
+  static constexpr long kParentSteps = 320;
+  std::vector<std::pair<int, int>> child_gauges_, grand_gauges_;
+};
+
+// `scarp convert-cliffs --child` of the three parameter files keeps their time steps, and `scarp run` of the case
+// computes the three-stage workflow's numbers: every grid's maxima and the nested grids' gauges, bit for bit.
+TEST_F(NonDividingNest, ConvertedCaseEqualsCliffsWorkflowBitForBit) {
+  Outcome c = run_scarp(dir_, "convert-cliffs -o conv.toml --child ./grandchild_params.txt --child ./child_params.txt "
+                              "conv/P ./ 0 hump ./parent_params.txt");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const std::string text = slurp(dir_ / "conv.toml");
+  for (const char* w : {"time_step_s = 1\n", "time_step_s = 0.3\n", "time_step_s = 0.2\n",
+                        "[output.gauges]\nevery_steps = 1\n"})
+    EXPECT_NE(text.find(w), std::string::npos) << w << " not in\n" << text;
+  Outcome n = run_scarp(dir_, "run --quiet conv.toml");
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  const fs::path native = dir_ / "conv/P";
+  expect_gauges_equal(native / "child_gauges.nc", dir_ / "out/C_gages.nc", child_gauges_.size());
+  expect_gauges_equal(native / "grandchild_gauges.nc", dir_ / "out/G_gages.nc", grand_gauges_.size());
+  for (const auto& [cliffs, grid] : {std::pair<const char*, const char*>{"P", "parent"}, {"C", "child"},
+                                     {"G", "grandchild"}}) {
+    const fs::path nm = native / (std::string(grid) + "_maxima.nc");
+    const fs::path cm = dir_ / "out" / (std::string(cliffs) + "_maxwave.nc");
+    EXPECT_EQ(differences(read_all(cm, "MaxE"), read_all(nm, "max_elevation")), 0) << grid;
+    EXPECT_EQ(differences(read_all(cm, "MaxV"), read_all(nm, "max_speed")), 0) << grid;
+  }
+  // The wave reached the island, and the log gives the ratios of the steps.
+  const std::vector<double> eta = read_all(native / "grandchild_gauges.nc", "eta");
+  double peak = 0;
+  for (double e : eta) peak = std::isnan(e) ? peak : std::max(peak, e);
+  EXPECT_GT(peak, 0.05);
+  EXPECT_LT(peak, 2.0);
+  const std::string log = slurp(native / "log.txt");
+  for (const char* w : {"nested in 'parent': 3.33333 steps per parent step, 3.33333 per root step",
+                        "nested in 'child': 1.5 steps per parent step, 5 per root step"})
+    EXPECT_NE(log.find(w), std::string::npos) << w << " not in the log:\n" << log;
+}
+
 TEST_F(NativeNesting, ThreeLevelsWriteEveryGridsOutputsOnTheSameIntervals) {
   write_basin_grid(dir_ / "child.nc", lattice(1050, 50, 31), lattice(1030, 50, 25));
   write_basin_grid(dir_ / "grandchild.nc", lattice(1212.5, 25, 41), lattice(1112.5, 25, 33));
@@ -344,28 +426,27 @@ TEST_F(NativeNestingErrors, UnknownKeyAndBadOverrideInAGrid) {
                      {"'grid[2].min_flow_depth_m' (h_min) must be > 0, found 0"});
 }
 
-// Converting a nest: a child time step that does not divide its parent's becomes the largest one below it that
-// does (said in a comment), and the case runs.
-TEST_F(NativeNestingErrors, ConvertedNestGetsDividingTimeSteps) {
+// Converting a nest keeps Cliffs' time steps as they are, dividing their parents' or not (0.3 s, or 0.3333 s
+// under 1 s), and the case runs.
+TEST_F(NativeNestingErrors, ConvertedNestKeepsCliffsTimeSteps) {
   write_text(dir_ / "parent_params.txt", cliffs_params("parent.nc", "child.nc", 1.0, 10, 1, 1, {}));
-  write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.3, 100, 0, 1, {}));
-  Outcome c = run_scarp(dir_, "convert-cliffs -o conv.toml --child child_params.txt conv/P ./ 0 hump parent_params.txt");
-  ASSERT_EQ(c.exit_code, 0) << c.err;
-  const std::string text = slurp(dir_ / "conv.toml");
-  EXPECT_NE(text.find("# time step: Cliffs' 0.3 s does not divide the parent's 1 s; 4 steps per parent step\n"),
-            std::string::npos) << text;
-  EXPECT_NE(text.find("time_step_s = 0.25\n"), std::string::npos) << text;
-  Outcome n = run_scarp(dir_, "run --quiet conv.toml");
-  ASSERT_EQ(n.exit_code, 0) << n.err;
-  EXPECT_NE(n.out.find("dt = 0.25 s"), std::string::npos) << n.out;
-  // A step written with a few digits (0.3333 s under 1 s) is the parent's third, not a step of 0.25 s.
-  write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", 0.3333, 100, 0, 1, {}));
-  c = run_scarp(dir_, "convert-cliffs -o conv.toml --child child_params.txt conv/P ./ 0 hump parent_params.txt");
-  ASSERT_EQ(c.exit_code, 0) << c.err;
-  const std::string third = slurp(dir_ / "conv.toml");
-  EXPECT_NE(third.find("# time step: Cliffs' 0.3333 s, taken as the parent's 1 s / 3\n"), std::string::npos) << third;
-  EXPECT_NE(third.find("time_step_s = 0.3333333333333333\n"), std::string::npos) << third;
-  EXPECT_EQ(third.find("# feed:"), std::string::npos) << third;
+  Outcome c;
+  for (const auto& [dt, ratio] : {std::pair<std::string, std::string>{"0.3", "3.33333"}, {"0.3333", "3.0003"}}) {
+    write_text(dir_ / "child_params.txt", cliffs_params("child.nc", "", std::stod(dt), 100, 0, 1, {}));
+    c = run_scarp(dir_, "convert-cliffs -o conv.toml --child child_params.txt conv/P ./ 0 hump parent_params.txt");
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const std::string text = slurp(dir_ / "conv.toml");
+    EXPECT_NE(text.find("time_step_s = " + dt + "\n"), std::string::npos) << text;
+    EXPECT_EQ(text.find("# time step"), std::string::npos) << text;
+    EXPECT_EQ(text.find("# feed:"), std::string::npos) << text;
+    Outcome n = run_scarp(dir_, "run --quiet conv.toml");
+    ASSERT_EQ(n.exit_code, 0) << n.err;
+    EXPECT_NE(n.out.find("dt = " + dt + " s"), std::string::npos) << n.out;
+    const std::string log = slurp(dir_ / "conv/P/log.txt");
+    EXPECT_NE(log.find("nested in 'parent': " + ratio + " steps per parent step, " + ratio + " per root step"),
+              std::string::npos) << log;
+    fs::remove_all(dir_ / "conv");
+  }
   // A parent feeding its child every 4 steps (bndout): the case feeds every step, and says so.
   std::string sparse = cliffs_params("parent.nc", "child.nc", 1.0, 10, 1, 1, {});
   const size_t bnd = sparse.find("\n100000\n1\n1\n1\n100000\n");  // seaout, lonsub, latsub, bndout, maxout
