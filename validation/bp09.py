@@ -4,9 +4,9 @@ Two runs of the same benchmark, both from Cliffs' own grids, physics and seafloo
 (data/bp09_okushiri/cliffs_grids/, bottomdefBP9_h.nc):
 
 * the one-command run (`run_native`, the benchmark's result): `scarp run cases/bp09.toml`, the whole tree
-  in one process with in-memory feeds, for the first hour; time steps 4 / 1 / 0.5 / 0.5 / 1/6 s because a
-  nested grid takes a whole number of steps per parent step (Cliffs' 4 / 1.5 / 0.6 / 0.5 / 0.2 s do not
-  divide); outputs `<grid>_maxima.nc`, `<grid>_frames.nc`, `<grid>_gauges.nc` (CF-1.8);
+  in one process with in-memory feeds, for the first hour; Cliffs' time steps 4 / 1.5 / 0.6 / 0.5 / 0.2 s
+  (a nested grid's need not divide its parent's); outputs `<grid>_maxima.nc`, `<grid>_frames.nc`,
+  `<grid>_gauges.nc` (CF-1.8);
 * the two-stage Cliffs workflow (`run_cliffs`, the cross-check): `scarp cliffs` per grid with Cliffs'
   parameter files unchanged; each parent writes `<case>_<child>_{west,east,south,north}.nc`, each child
   runs with BPREFIX = the parent's case title and SRCDIR = the parent's output directory (which also holds

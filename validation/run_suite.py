@@ -313,11 +313,8 @@ def bp09_section(res, cross, summary):
         "seafloor deformation (applied at t = 0) and the Iwanai / Esashi gauge nodes are those of Cliffs' "
         "parameter files (`data/bp09_okushiri/cliffs_grids/params*.txt`; as the README notes, the OK30 file "
         "puts the wall at 5 m depth and h_min at 1 m, the issue and the seed say 1 m for both outer grids: "
-        "the files are followed). One difference comes from the nesting rule (a nested grid takes a whole "
-        "number of steps per step of its parent): the time steps are 4 / 1 / 0.5 / 0.5 / 1/6 s instead of "
-        "Cliffs' 4 / 1.5 / 0.6 / 0.5 / 0.2 s, which do not divide (these are one choice of dividing steps at most "
-        "Cliffs'; `scarp convert-cliffs --child` of the parameter files picks 4 / 1.333 / 0.444 / 0.444 / 0.148 s). "
-        "The cross-check is Cliffs' own two-stage "
+        "the files are followed), and so are the time steps, 4 / 1.5 / 0.6 / 0.5 / 0.2 s (as in Cliffs, a nested "
+        "grid's step need not divide its parent's). The cross-check is Cliffs' own two-stage "
         "workflow (`scarp cliffs` per grid, the parameter files unchanged, Cliffs' time steps, feed files "
         "between the stages; table below).\n")
     L.append(
@@ -408,11 +405,14 @@ def bp09_section(res, cross, summary):
             L.append(f"| {q} | {x} | {y} |")
         dmax = max(abs(res["stats"][ds]["mean_abs"] - cross["stats"][ds]["mean_abs"])
                    for ds in ("all", "Tohoku", "UJNR", "Tsuji"))
-        L.append(f"\nThe mean |e_k| of the two differ by at most {100 * dmax:.1f} percentage points. The time steps "
-                 "differ (one command: 1 / 0.5 / 0.5 / 1/6 s below the root, Cliffs: 1.5 / 0.6 / 0.5 / 0.2 s), and so "
-                 f"does the highest flooded ground in the Monai grid, {res['sites']['Monai']['model'][0]:.1f} m "
-                 f"against {cross['sites']['Monai']['model'][0]:.1f} m. The Aonae crests are sampled differently "
-                 "(gauges every 4 s against Cliffs' screenshots every 15 s).\n")
+        L.append(f"\nThe mean |e_k| of the two differ by at most {100 * dmax:.1f} percentage points. Both take "
+                 "Cliffs' time steps and feed every child after every parent step, so over their common first hour "
+                 "they compute the same numbers (the converted nest equals the two-stage workflow bit for bit, "
+                 "tests/regression/native_nesting.cpp; checked on BP9's five grids over 900 s); the maxima of the "
+                 "two-stage workflow also hold its second hour. The highest flooded ground in the Monai grid is "
+                 f"{res['sites']['Monai']['model'][0]:.1f} m against {cross['sites']['Monai']['model'][0]:.1f} m. "
+                 "The Aonae crests are sampled differently (gauges every 4 s against Cliffs' screenshots every "
+                 "15 s).\n")
     t = res["aonae"]
     L.append(
         f"Aonae timing: the gauges Aonae-west ({t['probe_west'][0]:.4f} E, {t['probe_west'][1]:.4f} N, "

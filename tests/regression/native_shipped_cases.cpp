@@ -125,8 +125,8 @@ TEST_F(ShippedCases, Bp09NestStarts) {
 
 // cases/bp09.toml follows Cliffs' parameter files of the Okushiri example (data/bp09_okushiri/cliffs_grids/
 // params*.txt): `scarp convert-cliffs --child` makes one case of the five files, and per grid file the two cases
-// have the same parent, walls, h_min, n^2, still-sea threshold and gauge nodes; the shipped case's time steps are
-// at most Cliffs' own (read from the parameter files) and, as the conversion's, divide their parents'.
+// have the same parent, walls, h_min, n^2, still-sea threshold and gauge nodes; both cases' time steps are Cliffs'
+// own, read from the parameter files (4 / 1.5 / 0.6 / 0.5 / 0.2 s, which do not all divide their parents').
 TEST_F(ShippedCases, Bp09CaseFollowsCliffsParameterFiles) {
   const fs::path params = fs::path(SCARP_DATA_DIR) / "bp09_okushiri/cliffs_grids";
   auto p = [&](const char* f) { return "'" + (params / f).string() + "'"; };
@@ -196,14 +196,8 @@ TEST_F(ShippedCases, Bp09CaseFollowsCliffsParameterFiles) {
     const std::string stem = file.substr(0, 4);  // OK30, OK10, OK03, AO15, MB06 -> paramsOK30s.txt, ...
     const fs::path pf = params / (stem == "AO15" || stem == "MB06" ? "params" + stem + "m.txt" : "params" + stem + "s.txt");
     const double cliffs_dt = scarp::read_cliffs_params(pf.string()).dt;
-    EXPECT_LE(sh.dt, cliffs_dt);
-    EXPECT_LE(cv.dt, cliffs_dt);
-    if (!sh.parent.empty()) {  // both cases' steps divide their parents'
-      for (const auto* c : {&shipped, &converted}) {
-        const double r = c->at(sh.parent).dt / c->at(file).dt;
-        EXPECT_NEAR(r, std::round(r), 1e-9 * r) << (c == &shipped ? "cases/bp09.toml" : "converted");
-      }
-    }
+    EXPECT_EQ(sh.dt, cliffs_dt) << "cases/bp09.toml";
+    EXPECT_EQ(cv.dt, cliffs_dt) << "converted";
   }
 }
 
