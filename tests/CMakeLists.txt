@@ -58,6 +58,28 @@ add_test(NAME python_native_outputs
                  ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(python_native_outputs PROPERTIES LABELS regression ENVIRONMENT SCARP_REAL=${SCARP_REAL})
 
+# Regression: the latitude tangents of the original (host/cliffs_tan.hpp), pinned by its numbers on a 5-node case.
+add_test(NAME python_cliffs_latitude_tangent
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cliffs_latitude_tangent.py $<TARGET_FILE:scarp>)
+set_tests_properties(python_cliffs_latitude_tangent PROPERTIES LABELS regression)
+
+# Differential tests against the original Cliffs (label reference): random cases, every output bit for bit, and
+# the companion tools (tests/reference/differential.py). The original is built by scripts/setup into
+# .cliffs-reference/ (or point SCARP_CLIFFS_REFERENCE at a directory holding cliffs, depth_ssl and cmpboundary).
+set(SCARP_CLIFFS_REFERENCE "${PROJECT_SOURCE_DIR}/.cliffs-reference" CACHE PATH
+    "Directory of the original Cliffs programs for the differential tests")
+set(SCARP_DIFFERENTIAL_CASES 400 CACHE STRING "Random cases of the differential test in ctest")
+if(EXISTS "${SCARP_CLIFFS_REFERENCE}/cliffs")
+  add_test(NAME reference_differential_cliffs
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/differential.py
+                   --cliffs ${SCARP_CLIFFS_REFERENCE} --scarp $<TARGET_FILE:scarp>
+                   --cases ${SCARP_DIFFERENTIAL_CASES} --seed 1 --tools --work ${CMAKE_BINARY_DIR}/differential)
+  set_tests_properties(reference_differential_cliffs PROPERTIES LABELS reference TIMEOUT 1800)
+else()
+  message(WARNING "scarp: no original Cliffs in ${SCARP_CLIFFS_REFERENCE} (scripts/setup builds it): "
+                  "the differential tests (label reference) are left out")
+endif()
+
 # NTHMP validation suite (validation/run_suite.py; numpy, netCDF4, matplotlib from Debian's python3).
 #   validation  the full suite: BP6 A/B/C, BP7, BP9 -> docs/validation/REPORT.md and PNGs
 #   regression  the smoke check: BP6 case C to 40 s and BP7 gauge 7 to 20 s, thresholds asserted
