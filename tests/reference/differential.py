@@ -15,7 +15,7 @@ With --tools the same generator also drives the companion tools: the original de
 `scarp smooth-depth`, and the original cmpboundary (ComputeBoundaryInput) against `scarp boundary-from-sea`,
 on the parent's screenshots.
 
-    differential.py --cliffs DIR --scarp PATH [--cases N] [--seed S] [--tools] [--work DIR] [--keep]
+    differential.py --cliffs DIR --scarp PATH [--cases N] [--seed S] [--tools] [--backend B] [--work DIR] [--keep]
 
 DIR holds the original programs `cliffs`, `depth_ssl` and `cmpboundary` (built by
 ../shared/anchors/cliffs/build.sh, which scripts/setup runs). A case is reproducible from (seed, index):
@@ -442,7 +442,7 @@ def compare_nc(a, b):
     return ""
 
 
-def run_case(case, cliffs_dir, scarp):
+def run_case(case, cliffs_dir, scarp, backend):
     """Runs every stage with both programs; returns a list of mismatch descriptions ('' list = agree)."""
     dirs = {}
     for who in ("ref", "scarp"):
@@ -453,8 +453,8 @@ def run_case(case, cliffs_dir, scarp):
     for title, bprefix, aprefix, params in case.runs:
         rc_r, out_r = run_program([os.path.join(cliffs_dir, "cliffs"), f"./{title}", "./", bprefix, aprefix,
                                    f"./{params}"], dirs["ref"])
-        rc_s, out_s = run_program([scarp, "cliffs", "--quiet", f"./{title}", "./", bprefix, aprefix, f"./{params}"],
-                                  dirs["scarp"])
+        rc_s, out_s = run_program([scarp, "cliffs", "--quiet", "--backend", backend, f"./{title}", "./", bprefix,
+                                   aprefix, f"./{params}"], dirs["scarp"])
         ok_r = rc_r == 0 and original_finished(dirs["ref"], title)
         if not ok_r:
             if rc_s == 0:
@@ -546,6 +546,7 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--only", type=int, help="run only this case index (its directory is kept)")
     ap.add_argument("--tools", action="store_true", help="also compare the companion tools")
+    ap.add_argument("--backend", default="openmp", help="scarp's backend: openmp, kokkos or opencl")
     ap.add_argument("--work", help="where the cases are written (default: a temporary directory)")
     ap.add_argument("--keep", action="store_true", help="keep every case directory (failing ones are always kept)")
     a = ap.parse_args()
@@ -562,7 +563,7 @@ def main():
     for k in indices:
         rng = np.random.default_rng([a.seed, k])
         case = generate(rng, work, k)
-        problems, dirs = run_case(case, a.cliffs, a.scarp)
+        problems, dirs = run_case(case, a.cliffs, a.scarp, a.backend)
         if a.tools:
             problems += run_tools(rng, case, dirs, a.cliffs, a.scarp)
         runs += len(case.runs)
@@ -583,10 +584,13 @@ def main():
             print(f"case {k} (seed {a.seed}; {', '.join(n for n in case.notes if n)}): MISMATCH in {case.dir}")
             for p in problems[:8]:
                 print("   ", p)
+            sys.stdout.flush()
         elif not (a.keep or a.only is not None):
             shutil.rmtree(case.dir)
+        if len(indices) >= 1000 and (k + 1) % 500 == 0:
+            print(f"  {k + 1} cases, {len(failed)} failing, {time.time() - t0:.0f} s", flush=True)
     n = len(indices)
-    print(f"differential: {n} cases ({runs} runs, {rejected} rejected by both), seed {a.seed}, "
+    print(f"differential: {n} cases ({runs} runs, {rejected} rejected by both), seed {a.seed}, backend {a.backend}, "
           f"{time.time() - t0:.0f} s{', tools compared' if a.tools else ''}")
     print(f"{n - len(failed)} passed, {len(failed)} failed")
     print("compared: " + ", ".join(f"{k} {v}" for k, v in sorted(STATS.items())))
