@@ -25,6 +25,9 @@ typedef long scarp_index;
 #  if defined(SCARP_USE_KOKKOS_QUALIFIERS)
 #    include <Kokkos_Macros.hpp>
 #    define SCARP_FN KOKKOS_INLINE_FUNCTION
+#  elif defined(__GNUC__)
+/* always inlined: the vectorised loops of the OpenMP backend call the per-node forms, which must inline */
+#    define SCARP_FN static inline __attribute__((always_inline))
 #  else
 #    define SCARP_FN static inline
 #  endif

@@ -46,12 +46,21 @@ SCARP_FN scarp_real scarp_friction(scarp_real crough, scarp_real uj, scarp_real 
   return (((SCARP_G * crough) * uj) * sqrt((uj * uj + vj * vj) / H)) / H;
 }
 
-/* The friction term of a node with celerity cj. Without friction (crough = +0) the formula's value is a zero
- * with the sign of uj, bit for bit, whenever it is finite (H >= h_min > 0): that zero is returned without
- * evaluating the square root and the three divisions. */
+/* Whether there is no friction (crough = +0): the friction term is then a zero with the sign of uj. */
+SCARP_FN int scarp_frictionless(scarp_real crough) { return crough == SCARP_C(0.0) && !signbit(crough); }
+
+/* The friction term of a node with celerity cj; `frictionless` = scarp_frictionless(crough). Without friction
+ * the formula's value is a zero with the sign of uj, bit for bit, whenever it is finite (H >= h_min > 0): that
+ * zero is returned without evaluating the square root and the three divisions. (A caller that knows
+ * `frictionless` at compile time gets a loop without the select, which vectorises.) */
+SCARP_FN scarp_real scarp_friction_sel(int frictionless, scarp_real crough, scarp_real uj, scarp_real vj,
+                                       scarp_real cj) {
+  return frictionless ? copysign(SCARP_C(0.0), uj) : scarp_friction(crough, uj, vj, (cj * cj) / SCARP_G);
+}
+
+/* The friction term of a node with celerity cj (scarp_friction_sel with the test made here). */
 SCARP_FN scarp_real scarp_friction_of(scarp_real crough, scarp_real uj, scarp_real vj, scarp_real cj) {
-  if (crough == SCARP_C(0.0) && !signbit(crough)) return copysign(SCARP_C(0.0), uj);
-  return scarp_friction(crough, uj, vj, (cj * cj) / SCARP_G);
+  return scarp_friction_sel(scarp_frictionless(crough), crough, uj, vj, cj);
 }
 
 /* One invariant's flux term A of §7.5. `w` is the invariant being updated (P or Q) and `o` the other one,
@@ -65,13 +74,10 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
   scarp_real e1 = SCARP_C(3.0) * w1 + o1;
   scarp_real Ap = ((SCARP_C(0.125) * (e2 + ej)) * (w2 - wj) - Dp) / fp;
   scarp_real Am = ((SCARP_C(0.125) * (ej + e1)) * (wj - w1) - Dm) / fm;
-  scarp_real A;
-  if ((e1 < SCARP_C(0.0)) && (e2 > SCARP_C(0.0)) && deep) {
-    /* two-cell (sonic) branch: centred difference over both cells */
-    A = ((SCARP_C(0.25) * ej) * (w2 - w1) - (SCARP_C(2.0) * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) / (fm + fp);
-  } else {
-    A = (Ap + Am) / SCARP_C(2.0);
-  }
+  /* two-cell (sonic) branch: centred difference over both cells (selected, not branched: vectorises) */
+  scarp_real As = ((SCARP_C(0.25) * ej) * (w2 - w1) - (SCARP_C(2.0) * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) /
+                  (fm + fp);
+  scarp_real A = ((e1 < SCARP_C(0.0)) && (e2 > SCARP_C(0.0)) && deep) ? As : (Ap + Am) / SCARP_C(2.0);
   A = A + ((SCARP_C(0.25) * ej) * tau) * (Am - Ap);
   return A;
 }
@@ -81,13 +87,14 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
  *   left, right            : neighbours (their own values, or the node's mirror where they are dry)
  *   fm, fp                 : spacing to the left and right neighbour, m
  *   s                      : curvature factor of the node (zeta; 0 in the x-sweep), 1/m
- *   dt, crough, ground     : time step (s), friction coefficient n^2, minimal flow depth (m) */
-SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
+ *   dt, crough, ground     : time step (s), friction coefficient n^2, minimal flow depth (m)
+ *   frictionless           : scarp_frictionless(crough) */
+SCARP_FN scarp_pq_update scarp_interior_update_sel(int frictionless, scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
                                                scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
                                                scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
                                                scarp_real crough, scarp_real ground) {
   scarp_pq_update r;
-  scarp_real Ffr = scarp_friction_of(crough, uj, vj, cj);
+  scarp_real Ffr = scarp_friction_sel(frictionless, crough, uj, vj, cj);
   scarp_real S = ((pj - qj) * (pj + qj)) * s;
   scarp_real tau = dt / (fm + fp);
   scarp_real Dp = SCARP_G * (right.d - dj);
@@ -105,6 +112,15 @@ SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, sca
   B = (right.v - vj) / fp - (vj - left.v) / fm;
   r.vv = vj - (uj * tau) * ((right.v - left.v) - B * ((uj * dt + fp) - fm));
   return r;
+}
+
+/* The update with the friction test made here. */
+SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
+                                               scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
+                                               scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
+                                               scarp_real crough, scarp_real ground) {
+  return scarp_interior_update_sel(scarp_frictionless(crough), pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, dt,
+                                   crough, ground);
 }
 
 #endif /* SCARP_RIEMANN_H */

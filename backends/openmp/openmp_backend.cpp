@@ -3,12 +3,20 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+// The vectorised loops (front_update_simd) need the if-conversion of the kernels' selects, which GCC only makes
+// when floating-point operations may be assumed not to trap: the values (IEEE +, -, *, /, sqrt, compares, no
+// contraction) are the same, only the exception flags are not observed.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math")
+#endif
 extern "C" {
 #include "../../kernels/sweep.h"
 }
@@ -42,6 +50,15 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
   to_real(s1_, geo_.s1);
   to_real(s2_, geo_.s2);
   to_real(zeta_, geo_.zeta);
+  // Rows whose x spacing is one value (every grid scarp builds: the spacing depends on the row only).
+  uniform_row_.assign(static_cast<size_t>(geo_.ny), 0);
+  if (geo_.nx > 2)
+    for (int j = 0; j < geo_.ny; ++j) {
+      const scarp_real* r = s1_.data() + static_cast<size_t>(j) * (geo_.nx - 1);
+      bool same = true;
+      for (int i = 1; i < geo_.nx - 1 && same; ++i) same = std::memcmp(&r[i], &r[0], sizeof r[0]) == 0;
+      uniform_row_[static_cast<size_t>(j)] = same;
+    }
   const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
   zeros_.assign(longest, 0);
   if (!kRealIsDouble) {
@@ -139,9 +156,78 @@ scarp_forcing end_forcing(const scarp_real* f, int line, int along) {
 
 }  // namespace
 
+namespace {
+
+// The front and update passes of one block of lines, vectorised (`#pragma omp simd`): in the x-sweep (one row)
+// the lanes run along the row, in the y-sweep (`count` adjacent columns, all wet) across the columns, node by
+// node. The interior nodes go through the branch-free per-node forms of kernels/sweep.h (scarp_front_at,
+// scarp_update_interior_at: the same operations on the same values as scarp_front_node / scarp_update_node, so
+// the same bits); the end nodes through the per-node functions. kNoFriction: crough is +0 (its shortcut then
+// folds away at compile time). x-sweep rows whose spacing is one value (uniform_row) pass it as a scalar, so the
+// spacing-only subexpressions (tau = dt/(fm+fp)) are computed once per row.
+template <bool kNoFriction>
+void front_update_simd(const SweepSetup& S, const scarp_line* L, int count, int nx, bool uniform_row,
+                       scarp_real* fc, scarp_real* fu, scarp_real* fv, unsigned char* flg) {
+  const scarp_sweep_params sp = S.sp;
+  const int n = L[0].n;
+  if (S.along_x) {
+    const scarp_line& l = L[0];
+    const scarp_real *cel = S.cel + l.base, *un = S.un + l.base, *ut = S.ut + l.base, *dep = S.dep + l.base;
+    const scarp_real* ds = S.ds + l.dsbase;
+    scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, l, sp, 0);
+#pragma omp simd
+    for (int k = 1; k < n - 1; ++k) scarp_front_at(cel, un, ut, dep, fc, fu, fv, flg, k, k - 1, k + 1, k, k, n, sp);
+    scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, l, sp, n - 1);
+    scarp_real *ocel = S.cel + l.base, *oun = S.un + l.base, *out = S.ut + l.base;
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, 0);
+    if (uniform_row) {
+      const scarp_real f = ds[0];
+#pragma omp simd
+      for (int k = 1; k < n - 1; ++k)
+        scarp_update_interior_at(kNoFriction, fc, fu, fv, flg, dep, ocel, oun, out, k, 1, k, 1, f, f, SCARP_C(0.0), sp);
+    } else {
+#pragma omp simd
+      for (int k = 1; k < n - 1; ++k)
+        scarp_update_interior_at(kNoFriction, fc, fu, fv, flg, dep, ocel, oun, out, k, 1, k, 1, ds[k - 1], ds[k], SCARP_C(0.0),
+                                 sp);
+    }
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, n - 1);
+    return;
+  }
+  const scarp_index line0 = L[0].base;
+  for (int w = 0; w < count; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, 0);
+  for (int k = 1; k < n - 1; ++k) {
+    const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
+    const scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row, *dep = S.dep + row;
+    scarp_real *kc = fc + k * count, *ku = fu + k * count, *kv = fv + k * count;
+    unsigned char* kf = flg + k * count;
+#pragma omp simd
+    for (int w = 0; w < count; ++w) scarp_front_at(cel, un, ut, dep, kc, ku, kv, kf, w, w - nx, w + nx, w, k, n, sp);
+  }
+  for (int w = 0; w < count; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, n - 1);
+  for (int w = 0; w < count; ++w)
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0);
+  for (int k = 1; k < n - 1; ++k) {
+    const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
+    const scarp_real* dep = S.dep + row;
+    scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row;
+    const scarp_real fm = S.ds[k - 1], fp = S.ds[k], s = S.curv[k];
+    const scarp_real *kc = fc + k * count, *ku = fu + k * count, *kv = fv + k * count;
+    const unsigned char* kf = flg + k * count;
+#pragma omp simd
+    for (int w = 0; w < count; ++w)
+      scarp_update_interior_at(kNoFriction, kc, ku, kv, kf, dep, cel, un, ut, w, count, w, nx, fm, fp, s, sp);
+  }
+  for (int w = 0; w < count; ++w)
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1);
+}
+
+}  // namespace
+
 // All passes of a block of `count` adjacent lines (count <= kLineBlock), node index outermost: in the y-sweep
 // the block's columns are then read as contiguous runs of the rows. The scratch interleaves the block's
-// lines (node k of the block's c-th wet line at k*count + c). Dry lines are skipped (§14.1).
+// lines (node k of the block's c-th wet line at k*count + c). Dry lines are skipped (§14.1). The front and
+// update passes are vectorised where every line of the block is wet (front_update_simd), else node by node.
 void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScratch& b) {
   const SweepSetup& S = *static_cast<const SweepSetup*>(setup);
   const scarp_sweep_params sp = S.sp;
@@ -160,11 +246,19 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
   scarp_real *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
   unsigned char* flg = b.flags.data();
   const int n = L[0].n;
-  for (int k = 0; k < n; ++k)
-    for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);
-  for (int k = 0; k < n; ++k)
-    for (int w = 0; w < nwet; ++w)
-      scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, k);
+  if (nwet == count) {
+    const bool uniform = S.along_x && uniform_row_[static_cast<size_t>(line0)];
+    if (scarp_frictionless(sp.crough))
+      front_update_simd<true>(S, L, count, geo_.nx, uniform, fc, fu, fv, flg);
+    else
+      front_update_simd<false>(S, L, count, geo_.nx, uniform, fc, fu, fv, flg);
+  } else {
+    for (int k = 0; k < n; ++k)
+      for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);
+    for (int k = 0; k < n; ++k)
+      for (int w = 0; w < nwet; ++w)
+        scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, k);
+  }
   for (int k = 1; k < n - 1; ++k)
     for (int w = 0; w < nwet; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k);
   for (int w = 0; w < nwet; ++w) {

@@ -34,6 +34,7 @@ class OpenMPBackend final : public Backend {
   RealState s_;                     // the state, owned by the backend
   RealVector arrival_;              // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny
   RealVector s1_, s2_, zeta_;       // geo_'s metrics as scarp_real
+  std::vector<unsigned char> uniform_row_;  // per row: its x spacing is one value (front_update_simd)
   RealVector zeros_;                // curvature factor of the x-sweep (none): max(nx,ny) zeros
   RealVector force_low_, force_high_;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny) each
   std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once

@@ -364,6 +364,78 @@ TEST(ScanEquivalence, ExhaustiveShortLinesBatched) {
   expect_all_branches(cnt, "exhaustive batched", {"sonic_tie"});
 }
 
+// The OpenMP backend's vectorised path (front and update passes with SIMD lanes along a row in the x-sweep and
+// across the adjacent columns of a block in the y-sweep; it runs where every line of a block is wet) against the
+// reference scan: widths nx = 3..21 (rows and column blocks whose interior is not a multiple of the vector width,
+// a last y block narrower than the others), rows and columns that start at unaligned addresses (odd nx: row j
+// starts at j*nx doubles; y lanes start at column 1 + 8b), rows of one spacing (spacing passed as a scalar) and
+// of varying spacing, friction on and off (crough = +0 and -0), dry nodes inside wet lines (mirror ghosts,
+// floods, shore limiter) and supercritical flow (the two-cell branch). Every node compared bitwise.
+TEST(ScanEquivalence, VectorisedPathTailsAndOffsets) {
+  SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const double ground = kGround, celmin = std::sqrt(g * ground);
+  ref::ScanCounters cnt;
+  long compared = 0;
+  for (int nx = 3; nx <= 21; ++nx) {
+    for (int ny : {3, 4, 11, 12}) {
+      for (int variant = 0; variant < 4; ++variant) {
+        const bool uniform = variant % 2 == 0;
+        const double crough = variant == 0 ? 0.0 : variant == 1 ? 0.0025 : variant == 2 ? -0.0 : 0.0004;
+        SweepGeometry geo;
+        geo.nx = nx;
+        geo.ny = ny;
+        geo.dt = 0.02 + 0.03 * U(rng);
+        geo.ground = ground;
+        geo.crough = crough;
+        geo.s1.resize(static_cast<size_t>(nx - 1) * ny);
+        for (int j = 0; j < ny; ++j) {
+          const double row = 0.8 + U(rng);
+          for (int i = 0; i < nx - 1; ++i)
+            geo.s1[static_cast<size_t>(j) * (nx - 1) + i] = uniform ? row : row * (0.7 + 0.6 * U(rng));
+        }
+        geo.s2.resize(ny - 1);
+        for (auto& x : geo.s2) x = 0.8 + 0.5 * U(rng);
+        geo.zeta.resize(ny);
+        for (auto& x : geo.zeta) x = 1e-3 * (U(rng) - 0.5);
+        auto backend = scarp::make_backend("openmp", geo);
+        const size_t N = static_cast<size_t>(nx) * ny;
+        State st;
+        st.resize(N);
+        for (size_t q = 0; q < N; ++q) {
+          const double r = U(rng);
+          if (r < 0.12) {  // dry land, low enough to flood from most wet neighbours
+            st.dep[q] = -0.3 * U(rng);
+            st.cel[q] = 0.0;
+          } else {
+            st.dep[q] = 0.05 + 3.0 * U(rng);
+            st.cel[q] = std::sqrt(g * (st.dep[q] + 0.2 * (U(rng) - 0.3)));
+          }
+          const double speed = r < 0.3 ? 2.5 : 0.8;  // some supercritical flow (two-cell branch)
+          st.xvel[q] = speed * st.cel[q] * (2.0 * U(rng) - 1.0);
+          st.yvel[q] = speed * st.cel[q] * (2.0 * U(rng) - 1.0);
+          if (st.cel[q] <= celmin) st.cel[q] = 0.0;
+        }
+        for (Direction dir : {Direction::x, Direction::y}) {
+          State want = st, got = st;
+          ref::reference_sweep(geo, want, dir, SweepForcing{}, &cnt);
+          backend->upload(st);
+          backend->sweep(dir, SweepForcing{});
+          backend->download(got);
+          const std::string diff = compare_states(want, got, nx);
+          ASSERT_TRUE(diff.empty()) << (dir == Direction::x ? "x" : "y") << "-sweep, nx=" << nx << " ny=" << ny
+                                    << " variant " << variant << "\n  " << diff;
+          ++compared;
+        }
+      }
+    }
+  }
+  std::printf("[vectorised path] %ld sweeps compared\n  reference branches: %s\n", compared, cnt.str().c_str());
+  EXPECT_GT(cnt.two_cell_P + cnt.two_cell_Q, 0);
+  EXPECT_GT(cnt.flood_right + cnt.flood_left, 0);
+}
+
 // ------------------------------------------------------------------------------------------------------------
 // One line as a 1-row (x) or 1-column (y) grid, one Solver step vs one reference step.
 struct LineCase {
