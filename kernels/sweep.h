@@ -81,19 +81,15 @@ SCARP_FN int scarp_line_is_wet(SCARP_GLOBAL const scarp_real* cel, scarp_line L,
   return 0;
 }
 
-/* Pass 1 on the node at state index i (neighbours at il, ir) and scratch index o; k is its place in a line of
- * n nodes. No branch around a load: the form a vectorised loop runs (lanes along a row or across columns). */
-SCARP_FN void scarp_front_at(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL const scarp_real* un,
-                             SCARP_GLOBAL const scarp_real* ut, SCARP_GLOBAL const scarp_real* dep,
-                             SCARP_GLOBAL scarp_real* fc, SCARP_GLOBAL scarp_real* fu, SCARP_GLOBAL scarp_real* fv,
-                             SCARP_GLOBAL unsigned char* flg, scarp_index i, scarp_index il, scarp_index ir,
-                             scarp_index o, int k, int n, scarp_sweep_params sp) {
-  scarp_front_state s = scarp_front_rule(k, n, sp.celmin, sp.ground, cel[il], un[il], ut[il], dep[il], cel[i],
-                                         un[i], ut[i], dep[i], cel[ir], un[ir], ut[ir], dep[ir]);
-  fc[o] = s.c;
-  fu[o] = s.u;
-  fv[o] = s.v;
-  flg[o] = (unsigned char)s.flags;
+/* Pass 1: the front decision of the node at state index i (neighbours at il, ir), place k in a line of n nodes.
+ * No branch around a load, nothing stored: the form a vectorised loop runs (lanes along a row or across
+ * columns), storing the result where it keeps its scratch. */
+SCARP_FN scarp_front_state scarp_front_at(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL const scarp_real* un,
+                                          SCARP_GLOBAL const scarp_real* ut, SCARP_GLOBAL const scarp_real* dep,
+                                          scarp_index i, scarp_index il, scarp_index ir, int k, int n,
+                                          scarp_sweep_params sp) {
+  return scarp_front_rule(k, n, sp.celmin, sp.ground, cel[il], un[il], ut[il], dep[il], cel[i], un[i], ut[i], dep[i],
+                          cel[ir], un[ir], ut[ir], dep[ir]);
 }
 
 /* Pass 1. Front decision of node k: writes its post-front state and flag byte to scratch. */
@@ -104,17 +100,23 @@ SCARP_FN void scarp_front_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL 
   scarp_index i = scarp_at(L.base, L.stride, k);
   scarp_index il = (k > 0) ? i - L.stride : i;
   scarp_index ir = (k < L.n - 1) ? i + L.stride : i;
-  scarp_front_at(cel, un, ut, dep, fc, fu, fv, flg, i, il, ir, scarp_at(L.sbase, L.sstride, k), k, L.n, sp);
+  scarp_front_state s = scarp_front_at(cel, un, ut, dep, i, il, ir, k, L.n, sp);
+  scarp_index o = scarp_at(L.sbase, L.sstride, k);
+  fc[o] = s.c;
+  fu[o] = s.u;
+  fv[o] = s.v;
+  flg[o] = (unsigned char)s.flags;
 }
 
-/* The (P, Q, v, d) a neighbour (scratch index o, state index i) contributes to the update of node
+/* The (P, Q, v, d) a neighbour (scratch index o, state index i, flag bits f) contributes to the update of node
  * (pj, qj, vj, dj): its own if it is wet after the front, else the mirror of the node. Every load is made and
- * the result selected (no branch: the same values, and a form that vectorises). */
+ * the result selected (no branch: the same values, and a form that vectorises). The flag bits are passed as a
+ * value (of the width of an index, so that a vectorised loop has no narrow lanes). */
 SCARP_FN scarp_pqvd scarp_neighbour_at(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
-                                       SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
-                                       SCARP_GLOBAL const scarp_real* dep, scarp_index o, scarp_index i,
-                                       scarp_real pj, scarp_real qj, scarp_real vj, scarp_real dj) {
-  int wet = (flg[o] & SCARP_FLAG_WET) != 0;
+                                       SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const scarp_real* dep,
+                                       scarp_index f, scarp_index o, scarp_index i, scarp_real pj, scarp_real qj,
+                                       scarp_real vj, scarp_real dj) {
+  int wet = (f & SCARP_FLAG_WET) != 0;
   scarp_real c = fc[o], u = fu[o], v = fv[o], d = dep[i];
   scarp_pqvd m = scarp_mirror(pj, qj, vj, dj);
   scarp_pqvd w;
@@ -125,20 +127,21 @@ SCARP_FN scarp_pqvd scarp_neighbour_at(SCARP_GLOBAL const scarp_real* fc, SCARP_
   return w;
 }
 
-/* The VTCS-2 update of an interior node (scratch index o, state index i; neighbours at o -/+ so, i -/+ st)
- * as if it were wet after the front: its new celerity, velocity along and across the sweep. fm, fp: spacing
- * to the left and right neighbour; s: its curvature factor; frictionless: scarp_frictionless(sp.crough). */
-SCARP_FN scarp_cuv scarp_updated_at(int frictionless, SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
-                                    SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
-                                    SCARP_GLOBAL const scarp_real* dep, scarp_index o, scarp_index so,
-                                    scarp_index i, scarp_index st, scarp_real fm, scarp_real fp, scarp_real s,
-                                    scarp_sweep_params sp) {
+/* The VTCS-2 update of an interior node (scratch index o, state index i; neighbours at o -/+ so, i -/+ st, with
+ * flag bits fl, fr) as if it were wet after the front: its new celerity, velocity along and across the sweep.
+ * fm, fp: spacing to the left and right neighbour; s: its curvature factor; frictionless:
+ * scarp_frictionless(sp.crough). */
+SCARP_FN scarp_cuv scarp_updated_at(int frictionless, SCARP_GLOBAL const scarp_real* fc,
+                                    SCARP_GLOBAL const scarp_real* fu, SCARP_GLOBAL const scarp_real* fv,
+                                    SCARP_GLOBAL const scarp_real* dep, scarp_index fl, scarp_index fr,
+                                    scarp_index o, scarp_index so, scarp_index i, scarp_index st, scarp_real fm,
+                                    scarp_real fp, scarp_real s, scarp_sweep_params sp) {
   scarp_real cj = fc[o], uj = fu[o], vj = fv[o];
   scarp_real dj = dep[i];
   scarp_real pj = scarp_invariant_p(uj, cj);
   scarp_real qj = scarp_invariant_q(uj, cj);
-  scarp_pqvd left = scarp_neighbour_at(fc, fu, fv, flg, dep, o - so, i - st, pj, qj, vj, dj);
-  scarp_pqvd right = scarp_neighbour_at(fc, fu, fv, flg, dep, o + so, i + st, pj, qj, vj, dj);
+  scarp_pqvd left = scarp_neighbour_at(fc, fu, fv, dep, fl, o - so, i - st, pj, qj, vj, dj);
+  scarp_pqvd right = scarp_neighbour_at(fc, fu, fv, dep, fr, o + so, i + st, pj, qj, vj, dj);
   scarp_pq_update r = scarp_interior_update_sel(frictionless, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s,
                                                 sp.dt, sp.crough, sp.ground);
   scarp_cuv n;
@@ -148,16 +151,18 @@ SCARP_FN scarp_cuv scarp_updated_at(int frictionless, SCARP_GLOBAL const scarp_r
   return n;
 }
 
-/* Pass 2 on an interior node (1 <= k <= n-2) without a branch: the update where the node is wet after the
- * front, its post-front state elsewhere (both computed, one selected: the form a vectorised loop runs). */
-SCARP_FN void scarp_update_interior_at(int frictionless, SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
-                                       SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const unsigned char* flg,
+/* Pass 2 on an interior node (1 <= k <= n-2; flag bits fj, its neighbours' fl, fr) without a branch: the update
+ * where the node is wet after the front, its post-front state elsewhere (both computed, one selected: the form a
+ * vectorised loop runs). */
+SCARP_FN void scarp_update_interior_at(int frictionless, SCARP_GLOBAL const scarp_real* fc,
+                                       SCARP_GLOBAL const scarp_real* fu, SCARP_GLOBAL const scarp_real* fv,
                                        SCARP_GLOBAL const scarp_real* dep, SCARP_GLOBAL scarp_real* cel,
-                                       SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_index o,
-                                       scarp_index so, scarp_index i, scarp_index st, scarp_real fm, scarp_real fp,
-                                       scarp_real s, scarp_sweep_params sp) {
-  int wet = (flg[o] & SCARP_FLAG_WET) != 0;
-  scarp_cuv r = scarp_updated_at(frictionless, fc, fu, fv, flg, dep, o, so, i, st, fm, fp, s, sp);
+                                       SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_index fj,
+                                       scarp_index fl, scarp_index fr, scarp_index o, scarp_index so, scarp_index i,
+                                       scarp_index st, scarp_real fm, scarp_real fp, scarp_real s,
+                                       scarp_sweep_params sp) {
+  int wet = (fj & SCARP_FLAG_WET) != 0;
+  scarp_cuv r = scarp_updated_at(frictionless, fc, fu, fv, dep, fl, fr, o, so, i, st, fm, fp, s, sp);
   cel[i] = wet ? r.c : fc[o];
   un[i] = wet ? r.u : fu[o];
   ut[i] = wet ? r.v : fv[o];
@@ -174,7 +179,8 @@ SCARP_FN void scarp_update_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL 
   scarp_index o = scarp_at(L.sbase, L.sstride, k);
   scarp_index i = scarp_at(L.base, L.stride, k);
   if (k >= 1 && k <= L.n - 2 && (flg[o] & SCARP_FLAG_WET)) {
-    scarp_cuv r = scarp_updated_at(scarp_frictionless(sp.crough), fc, fu, fv, flg, dep, o, L.sstride, i, L.stride,
+    scarp_cuv r = scarp_updated_at(scarp_frictionless(sp.crough), fc, fu, fv, dep, flg[o - L.sstride],
+                                   flg[o + L.sstride], o, L.sstride, i, L.stride,
                                    ds[scarp_at(L.dsbase, L.dsstride, k - 1)], ds[scarp_at(L.dsbase, L.dsstride, k)],
                                    curv[scarp_at(L.cvbase, L.cvstride, k)], sp);
     cel[i] = r.c;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -71,6 +72,7 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
     b.u.assign(kLineBlock * longest, 0.0);
     b.v.assign(kLineBlock * longest, 0.0);
     b.flags.assign(kLineBlock * longest, 0);
+    b.wide_flags.assign(kLineBlock * longest, 0);
   }
 }
 
@@ -165,46 +167,77 @@ namespace {
 // the same bits); the end nodes through the per-node functions. kNoFriction: crough is +0 (its shortcut then
 // folds away at compile time). x-sweep rows whose spacing is one value (uniform_row) pass it as a scalar, so the
 // spacing-only subexpressions (tau = dt/(fm+fp)) are computed once per row.
-template <bool kNoFriction>
-void front_update_simd(const SweepSetup& S, const scarp_line* L, int count, int nx, bool uniform_row,
-                       scarp_real* fc, scarp_real* fu, scarp_real* fv, unsigned char* flg) {
+__attribute__((always_inline)) inline void store_front(scarp_real* fc, scarp_real* fu, scarp_real* fv, scarp_index* wf,
+                                                       scarp_index o, scarp_front_state st) {
+  fc[o] = st.c;
+  fu[o] = st.u;
+  fv[o] = st.v;
+  wf[o] = static_cast<scarp_index>(st.flags);
+}
+
+template <bool kNoFriction, bool kSimdFront>
+__attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S, const scarp_line* L, int count,
+                                                             int nx, bool uniform_row, scarp_real* fc,
+                                                             scarp_real* fu, scarp_real* fv, unsigned char* flg,
+                                                             scarp_index* wf) {
   const scarp_sweep_params sp = S.sp;
   const int n = L[0].n;
+  // Front: post-front state to fc, fu, fv and the flag bits to wf (index-wide: no narrow lanes in the loops);
+  // the flag bytes that the shore and edge passes read are narrowed from wf afterwards.
   if (S.along_x) {
     const scarp_line& l = L[0];
     const scarp_real *cel = S.cel + l.base, *un = S.un + l.base, *ut = S.ut + l.base, *dep = S.dep + l.base;
     const scarp_real* ds = S.ds + l.dsbase;
-    scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, l, sp, 0);
+    store_front(fc, fu, fv, wf, 0, scarp_front_at(cel, un, ut, dep, 0, 0, 1, 0, n, sp));
+    if (kSimdFront) {
 #pragma omp simd
-    for (int k = 1; k < n - 1; ++k) scarp_front_at(cel, un, ut, dep, fc, fu, fv, flg, k, k - 1, k + 1, k, k, n, sp);
-    scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, l, sp, n - 1);
+      for (int k = 1; k < n - 1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
+    } else {
+      for (int k = 1; k < n - 1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
+    }
+    store_front(fc, fu, fv, wf, n - 1, scarp_front_at(cel, un, ut, dep, n - 1, n - 2, n - 1, n - 1, n, sp));
+    for (int k = 0; k < n; ++k) flg[k] = static_cast<unsigned char>(wf[k]);
     scarp_real *ocel = S.cel + l.base, *oun = S.un + l.base, *out = S.ut + l.base;
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, 0);
     if (uniform_row) {
       const scarp_real f = ds[0];
 #pragma omp simd
       for (int k = 1; k < n - 1; ++k)
-        scarp_update_interior_at(kNoFriction, fc, fu, fv, flg, dep, ocel, oun, out, k, 1, k, 1, f, f, SCARP_C(0.0), sp);
+        scarp_update_interior_at(kNoFriction, fc, fu, fv, dep, ocel, oun, out, wf[k], wf[k - 1], wf[k + 1], k, 1, k, 1,
+                                 f, f, SCARP_C(0.0), sp);
     } else {
 #pragma omp simd
       for (int k = 1; k < n - 1; ++k)
-        scarp_update_interior_at(kNoFriction, fc, fu, fv, flg, dep, ocel, oun, out, k, 1, k, 1, ds[k - 1], ds[k], SCARP_C(0.0),
-                                 sp);
+        scarp_update_interior_at(kNoFriction, fc, fu, fv, dep, ocel, oun, out, wf[k], wf[k - 1], wf[k + 1], k, 1, k, 1,
+                                 ds[k - 1], ds[k], SCARP_C(0.0), sp);
     }
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, n - 1);
     return;
   }
   const scarp_index line0 = L[0].base;
-  for (int w = 0; w < count; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, 0);
+  for (int w = 0; w < count; ++w) {
+    const scarp_index i = line0 + w;
+    store_front(fc, fu, fv, wf, w, scarp_front_at(S.cel, S.un, S.ut, S.dep, i, i, i + nx, 0, n, sp));
+  }
   for (int k = 1; k < n - 1; ++k) {
     const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
     const scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row, *dep = S.dep + row;
-    scarp_real *kc = fc + k * count, *ku = fu + k * count, *kv = fv + k * count;
-    unsigned char* kf = flg + k * count;
+    const scarp_index o0 = static_cast<scarp_index>(k) * count;
+    if (kSimdFront) {
 #pragma omp simd
-    for (int w = 0; w < count; ++w) scarp_front_at(cel, un, ut, dep, kc, ku, kv, kf, w, w - nx, w + nx, w, k, n, sp);
+      for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
+    } else {
+      for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
+    }
   }
-  for (int w = 0; w < count; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, n - 1);
+  {
+    const scarp_index row = static_cast<scarp_index>(n - 1) * nx + line0;
+    for (int w = 0; w < count; ++w)
+      store_front(fc, fu, fv, wf, static_cast<scarp_index>(n - 1) * count + w,
+            scarp_front_at(S.cel, S.un, S.ut, S.dep, row + w, row + w - nx, row + w, n - 1, n, sp));
+  }
+  const scarp_index all = static_cast<scarp_index>(n) * count;
+  for (scarp_index o = 0; o < all; ++o) flg[o] = static_cast<unsigned char>(wf[o]);
   for (int w = 0; w < count; ++w)
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0);
   for (int k = 1; k < n - 1; ++k) {
@@ -212,15 +245,52 @@ void front_update_simd(const SweepSetup& S, const scarp_line* L, int count, int 
     const scarp_real* dep = S.dep + row;
     scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row;
     const scarp_real fm = S.ds[k - 1], fp = S.ds[k], s = S.curv[k];
-    const scarp_real *kc = fc + k * count, *ku = fu + k * count, *kv = fv + k * count;
-    const unsigned char* kf = flg + k * count;
+    const scarp_index o0 = static_cast<scarp_index>(k) * count;
+    const scarp_real *kc = fc + o0, *ku = fu + o0, *kv = fv + o0;
+    const scarp_index* kf = wf + o0;
 #pragma omp simd
     for (int w = 0; w < count; ++w)
-      scarp_update_interior_at(kNoFriction, kc, ku, kv, kf, dep, cel, un, ut, w, count, w, nx, fm, fp, s, sp);
+      scarp_update_interior_at(kNoFriction, kc, ku, kv, dep, cel, un, ut, kf[w], kf[w - count], kf[w + count], w,
+                               count, w, nx, fm, fp, s, sp);
   }
   for (int w = 0; w < count; ++w)
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1);
 }
+
+// The instruction sets of front_update_simd: the baseline (x86-64: SSE2, 2 doubles per vector; there the
+// front pass is faster branchy and scalar) and, chosen at run time where the CPU has it, AVX2 (4 doubles, front
+// vectorised too). AVX2 alone: no FMA (and -ffp-contract=off), so both give the bits of the scalar code.
+void front_update_default(bool no_friction, const SweepSetup& S, const scarp_line* L, int count, int nx,
+                          bool uniform_row, scarp_real* fc, scarp_real* fu, scarp_real* fv, unsigned char* flg,
+                          scarp_index* wf) {
+  if (no_friction)
+    front_update_simd<true, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+  else
+    front_update_simd<false, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+}
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
+#define SCARP_HAVE_AVX2_PATH 1
+__attribute__((target("avx2"))) void front_update_avx2(bool no_friction, const SweepSetup& S, const scarp_line* L,
+                                                       int count, int nx, bool uniform_row, scarp_real* fc,
+                                                       scarp_real* fu, scarp_real* fv, unsigned char* flg, scarp_index* wf) {
+  if (no_friction)
+    front_update_simd<true, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+  else
+    front_update_simd<false, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+}
+#endif
+using FrontUpdateFn = void (*)(bool, const SweepSetup&, const scarp_line*, int, int, bool, scarp_real*, scarp_real*,
+                               scarp_real*, unsigned char*, scarp_index*);
+// SCARP_SIMD=sse2 (or anything but "avx2"/unset) forces the baseline path: for comparing the two.
+FrontUpdateFn pick_front_update() {
+#if defined(SCARP_HAVE_AVX2_PATH)
+  __builtin_cpu_init();
+  const char* force = std::getenv("SCARP_SIMD");
+  if ((!force || std::strcmp(force, "avx2") == 0) && __builtin_cpu_supports("avx2")) return front_update_avx2;
+#endif
+  return front_update_default;
+}
+const FrontUpdateFn front_update = pick_front_update();
 
 }  // namespace
 
@@ -248,10 +318,7 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
   const int n = L[0].n;
   if (nwet == count) {
     const bool uniform = S.along_x && uniform_row_[static_cast<size_t>(line0)];
-    if (scarp_frictionless(sp.crough))
-      front_update_simd<true>(S, L, count, geo_.nx, uniform, fc, fu, fv, flg);
-    else
-      front_update_simd<false>(S, L, count, geo_.nx, uniform, fc, fu, fv, flg);
+    front_update(scarp_frictionless(sp.crough), S, L, count, geo_.nx, uniform, fc, fu, fv, flg, b.wide_flags.data());
   } else {
     for (int k = 0; k < n; ++k)
       for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);

@@ -25,6 +25,7 @@ class OpenMPBackend final : public Backend {
   struct LineScratch {
     RealVector c, u, v;
     std::vector<unsigned char> flags;
+    std::vector<scarp_index> wide_flags;  // the flag bits as wide integers (the vectorised loops), same layout
   };
   // The state in the kernels' precision (State's arrays, as scarp_real).
   struct RealState {
