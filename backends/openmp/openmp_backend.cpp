@@ -47,19 +47,32 @@ int thread_id() {
 OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   for (auto* a : {&s_.dep, &s_.cel, &s_.xvel, &s_.yvel, &s_.hmax, &s_.velmax}) a->assign(n, 0);
-  arrival_.assign(n, SCARP_NOT_ARRIVED);
+  // arrival_ is allocated by the first arrival check (ensure_arrival): runs without one do not hold it.
   to_real(s1_, geo_.s1);
   to_real(s2_, geo_.s2);
   to_real(zeta_, geo_.zeta);
   // Rows whose x spacing is one value (every grid scarp builds: the spacing depends on the row only).
   uniform_row_.assign(static_cast<size_t>(geo_.ny), 0);
+  bool all_uniform = geo_.nx > 2;
   if (geo_.nx > 2)
     for (int j = 0; j < geo_.ny; ++j) {
       const scarp_real* r = s1_.data() + static_cast<size_t>(j) * (geo_.nx - 1);
       bool same = true;
       for (int i = 1; i < geo_.nx - 1 && same; ++i) same = std::memcmp(&r[i], &r[0], sizeof r[0]) == 0;
       uniform_row_[static_cast<size_t>(j)] = same;
+      all_uniform = all_uniform && same;
     }
+  // Every row of one spacing: s1_ keeps one value per row (the lines then address it with stride 0), not nx-1.
+  if (all_uniform) {
+    RealVector per_row(static_cast<size_t>(geo_.ny));
+    for (int j = 0; j < geo_.ny; ++j) per_row[static_cast<size_t>(j)] = s1_[static_cast<size_t>(j) * (geo_.nx - 1)];
+    s1_.swap(per_row);
+    s1_per_row_ = true;
+  }
+  // The metrics live on in s1_, s2_, zeta_ only (geo_ is the geometry's copy: its arrays are not needed).
+  std::vector<double>().swap(geo_.s1);
+  std::vector<double>().swap(geo_.s2);
+  std::vector<double>().swap(geo_.zeta);
   const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
   zeros_.assign(longest, 0);
   if (!kRealIsDouble) {
@@ -107,9 +120,16 @@ struct SweepSetup {
   const scarp_real *dep, *ds, *curv;
   int along;                 // forcing component along the sweep
   const scarp_real *force_low, *force_high;  // forcing (3 per line) or null: still water
+  bool ds_per_row;           // x-sweep: ds holds one spacing per row (all rows of one spacing)
   // Line `line` with grid-layout scratch (scratch pointers then index like the state).
   scarp_line grid_line(int line, const SweepGeometry& g) const {
-    return along_x ? scarp_grid_line(line, g.nx, 1, g.nx - 1, g.nx) : scarp_grid_line(line, 1, g.nx, 0, g.ny);
+    if (!along_x) return scarp_grid_line(line, 1, g.nx, 0, g.ny);
+    scarp_line L = scarp_grid_line(line, g.nx, 1, g.nx - 1, g.nx);
+    if (ds_per_row) {
+      L.dsbase = line;
+      L.dsstride = 0;
+    }
+    return L;
   }
 };
 
@@ -148,6 +168,7 @@ SweepSetup make_setup(Direction dir, const SweepGeometry& g, StateT& s, const Re
   S.curv = S.along_x ? zeros.data() : zeta.data();
   S.along = S.along_x ? 0 : 1;
   S.force_low = S.force_high = nullptr;
+  S.ds_per_row = false;
   return S;
 }
 
@@ -340,6 +361,7 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
   if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing);
   SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
+  S.ds_per_row = s1_per_row_;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
   S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   // Rows are contiguous: one row at a time. Columns are strided: kLineBlock adjacent columns at a time.
@@ -353,6 +375,11 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
     const int line0 = S.first + blk * block;
     sweep_block(&S, line0, std::min(block, S.last - line0 + 1), scratch_[static_cast<size_t>(thread_id())]);
   }
+}
+
+void OpenMPBackend::ensure_arrival() {
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  if (arrival_.size() != n) arrival_.assign(n, SCARP_NOT_ARRIVED);
 }
 
 void OpenMPBackend::set_pass_observer(PassObserver* observer) {
@@ -401,6 +428,7 @@ void OpenMPBackend::report(Direction dir, const char* pass) {
 
 void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcing) {
   SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
+  S.ds_per_row = s1_per_row_;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
   S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   const scarp_sweep_params sp = S.sp;
@@ -465,6 +493,7 @@ void OpenMPBackend::update_arrival(double t, double threshold_m) {
   const scarp_index n = static_cast<scarp_index>(geo_.nx) * geo_.ny;
   const scarp_real* cel = s_.cel.data();
   const scarp_real* dep = s_.dep.data();
+  ensure_arrival();
   scarp_real* arrival = arrival_.data();
   const scarp_real celmin = static_cast<scarp_real>(geo_.celmin()), threshold = static_cast<scarp_real>(threshold_m),
                    time = static_cast<scarp_real>(t);
@@ -473,6 +502,7 @@ void OpenMPBackend::update_arrival(double t, double threshold_m) {
 }
 
 void OpenMPBackend::download_arrival(std::vector<double>& arrival) {
+  ensure_arrival();
   arrival_to_host(arrival_.data(), arrival_.size(), arrival);
 }
 

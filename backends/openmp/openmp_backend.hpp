@@ -33,8 +33,9 @@ class OpenMPBackend final : public Backend {
   };
   SweepGeometry geo_;
   RealState s_;                     // the state, owned by the backend
-  RealVector arrival_;              // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny
-  RealVector s1_, s2_, zeta_;       // geo_'s metrics as scarp_real
+  RealVector arrival_;              // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny once used
+  RealVector s1_, s2_, zeta_;       // the geometry's metrics as scarp_real (s1_: one per row if s1_per_row_)
+  bool s1_per_row_ = false;         // every row's x spacing is one value: s1_ holds ny values
   std::vector<unsigned char> uniform_row_;  // per row: its x spacing is one value (front_update_simd)
   RealVector zeros_;                // curvature factor of the x-sweep (none): max(nx,ny) zeros
   RealVector force_low_, force_high_;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny) each
@@ -43,6 +44,7 @@ class OpenMPBackend final : public Backend {
   PassObserver* observer_ = nullptr;
   PassTimes* timer_ = nullptr;
   void ensure_grid_scratch();
+  void ensure_arrival();
   LineScratch grid_scratch_;
   std::vector<unsigned char> line_wet_;
   void report(Direction dir, const char* pass);  // observer mode: the fields, as double, to observer_
