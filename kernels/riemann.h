@@ -63,6 +63,20 @@ SCARP_FN scarp_real scarp_friction_of(scarp_real crough, scarp_real uj, scarp_re
   return scarp_friction_sel(scarp_frictionless(crough), crough, uj, vj, cj);
 }
 
+/* Whether the flux term of invariant w (the other one o) at a node takes the two-cell (sonic) branch: the
+ * characteristic speeds e = 3w + o of its left neighbour (w1, o1) and right neighbour (w2, o2) point apart and
+ * the node and both neighbours are deep. */
+SCARP_FN int scarp_two_cell(scarp_real w1, scarp_real o1, scarp_real w2, scarp_real o2, int deep) {
+  scarp_real e1 = SCARP_C(3.0) * w1 + o1;
+  scarp_real e2 = SCARP_C(3.0) * w2 + o2;
+  return (e1 < SCARP_C(0.0)) && (e2 > SCARP_C(0.0)) && deep;
+}
+
+/* The depth condition of the two-cell branch: node and both neighbours deeper than ground. */
+SCARP_FN int scarp_deep(scarp_real dj, scarp_real dl, scarp_real dr, scarp_real ground) {
+  return (dj > ground) && (dl > ground) && (dr > ground);
+}
+
 /* One invariant's flux term A of §7.5. `w` is the invariant being updated (P or Q) and `o` the other one,
  * at the node (wj, oj) and its left (w1, o1) and right (w2, o2) neighbours. Dp/Dm are the bottom-slope
  * terms, fm/fp the left/right spacings, tau = dt/(fm+fp), deep the depth condition of the two-cell branch. */
@@ -77,7 +91,7 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
   /* two-cell (sonic) branch: centred difference over both cells (selected, not branched: vectorises) */
   scarp_real As = ((SCARP_C(0.25) * ej) * (w2 - w1) - (SCARP_C(2.0) * SCARP_G) * (sqrt(dj * d2) - sqrt(dj * d1))) /
                   (fm + fp);
-  scarp_real A = ((e1 < SCARP_C(0.0)) && (e2 > SCARP_C(0.0)) && deep) ? As : (Ap + Am) / SCARP_C(2.0);
+  scarp_real A = scarp_two_cell(w1, o1, w2, o2, deep) ? As : (Ap + Am) / SCARP_C(2.0);
   A = A + ((SCARP_C(0.25) * ej) * tau) * (Am - Ap);
   return A;
 }
@@ -88,8 +102,9 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
  *   fm, fp                 : spacing to the left and right neighbour, m
  *   s                      : curvature factor of the node (zeta; 0 in the x-sweep), 1/m
  *   dt, crough, ground     : time step (s), friction coefficient n^2, minimal flow depth (m)
- *   frictionless           : scarp_frictionless(crough) */
-SCARP_FN scarp_pq_update scarp_interior_update_sel(int frictionless, scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
+ *   frictionless           : scarp_frictionless(crough)
+ *   two_cell_possible      : 0 only where neither flux term takes the two-cell branch (else 1) */
+SCARP_FN scarp_pq_update scarp_interior_update_sel(int frictionless, int two_cell_possible, scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
                                                scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
                                                scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
                                                scarp_real crough, scarp_real ground) {
@@ -99,7 +114,9 @@ SCARP_FN scarp_pq_update scarp_interior_update_sel(int frictionless, scarp_real 
   scarp_real tau = dt / (fm + fp);
   scarp_real Dp = SCARP_G * (right.d - dj);
   scarp_real Dm = SCARP_G * (dj - left.d);
-  int deep = (dj > ground) && (left.d > ground) && (right.d > ground);
+  /* two_cell_possible = 0: the caller knows that neither flux term takes the two-cell branch (scarp_two_cell
+   * false for both), so that branch is not evaluated (a vectorised loop then skips its roots and divisions) */
+  int deep = two_cell_possible && scarp_deep(dj, left.d, right.d, ground);
   scarp_real A;
   scarp_real B;
 
@@ -119,7 +136,7 @@ SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, sca
                                                scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
                                                scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
                                                scarp_real crough, scarp_real ground) {
-  return scarp_interior_update_sel(scarp_frictionless(crough), pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, dt,
+  return scarp_interior_update_sel(scarp_frictionless(crough), 1, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, dt,
                                    crough, ground);
 }
 

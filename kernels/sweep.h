@@ -131,7 +131,7 @@ SCARP_FN scarp_pqvd scarp_neighbour_at(SCARP_GLOBAL const scarp_real* fc, SCARP_
  * flag bits fl, fr) as if it were wet after the front: its new celerity, velocity along and across the sweep.
  * fm, fp: spacing to the left and right neighbour; s: its curvature factor; frictionless:
  * scarp_frictionless(sp.crough). */
-SCARP_FN scarp_cuv scarp_updated_at(int frictionless, SCARP_GLOBAL const scarp_real* fc,
+SCARP_FN scarp_cuv scarp_updated_at(int frictionless, int two_cell_possible, SCARP_GLOBAL const scarp_real* fc,
                                     SCARP_GLOBAL const scarp_real* fu, SCARP_GLOBAL const scarp_real* fv,
                                     SCARP_GLOBAL const scarp_real* dep, scarp_index fl, scarp_index fr,
                                     scarp_index o, scarp_index so, scarp_index i, scarp_index st, scarp_real fm,
@@ -142,7 +142,7 @@ SCARP_FN scarp_cuv scarp_updated_at(int frictionless, SCARP_GLOBAL const scarp_r
   scarp_real qj = scarp_invariant_q(uj, cj);
   scarp_pqvd left = scarp_neighbour_at(fc, fu, fv, dep, fl, o - so, i - st, pj, qj, vj, dj);
   scarp_pqvd right = scarp_neighbour_at(fc, fu, fv, dep, fr, o + so, i + st, pj, qj, vj, dj);
-  scarp_pq_update r = scarp_interior_update_sel(frictionless, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s,
+  scarp_pq_update r = scarp_interior_update_sel(frictionless, two_cell_possible, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s,
                                                 sp.dt, sp.crough, sp.ground);
   scarp_cuv n;
   n.c = scarp_celerity_from_pq(r.pp, r.qq); /* no positivity clip (§7.6) */
@@ -151,10 +151,27 @@ SCARP_FN scarp_cuv scarp_updated_at(int frictionless, SCARP_GLOBAL const scarp_r
   return n;
 }
 
+/* Whether either flux term of the interior node (addressed as in scarp_updated_at) would take the two-cell
+ * branch, from the same values as the update: a vectorised caller that finds it false on a whole line (or
+ * block row) runs the update with two_cell_possible = 0. */
+SCARP_FN int scarp_two_cell_at(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
+                               SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const scarp_real* dep,
+                               scarp_index fl, scarp_index fr, scarp_index o, scarp_index so, scarp_index i,
+                               scarp_index st, scarp_real ground) {
+  scarp_real cj = fc[o], uj = fu[o], vj = fv[o];
+  scarp_real dj = dep[i];
+  scarp_real pj = scarp_invariant_p(uj, cj);
+  scarp_real qj = scarp_invariant_q(uj, cj);
+  scarp_pqvd left = scarp_neighbour_at(fc, fu, fv, dep, fl, o - so, i - st, pj, qj, vj, dj);
+  scarp_pqvd right = scarp_neighbour_at(fc, fu, fv, dep, fr, o + so, i + st, pj, qj, vj, dj);
+  int deep = scarp_deep(dj, left.d, right.d, ground);
+  return scarp_two_cell(left.p, left.q, right.p, right.q, deep) | scarp_two_cell(left.q, left.p, right.q, right.p, deep);
+}
+
 /* Pass 2 on an interior node (1 <= k <= n-2; flag bits fj, its neighbours' fl, fr) without a branch: the update
  * where the node is wet after the front, its post-front state elsewhere (both computed, one selected: the form a
  * vectorised loop runs). */
-SCARP_FN void scarp_update_interior_at(int frictionless, SCARP_GLOBAL const scarp_real* fc,
+SCARP_FN void scarp_update_interior_at(int frictionless, int two_cell_possible, SCARP_GLOBAL const scarp_real* fc,
                                        SCARP_GLOBAL const scarp_real* fu, SCARP_GLOBAL const scarp_real* fv,
                                        SCARP_GLOBAL const scarp_real* dep, SCARP_GLOBAL scarp_real* cel,
                                        SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_index fj,
@@ -162,7 +179,7 @@ SCARP_FN void scarp_update_interior_at(int frictionless, SCARP_GLOBAL const scar
                                        scarp_index st, scarp_real fm, scarp_real fp, scarp_real s,
                                        scarp_sweep_params sp) {
   int wet = (fj & SCARP_FLAG_WET) != 0;
-  scarp_cuv r = scarp_updated_at(frictionless, fc, fu, fv, dep, fl, fr, o, so, i, st, fm, fp, s, sp);
+  scarp_cuv r = scarp_updated_at(frictionless, two_cell_possible, fc, fu, fv, dep, fl, fr, o, so, i, st, fm, fp, s, sp);
   cel[i] = wet ? r.c : fc[o];
   un[i] = wet ? r.u : fu[o];
   ut[i] = wet ? r.v : fv[o];
@@ -179,7 +196,7 @@ SCARP_FN void scarp_update_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL 
   scarp_index o = scarp_at(L.sbase, L.sstride, k);
   scarp_index i = scarp_at(L.base, L.stride, k);
   if (k >= 1 && k <= L.n - 2 && (flg[o] & SCARP_FLAG_WET)) {
-    scarp_cuv r = scarp_updated_at(scarp_frictionless(sp.crough), fc, fu, fv, dep, flg[o - L.sstride],
+    scarp_cuv r = scarp_updated_at(scarp_frictionless(sp.crough), 1, fc, fu, fv, dep, flg[o - L.sstride],
                                    flg[o + L.sstride], o, L.sstride, i, L.stride,
                                    ds[scarp_at(L.dsbase, L.dsstride, k - 1)], ds[scarp_at(L.dsbase, L.dsstride, k)],
                                    curv[scarp_at(L.cvbase, L.cvstride, k)], sp);

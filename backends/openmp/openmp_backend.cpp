@@ -196,6 +196,39 @@ __attribute__((always_inline)) inline void store_front(scarp_real* fc, scarp_rea
   wf[o] = static_cast<scarp_index>(st.flags);
 }
 
+// The vectorised update of a row's interior nodes (x-sweep). kTwoCell = false: no node of the row takes the
+// two-cell branch (its roots and divisions are then not computed). kUniform: the row has one spacing, ds[0].
+template <bool kNoFriction, bool kTwoCell, bool kUniform>
+__attribute__((always_inline)) inline void update_x(const scarp_real* fc, const scarp_real* fu, const scarp_real* fv,
+                                                    const scarp_index* wf, const scarp_real* dep, scarp_real* cel,
+                                                    scarp_real* un, scarp_real* ut, const scarp_real* ds, int n,
+                                                    scarp_sweep_params sp) {
+  if (kUniform) {
+    const scarp_real f = ds[0];
+#pragma omp simd
+    for (int k = 1; k < n - 1; ++k)
+      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k, 1,
+                               k, 1, f, f, SCARP_C(0.0), sp);
+  } else {
+#pragma omp simd
+    for (int k = 1; k < n - 1; ++k)
+      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k, 1,
+                               k, 1, ds[k - 1], ds[k], SCARP_C(0.0), sp);
+  }
+}
+
+// The vectorised update of one node row of a y block (lanes across its `count` columns).
+template <bool kNoFriction, bool kTwoCell>
+__attribute__((always_inline)) inline void update_y(const scarp_real* kc, const scarp_real* ku, const scarp_real* kv,
+                                                    const scarp_index* kf, const scarp_real* dep, scarp_real* cel,
+                                                    scarp_real* un, scarp_real* ut, int count, int nx, scarp_real fm,
+                                                    scarp_real fp, scarp_real s, scarp_sweep_params sp) {
+#pragma omp simd
+  for (int w = 0; w < count; ++w)
+    scarp_update_interior_at(kNoFriction, kTwoCell, kc, ku, kv, dep, cel, un, ut, kf[w], kf[w - count], kf[w + count],
+                             w, count, w, nx, fm, fp, s, sp);
+}
+
 template <bool kNoFriction, bool kSimdFront>
 __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S, const scarp_line* L, int count,
                                                              int nx, bool uniform_row, scarp_real* fc,
@@ -220,17 +253,20 @@ __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S
     for (int k = 0; k < n; ++k) flg[k] = static_cast<unsigned char>(wf[k]);
     scarp_real *ocel = S.cel + l.base, *oun = S.un + l.base, *out = S.ut + l.base;
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, 0);
+    // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test)
+    int two_cell = 0;
+#pragma omp simd reduction(| : two_cell)
+    for (int k = 1; k < n - 1; ++k) two_cell |= scarp_two_cell_at(fc, fu, fv, dep, wf[k - 1], wf[k + 1], k, 1, k, 1, sp.ground);
     if (uniform_row) {
-      const scarp_real f = ds[0];
-#pragma omp simd
-      for (int k = 1; k < n - 1; ++k)
-        scarp_update_interior_at(kNoFriction, fc, fu, fv, dep, ocel, oun, out, wf[k], wf[k - 1], wf[k + 1], k, 1, k, 1,
-                                 f, f, SCARP_C(0.0), sp);
+      if (two_cell)
+        update_x<kNoFriction, true, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+      else
+        update_x<kNoFriction, false, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
     } else {
-#pragma omp simd
-      for (int k = 1; k < n - 1; ++k)
-        scarp_update_interior_at(kNoFriction, fc, fu, fv, dep, ocel, oun, out, wf[k], wf[k - 1], wf[k + 1], k, 1, k, 1,
-                                 ds[k - 1], ds[k], SCARP_C(0.0), sp);
+      if (two_cell)
+        update_x<kNoFriction, true, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+      else
+        update_x<kNoFriction, false, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
     }
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, n - 1);
     return;
@@ -269,10 +305,14 @@ __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S
     const scarp_index o0 = static_cast<scarp_index>(k) * count;
     const scarp_real *kc = fc + o0, *ku = fu + o0, *kv = fv + o0;
     const scarp_index* kf = wf + o0;
-#pragma omp simd
+    int two_cell = 0;
+#pragma omp simd reduction(| : two_cell)
     for (int w = 0; w < count; ++w)
-      scarp_update_interior_at(kNoFriction, kc, ku, kv, dep, cel, un, ut, kf[w], kf[w - count], kf[w + count], w,
-                               count, w, nx, fm, fp, s, sp);
+      two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.ground);
+    if (two_cell)
+      update_y<kNoFriction, true>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+    else
+      update_y<kNoFriction, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
   }
   for (int w = 0; w < count; ++w)
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1);
