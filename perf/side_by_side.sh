@@ -5,7 +5,8 @@
 #   perf/side_by_side.sh WORK REPS CASES PROGRAM...
 #     WORK     scratch directory (cases are written there)
 #     REPS     alternating rounds (each round runs every program once per case)
-#     CASES    comma-separated: ok30 (BP9 root grid OK30, Cliffs' parameters, 1800 steps), basinN[:STEPS]
+#     CASES    comma-separated: ok30 (BP9 root grid OK30, Cliffs' parameters, 1800 steps; ok30:STEPS the same
+#              with STEPS steps), basinN[:STEPS]
 #              (perf/basin_case.py: N x N basin with beach, island and friction)
 #     PROGRAM  label=command, e.g. cliffs=.cliffs-reference/cliffs  scarp=build/scarp
 #              "scarp1=env OMP_NUM_THREADS=1 build/scarp"  "ocl=build/scarp --backend opencl" (a scarp
@@ -18,10 +19,17 @@ mkdir -p "$work"
 prepare() {  # case -> directory with the inputs; echoes "dir title bprefix aprefix params"
   local c=$1 d
   case $c in
-    ok30)
-      d=$work/ok30; mkdir -p "$d"
+    ok30|ok30:*)  # ok30:STEPS: Cliffs' parameter file with the step count (line 11) replaced
+      local g=$here/data/bp09_okushiri/cliffs_grids params=$here/data/bp09_okushiri/cliffs_grids/paramsOK30s.txt
+      d=$work/$c; mkdir -p "$d"
       cp -n "$here/data/bp09_okushiri/bottomdefBP9_h.nc" "$d/" 2>/dev/null || true
-      echo "$d OK30 0 bottomdefBP9 $here/data/bp09_okushiri/cliffs_grids/paramsOK30s.txt" ;;
+      if [[ $c == ok30:* ]]; then
+        mkdir -p "$d/params"
+        for f in "$g"/*.nc; do ln -sf "$f" "$d/params/"; done
+        sed "11s/^[0-9]*/${c#ok30:}/" "$g/paramsOK30s.txt" > "$d/params/paramsOK30s.txt"
+        params=$d/params/paramsOK30s.txt
+      fi
+      echo "$d OK30 0 bottomdefBP9 $params" ;;
     basin*)
       local spec=${c#basin} n steps
       n=${spec%%:*}; steps=60; [[ $spec == *:* ]] && steps=${spec##*:}
