@@ -46,6 +46,13 @@ foreach(src ${unit_tests})
   get_filename_component(stem ${src} NAME_WE)
   scarp_test(unit_${stem} unit ${src})
 endforeach()
+# The OpenMP backend's vectorised loops have two instruction sets chosen at run time (AVX2 where the CPU has it,
+# else the x86-64 baseline); the equivalence tests run once more with the baseline forced (SCARP_SIMD=sse2).
+if(TARGET unit_test_scan_equivalence)
+  add_test(NAME ScanEquivalence.BaselineSimdPath COMMAND unit_test_scan_equivalence)
+  set_tests_properties(ScanEquivalence.BaselineSimdPath PROPERTIES LABELS unit ENVIRONMENT SCARP_SIMD=sse2)
+endif()
+
 foreach(src ${regression_tests})
   get_filename_component(stem ${src} NAME_WE)
   scarp_test(regression_${stem} regression ${src})
