@@ -3,12 +3,21 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+// The vectorised loops (front_update_simd) need the if-conversion of the kernels' selects, which GCC only makes
+// when floating-point operations may be assumed not to trap: the values (IEEE +, -, *, /, sqrt, compares, no
+// contraction) are the same, only the exception flags are not observed.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("no-trapping-math")
+#endif
 extern "C" {
 #include "../../kernels/sweep.h"
 }
@@ -38,10 +47,32 @@ int thread_id() {
 OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
   const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
   for (auto* a : {&s_.dep, &s_.cel, &s_.xvel, &s_.yvel, &s_.hmax, &s_.velmax}) a->assign(n, 0);
-  arrival_.assign(n, SCARP_NOT_ARRIVED);
+  // arrival_ is allocated by the first arrival check (ensure_arrival): runs without one do not hold it.
   to_real(s1_, geo_.s1);
   to_real(s2_, geo_.s2);
   to_real(zeta_, geo_.zeta);
+  // Rows whose x spacing is one value (every grid scarp builds: the spacing depends on the row only).
+  uniform_row_.assign(static_cast<size_t>(geo_.ny), 0);
+  bool all_uniform = geo_.nx > 2;
+  if (geo_.nx > 2)
+    for (int j = 0; j < geo_.ny; ++j) {
+      const scarp_real* r = s1_.data() + static_cast<size_t>(j) * (geo_.nx - 1);
+      bool same = true;
+      for (int i = 1; i < geo_.nx - 1 && same; ++i) same = std::memcmp(&r[i], &r[0], sizeof r[0]) == 0;
+      uniform_row_[static_cast<size_t>(j)] = same;
+      all_uniform = all_uniform && same;
+    }
+  // Every row of one spacing: s1_ keeps one value per row (the lines then address it with stride 0), not nx-1.
+  if (all_uniform) {
+    RealVector per_row(static_cast<size_t>(geo_.ny));
+    for (int j = 0; j < geo_.ny; ++j) per_row[static_cast<size_t>(j)] = s1_[static_cast<size_t>(j) * (geo_.nx - 1)];
+    s1_.swap(per_row);
+    s1_per_row_ = true;
+  }
+  // The metrics live on in s1_, s2_, zeta_ only (geo_ is the geometry's copy: its arrays are not needed).
+  std::vector<double>().swap(geo_.s1);
+  std::vector<double>().swap(geo_.s2);
+  std::vector<double>().swap(geo_.zeta);
   const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
   zeros_.assign(longest, 0);
   if (!kRealIsDouble) {
@@ -54,6 +85,7 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
     b.u.assign(kLineBlock * longest, 0.0);
     b.v.assign(kLineBlock * longest, 0.0);
     b.flags.assign(kLineBlock * longest, 0);
+    b.wide_flags.assign(kLineBlock * longest, 0);
   }
 }
 
@@ -88,9 +120,16 @@ struct SweepSetup {
   const scarp_real *dep, *ds, *curv;
   int along;                 // forcing component along the sweep
   const scarp_real *force_low, *force_high;  // forcing (3 per line) or null: still water
+  bool ds_per_row;           // x-sweep: ds holds one spacing per row (all rows of one spacing)
   // Line `line` with grid-layout scratch (scratch pointers then index like the state).
   scarp_line grid_line(int line, const SweepGeometry& g) const {
-    return along_x ? scarp_grid_line(line, g.nx, 1, g.nx - 1, g.nx) : scarp_grid_line(line, 1, g.nx, 0, g.ny);
+    if (!along_x) return scarp_grid_line(line, 1, g.nx, 0, g.ny);
+    scarp_line L = scarp_grid_line(line, g.nx, 1, g.nx - 1, g.nx);
+    if (ds_per_row) {
+      L.dsbase = line;
+      L.dsstride = 0;
+    }
+    return L;
   }
 };
 
@@ -129,6 +168,7 @@ SweepSetup make_setup(Direction dir, const SweepGeometry& g, StateT& s, const Re
   S.curv = S.along_x ? zeros.data() : zeta.data();
   S.along = S.along_x ? 0 : 1;
   S.force_low = S.force_high = nullptr;
+  S.ds_per_row = false;
   return S;
 }
 
@@ -139,9 +179,186 @@ scarp_forcing end_forcing(const scarp_real* f, int line, int along) {
 
 }  // namespace
 
+namespace {
+
+// The front and update passes of one block of lines, vectorised (`#pragma omp simd`): in the x-sweep (one row)
+// the lanes run along the row, in the y-sweep (`count` adjacent columns, all wet) across the columns, node by
+// node. The interior nodes go through the branch-free per-node forms of kernels/sweep.h (scarp_front_at,
+// scarp_update_interior_at: the same operations on the same values as scarp_front_node / scarp_update_node, so
+// the same bits); the end nodes through the per-node functions. kNoFriction: crough is +0 (its shortcut then
+// folds away at compile time). x-sweep rows whose spacing is one value (uniform_row) pass it as a scalar, so the
+// spacing-only subexpressions (tau = dt/(fm+fp)) are computed once per row.
+__attribute__((always_inline)) inline void store_front(scarp_real* fc, scarp_real* fu, scarp_real* fv, scarp_index* wf,
+                                                       scarp_index o, scarp_front_state st) {
+  fc[o] = st.c;
+  fu[o] = st.u;
+  fv[o] = st.v;
+  wf[o] = static_cast<scarp_index>(st.flags);
+}
+
+// The vectorised update of a row's interior nodes (x-sweep). kTwoCell = false: no node of the row takes the
+// two-cell branch (its roots and divisions are then not computed). kUniform: the row has one spacing, ds[0].
+template <bool kNoFriction, bool kTwoCell, bool kUniform>
+__attribute__((always_inline)) inline void update_x(const scarp_real* fc, const scarp_real* fu, const scarp_real* fv,
+                                                    const scarp_index* wf, const scarp_real* dep, scarp_real* cel,
+                                                    scarp_real* un, scarp_real* ut, const scarp_real* ds, int n,
+                                                    scarp_sweep_params sp) {
+  if (kUniform) {
+    const scarp_real f = ds[0];
+#pragma omp simd
+    for (int k = 1; k < n - 1; ++k)
+      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k, 1,
+                               k, 1, f, f, SCARP_C(0.0), sp);
+  } else {
+#pragma omp simd
+    for (int k = 1; k < n - 1; ++k)
+      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k, 1,
+                               k, 1, ds[k - 1], ds[k], SCARP_C(0.0), sp);
+  }
+}
+
+// The vectorised update of one node row of a y block (lanes across its `count` columns).
+template <bool kNoFriction, bool kTwoCell>
+__attribute__((always_inline)) inline void update_y(const scarp_real* kc, const scarp_real* ku, const scarp_real* kv,
+                                                    const scarp_index* kf, const scarp_real* dep, scarp_real* cel,
+                                                    scarp_real* un, scarp_real* ut, int count, int nx, scarp_real fm,
+                                                    scarp_real fp, scarp_real s, scarp_sweep_params sp) {
+#pragma omp simd
+  for (int w = 0; w < count; ++w)
+    scarp_update_interior_at(kNoFriction, kTwoCell, kc, ku, kv, dep, cel, un, ut, kf[w], kf[w - count], kf[w + count],
+                             w, count, w, nx, fm, fp, s, sp);
+}
+
+template <bool kNoFriction, bool kSimdFront>
+__attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S, const scarp_line* L, int count,
+                                                             int nx, bool uniform_row, scarp_real* fc,
+                                                             scarp_real* fu, scarp_real* fv, unsigned char* flg,
+                                                             scarp_index* wf) {
+  const scarp_sweep_params sp = S.sp;
+  const int n = L[0].n;
+  // Front: post-front state to fc, fu, fv and the flag bits to wf (index-wide: no narrow lanes in the loops);
+  // the flag bytes that the shore and edge passes read are narrowed from wf afterwards.
+  if (S.along_x) {
+    const scarp_line& l = L[0];
+    const scarp_real *cel = S.cel + l.base, *un = S.un + l.base, *ut = S.ut + l.base, *dep = S.dep + l.base;
+    const scarp_real* ds = S.ds + l.dsbase;
+    store_front(fc, fu, fv, wf, 0, scarp_front_at(cel, un, ut, dep, 0, 0, 1, 0, n, sp));
+    if (kSimdFront) {
+#pragma omp simd
+      for (int k = 1; k < n - 1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
+    } else {
+      for (int k = 1; k < n - 1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
+    }
+    store_front(fc, fu, fv, wf, n - 1, scarp_front_at(cel, un, ut, dep, n - 1, n - 2, n - 1, n - 1, n, sp));
+    for (int k = 0; k < n; ++k) flg[k] = static_cast<unsigned char>(wf[k]);
+    scarp_real *ocel = S.cel + l.base, *oun = S.un + l.base, *out = S.ut + l.base;
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, 0);
+    // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test)
+    int two_cell = 0;
+#pragma omp simd reduction(| : two_cell)
+    for (int k = 1; k < n - 1; ++k) two_cell |= scarp_two_cell_at(fc, fu, fv, dep, wf[k - 1], wf[k + 1], k, 1, k, 1, sp.ground);
+    if (uniform_row) {
+      if (two_cell)
+        update_x<kNoFriction, true, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+      else
+        update_x<kNoFriction, false, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+    } else {
+      if (two_cell)
+        update_x<kNoFriction, true, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+      else
+        update_x<kNoFriction, false, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+    }
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, n - 1);
+    return;
+  }
+  const scarp_index line0 = L[0].base;
+  for (int w = 0; w < count; ++w) {
+    const scarp_index i = line0 + w;
+    store_front(fc, fu, fv, wf, w, scarp_front_at(S.cel, S.un, S.ut, S.dep, i, i, i + nx, 0, n, sp));
+  }
+  for (int k = 1; k < n - 1; ++k) {
+    const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
+    const scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row, *dep = S.dep + row;
+    const scarp_index o0 = static_cast<scarp_index>(k) * count;
+    if (kSimdFront) {
+#pragma omp simd
+      for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
+    } else {
+      for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
+    }
+  }
+  {
+    const scarp_index row = static_cast<scarp_index>(n - 1) * nx + line0;
+    for (int w = 0; w < count; ++w)
+      store_front(fc, fu, fv, wf, static_cast<scarp_index>(n - 1) * count + w,
+            scarp_front_at(S.cel, S.un, S.ut, S.dep, row + w, row + w - nx, row + w, n - 1, n, sp));
+  }
+  const scarp_index all = static_cast<scarp_index>(n) * count;
+  for (scarp_index o = 0; o < all; ++o) flg[o] = static_cast<unsigned char>(wf[o]);
+  for (int w = 0; w < count; ++w)
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0);
+  for (int k = 1; k < n - 1; ++k) {
+    const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
+    const scarp_real* dep = S.dep + row;
+    scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row;
+    const scarp_real fm = S.ds[k - 1], fp = S.ds[k], s = S.curv[k];
+    const scarp_index o0 = static_cast<scarp_index>(k) * count;
+    const scarp_real *kc = fc + o0, *ku = fu + o0, *kv = fv + o0;
+    const scarp_index* kf = wf + o0;
+    int two_cell = 0;
+#pragma omp simd reduction(| : two_cell)
+    for (int w = 0; w < count; ++w)
+      two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.ground);
+    if (two_cell)
+      update_y<kNoFriction, true>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+    else
+      update_y<kNoFriction, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+  }
+  for (int w = 0; w < count; ++w)
+    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1);
+}
+
+// The instruction sets of front_update_simd: the baseline (x86-64: SSE2, 2 doubles per vector; there the
+// front pass is faster branchy and scalar) and, chosen at run time where the CPU has it, AVX2 (4 doubles, front
+// vectorised too). AVX2 alone: no FMA (and -ffp-contract=off), so both give the bits of the scalar code.
+void front_update_default(bool no_friction, const SweepSetup& S, const scarp_line* L, int count, int nx,
+                          bool uniform_row, scarp_real* fc, scarp_real* fu, scarp_real* fv, unsigned char* flg,
+                          scarp_index* wf) {
+  if (no_friction)
+    front_update_simd<true, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+  else
+    front_update_simd<false, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+}
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
+#define SCARP_HAVE_AVX2_PATH 1
+__attribute__((target("avx2"))) void front_update_avx2(bool no_friction, const SweepSetup& S, const scarp_line* L,
+                                                       int count, int nx, bool uniform_row, scarp_real* fc,
+                                                       scarp_real* fu, scarp_real* fv, unsigned char* flg, scarp_index* wf) {
+  if (no_friction)
+    front_update_simd<true, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+  else
+    front_update_simd<false, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+}
+#endif
+using FrontUpdateFn = void (*)(bool, const SweepSetup&, const scarp_line*, int, int, bool, scarp_real*, scarp_real*,
+                               scarp_real*, unsigned char*, scarp_index*);
+// SCARP_SIMD=sse2 (or anything but "avx2"/unset) forces the baseline path: for comparing the two.
+FrontUpdateFn pick_front_update() {
+#if defined(SCARP_HAVE_AVX2_PATH)
+  __builtin_cpu_init();
+  const char* force = std::getenv("SCARP_SIMD");
+  if ((!force || std::strcmp(force, "avx2") == 0) && __builtin_cpu_supports("avx2")) return front_update_avx2;
+#endif
+  return front_update_default;
+}
+const FrontUpdateFn front_update = pick_front_update();
+
+}  // namespace
+
 // All passes of a block of `count` adjacent lines (count <= kLineBlock), node index outermost: in the y-sweep
 // the block's columns are then read as contiguous runs of the rows. The scratch interleaves the block's
-// lines (node k of the block's c-th wet line at k*count + c). Dry lines are skipped (§14.1).
+// lines (node k of the block's c-th wet line at k*count + c). Dry lines are skipped (§14.1). The front and
+// update passes are vectorised where every line of the block is wet (front_update_simd), else node by node.
 void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScratch& b) {
   const SweepSetup& S = *static_cast<const SweepSetup*>(setup);
   const scarp_sweep_params sp = S.sp;
@@ -160,11 +377,16 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
   scarp_real *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
   unsigned char* flg = b.flags.data();
   const int n = L[0].n;
-  for (int k = 0; k < n; ++k)
-    for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);
-  for (int k = 0; k < n; ++k)
-    for (int w = 0; w < nwet; ++w)
-      scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, k);
+  if (nwet == count) {
+    const bool uniform = S.along_x && uniform_row_[static_cast<size_t>(line0)];
+    front_update(scarp_frictionless(sp.crough), S, L, count, geo_.nx, uniform, fc, fu, fv, flg, b.wide_flags.data());
+  } else {
+    for (int k = 0; k < n; ++k)
+      for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);
+    for (int k = 0; k < n; ++k)
+      for (int w = 0; w < nwet; ++w)
+        scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, k);
+  }
   for (int k = 1; k < n - 1; ++k)
     for (int w = 0; w < nwet; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k);
   for (int w = 0; w < nwet; ++w) {
@@ -179,6 +401,7 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
   if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing);
   SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
+  S.ds_per_row = s1_per_row_;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
   S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   // Rows are contiguous: one row at a time. Columns are strided: kLineBlock adjacent columns at a time.
@@ -192,6 +415,11 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
     const int line0 = S.first + blk * block;
     sweep_block(&S, line0, std::min(block, S.last - line0 + 1), scratch_[static_cast<size_t>(thread_id())]);
   }
+}
+
+void OpenMPBackend::ensure_arrival() {
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  if (arrival_.size() != n) arrival_.assign(n, SCARP_NOT_ARRIVED);
 }
 
 void OpenMPBackend::set_pass_observer(PassObserver* observer) {
@@ -240,6 +468,7 @@ void OpenMPBackend::report(Direction dir, const char* pass) {
 
 void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcing) {
   SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
+  S.ds_per_row = s1_per_row_;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
   S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   const scarp_sweep_params sp = S.sp;
@@ -304,6 +533,7 @@ void OpenMPBackend::update_arrival(double t, double threshold_m) {
   const scarp_index n = static_cast<scarp_index>(geo_.nx) * geo_.ny;
   const scarp_real* cel = s_.cel.data();
   const scarp_real* dep = s_.dep.data();
+  ensure_arrival();
   scarp_real* arrival = arrival_.data();
   const scarp_real celmin = static_cast<scarp_real>(geo_.celmin()), threshold = static_cast<scarp_real>(threshold_m),
                    time = static_cast<scarp_real>(t);
@@ -312,6 +542,7 @@ void OpenMPBackend::update_arrival(double t, double threshold_m) {
 }
 
 void OpenMPBackend::download_arrival(std::vector<double>& arrival) {
+  ensure_arrival();
   arrival_to_host(arrival_.data(), arrival_.size(), arrival);
 }
 
