@@ -1,7 +1,7 @@
 // case_setup.hpp — (header-only) the start-up and time-step pieces that both run modes share, so that `scarp cliffs` (Cliffs'
 // files) and `scarp run` (a TOML case) compute the same numbers from the same inputs (numerics.md §15):
-//   walls (§3.3), checks of the depth and of the time step, the initial state (§4.2) and the time step with its
-//   boundary forcing (§5.3, §6.2 steps 1-5).
+//   walls (§3.3), checks of the depth and of the time step, and the initial state (§4.2). The time loop is the
+//   engine's (nesting.hpp).
 #pragma once
 
 #include <algorithm>
@@ -77,31 +77,6 @@ CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geometry
 // Throws Error("<where_dt> <dt> s gives Courant number ... > 1 at wet node (i, j) ...") when the number is > 1.
 // `where_dt` names the time-step field, e.g. "params.txt: 'time step'".
 void require_courant_at_most_one(const CourantNumber& courant, const Grid& grid, double dt, const std::string& where_dt);
-
-// The time loop's step (numerics.md §6.2 steps 1-5): t <- t + dt (accumulated, never recomputed), the boundary
-// forcing advanced to t and interpolated (§5.3), then the x- and y-sweeps and the max-wave update.
-class TimeStepper {
- public:
-  // boundary: may be null (still water outside). stop_when_input_ends: Cliffs' freeze (flag 0): the run ends when
-  // the boundary input ends (only with a boundary input of >= 2 records).
-  TimeStepper(Solver& solver, BoundaryInput* boundary, bool stop_when_input_ends, double dt, double t0);
-
-  struct Step {
-    bool forcing_ended = false;  // the boundary input ended at this step
-    bool stopped = false;        // ... and the run stops here: the sweeps of this step were not done
-  };
-  Step advance();
-  double time() const { return t_; }  // model time, s
-
- private:
-  Solver& solver_;
-  BoundaryInput* boundary_;
-  bool stop_when_input_ends_;
-  double dt_;                                 // time step, s
-  double t_;                                  // model time, s
-  std::vector<double> west_, east_;           // x-sweep forcing per row j: (u, v, eta) at [j*3 + c], ny rows
-  std::vector<double> south_, north_;         // y-sweep forcing per column i: (u, v, eta) at [i*3 + c], nx columns
-};
 
 // ---- Definitions (header-only: both modes include this file) ---------------------------------------------
 
@@ -216,36 +191,6 @@ inline void require_courant_at_most_one(const CourantNumber& c, const Grid& grid
                           "{:g} m) of {}: the scheme is unstable there; use a time step <= {:.3g} s",
                           where_dt, dt, c.value, c.i + 1, c.j + 1, grid.x[static_cast<size_t>(c.i)],
                           grid.y[static_cast<size_t>(c.j)], grid.dep[k], grid.path, c.stable_dt));
-}
-
-inline TimeStepper::TimeStepper(Solver& solver, BoundaryInput* boundary, bool stop_when_input_ends, double dt, double t0)
-    : solver_(solver), boundary_(boundary),
-      stop_when_input_ends_(boundary != nullptr && stop_when_input_ends && boundary->records() >= 2), dt_(dt), t_(t0),
-      west_(3 * static_cast<size_t>(solver.grid().ny)), east_(west_.size()),
-      south_(3 * static_cast<size_t>(solver.grid().nx)), north_(south_.size()) {}
-
-inline TimeStepper::Step TimeStepper::advance() {
-  Step step;
-  t_ = t_ + dt_;
-  bool forcing_on = false;
-  if (boundary_) {
-    if (boundary_->advance(t_)) {
-      step.forcing_ended = true;
-      if (stop_when_input_ends_) {
-        step.stopped = true;  // the rest of this step is skipped (numerics.md §12 quirk 9)
-        return step;
-      }
-    }
-    forcing_on = boundary_->active();
-    if (forcing_on) boundary_->fill(t_, west_, east_, south_, north_);
-  }
-  SweepForcing fx, fy;  // null: still water outside
-  if (forcing_on) {
-    fx = {west_.data(), east_.data()};
-    fy = {south_.data(), north_.data()};
-  }
-  solver_.step(fx, fy);
-  return step;
 }
 
 }  // namespace scarp

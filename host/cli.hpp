@@ -28,8 +28,10 @@ struct CommonOptions {
   bool profile = false;            // --profile: per-phase timer table at the end
 };
 
-// Adds --backend and --quiet to a subcommand.
+// Adds --backend, --device, --quiet and --profile to a subcommand.
 void add_common_options(CLI::App* sub, CommonOptions& common);
+// Adds --dump-dir and --dump-steps (host/pass_dump.hpp) to a subcommand that runs a case.
+void add_dump_options(CLI::App* sub, CommonOptions& common);
 
 // Module registrations, called once by main (host/native/commands.cpp, host/tools/commands.cpp).
 void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions& common);

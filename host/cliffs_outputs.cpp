@@ -202,18 +202,14 @@ FeedInterpolation::FeedInterpolation(const std::vector<double>& x, const std::ve
 
 ChildFeed::ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc,
                      const Grid& parent, double cuke, double hmin)
-    : name_(name), parent_(parent), cuke_(cuke), hmin_(hmin), interp_(parent.x, parent.y, xc, yc) {
-  if (xc.front() < parent.x.front() || xc.back() > parent.x.back() || yc.front() < parent.y.front() ||
-      yc.back() > parent.y.back())
-    throw Error("nested grid '" + name + "' is not inside its parent grid " + parent.path);
-}
+    : name_(name), parent_nx_(parent.nx), cuke_(cuke), hmin_(hmin), interp_(parent.x, parent.y, xc, yc) {}
 
 bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
   if (arrived_) return true;
   const double tenth = static_cast<double>(0.1f);
   for (int k = interp_.k_first(); k <= interp_.k_last() && !arrived_; ++k) {
     for (int i = interp_.i_first(); i <= interp_.i_last(); ++i) {
-      const size_t n = parent_.at(i, k);
+      const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
       if (!(dep[n] > hmin_)) continue;
       const double c = s.cel[n];
       if (std::fabs((c * c) / SCARP_G - dep[n]) > tenth * cuke_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > cuke_) {
@@ -226,7 +222,7 @@ bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
 }
 
 void ChildFeed::value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const {
-  const size_t n = parent_.at(i, k);
+  const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
   if (dep[n] > hmin_) {
     const double c = s.cel[n];
     out[0] = w * s.xvel[n];

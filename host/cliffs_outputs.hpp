@@ -144,6 +144,7 @@ void FeedInterpolation::sides(const NodeValue& value, std::vector<double>& west,
 // four side records.
 class ChildFeed {
  public:
+  // The child's lattice xc, yc must lie inside the parent's (nesting_problem, nesting.hpp, checks it).
   ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc, const Grid& parent,
             double cuke, double hmin);
   const std::string& name() const { return name_; }
@@ -159,7 +160,7 @@ class ChildFeed {
  private:
   void value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const;
   std::string name_;
-  const Grid& parent_;
+  int parent_nx_;  // the parent's nodes along x
   double cuke_, hmin_;
   FeedInterpolation interp_;
   bool arrived_ = false;

@@ -38,6 +38,11 @@ void add_common_options(CLI::App* sub, CommonOptions& common) {
   sub->add_flag("--profile", common.profile, "print a per-phase timer table (front, update, shore, edge, max, nesting, I/O)");
 }
 
+void add_dump_options(CLI::App* sub, CommonOptions& common) {
+  sub->add_option("--dump-dir", common.dump_dir, "write every field after every pass to this directory (slow)");
+  sub->add_option("--dump-steps", common.dump_steps, "with --dump-dir: only time steps FIRST:LAST (1-based)");
+}
+
 namespace {
 
 int print_info() {
@@ -87,8 +92,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> cliffs_args;
   auto* cliffs = app.add_subcommand("cliffs", "Run a case with Cliffs' own arguments, parameter file and file layout");
   add_common_options(cliffs, common);
-  cliffs->add_option("--dump-dir", common.dump_dir, "write every field after every pass to this directory (slow)");
-  cliffs->add_option("--dump-steps", common.dump_steps, "with --dump-dir: only time steps FIRST:LAST (1-based)");
+  add_dump_options(cliffs, common);
   cliffs->add_option("args", cliffs_args, "OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]")
       ->required();
   cliffs->positionals_at_end();

@@ -1,4 +1,4 @@
-// nesting.cpp — the nest tree's time loop.
+// nesting.cpp — the run engine: the nest tree and its one time loop.
 #include "nesting.hpp"
 
 #include <chrono>
@@ -9,6 +9,25 @@
 #include "error.hpp"
 
 namespace scarp {
+
+std::string nesting_problem(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
+                            bool spherical, const Grid& parent) {
+  const Grid& p = parent;
+  const size_t nx = x.size(), ny = y.size();
+  if (nx < 3 || ny < 3 || p.nx < 3 || p.ny < 3)
+    return fmt::format("nesting needs 2-D grids (3 nodes or more along x and y); grid \"{}\" has {} x {} nodes and "
+                       "its parent {} x {}",
+                       name, nx, ny, p.nx, p.ny);
+  if (spherical != p.spherical)
+    return fmt::format("grid \"{}\" is {} but its parent is {}: a nested grid uses its parent's coordinates", name,
+                       spherical ? "spherical" : "Cartesian", p.spherical ? "spherical" : "Cartesian");
+  // §10.2: the child's outermost nodes lie within the parent's lattice.
+  if (x.front() < p.x.front() || x.back() > p.x.back() || y.front() < p.y.front() || y.back() > p.y.back())
+    return fmt::format("grid \"{}\" ({} {} .. {}, {} {} .. {}) is not inside its parent ({} .. {}, {} .. {})", name,
+                       spherical ? "lon" : "x", x.front(), x.back(), spherical ? "lat" : "y", y.front(), y.back(),
+                       p.x.front(), p.x.back(), p.y.front(), p.y.back());
+  return "";
+}
 
 NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_start) {
   if (grids.empty()) throw Error("nest tree: no grid");
@@ -23,16 +42,18 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
       if (s.parent < 0 || static_cast<size_t>(s.parent) >= g)
         throw Error("grid '" + s.name + "': its parent must be listed before it");
       Node& p = nodes_[static_cast<size_t>(s.parent)];
-      if (s.grid.nx < 3 || s.grid.ny < 3 || p.setup.grid.nx < 3 || p.setup.grid.ny < 3)
-        throw Error("grid '" + s.name + "': nesting needs 2-D grids (parent and child at least 3 x 3)");
-      if (s.grid.spherical != p.setup.grid.spherical)
-        throw Error("grid '" + s.name + "': a child must use the coordinates of its parent (metres in metres, "
-                    "degrees in degrees)");
-      // Throws if the child is not inside its parent. The arrival test uses the parent's threshold and h_min, as
-      // a Cliffs parent run writing the child's feed files does.
-      n.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, p.setup.cuke, p.setup.ground);
+      const std::string problem = nesting_problem(s.name, s.grid.x, s.grid.y, s.grid.spherical, p.setup.grid);
+      if (!problem.empty()) throw Error("nest tree: " + problem);
+      // The arrival test uses the parent's threshold and h_min, as a Cliffs parent run writing the child's feed
+      // files does.
       n.input = std::make_shared<BoundaryInput>(s.grid, s.cuke);
-      p.children.push_back(static_cast<int>(g));
+      Feed f;
+      f.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, p.setup.cuke, p.setup.ground);
+      f.child = static_cast<int>(g);
+      BoundaryInput* input = n.input.get();
+      f.record = [input](double t, const std::vector<double>& w, const std::vector<double>& e,
+                         const std::vector<double>& so, const std::vector<double>& no) { input->append(t, w, e, so, no); };
+      p.feeds.push_back(std::move(f));
     } else {
       n.input = s.file_input;
     }
@@ -44,29 +65,43 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
   }
 }
 
+void NestTree::add_file_feed(int g, ChildFeed feed, long every_steps, FeedRecord record) {
+  Feed f;
+  f.feed = std::make_unique<ChildFeed>(std::move(feed));
+  f.every_steps = every_steps > 0 ? every_steps : 1;
+  f.record = std::move(record);
+  nodes_[static_cast<size_t>(g)].feeds.push_back(std::move(f));
+}
+
+void NestTree::notify(int g, long step, double t) {
+  if (hook_) hook_(g, step, t);
+  for (GridSink* s : sinks_) s->stepped(g, step, t);
+}
+
 void NestTree::start() {
   Node& root = nodes_[0];
   root.t = root.t_start = t_start_;
   root.solver->set_state(root.setup.initial_state(root.t));
   root.started = true;
-  if (hook_) hook_(0, 0, root.t);
+  notify(0, 0, root.t);
   feed_children(0);
 }
 
-// The children of grid g get the parent's record at its current time (if the wave has arrived), then run.
+// The one place children are fed: each child of grid g whose record is due gets the parent's record at its
+// current time (once the wave has arrived); a child run here then takes the steps the records allow.
 void NestTree::feed_children(int g) {
   Node& p = nodes_[static_cast<size_t>(g)];
-  for (int c : p.children) {
-    Node& ch = nodes_[static_cast<size_t>(c)];
+  for (Feed& f : p.feeds) {
+    if (p.steps % f.every_steps != 0) continue;
     const auto clock_start = std::chrono::steady_clock::now();
     const State& s = p.solver->state();
-    const bool arrived = ch.feed->test_arrival(s, s.dep);
+    const bool arrived = f.feed->test_arrival(s, s.dep);
     if (arrived) {
-      ch.feed->sides(s, s.dep, ch.fw, ch.fe, ch.fs, ch.fn);
-      ch.input->append(p.t, ch.fw, ch.fe, ch.fs, ch.fn);
+      f.feed->sides(s, s.dep, p.fw, p.fe, p.fs, p.fn);
+      f.record(p.t, p.fw, p.fe, p.fs, p.fn);
     }
     feed_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-    if (arrived) advance_child(c);
+    if (arrived && f.child >= 0) advance_child(f.child);
   }
 }
 
@@ -78,12 +113,15 @@ void NestTree::advance_child(int c) {
     ch.t = ch.t_start = ch.input->start_time();
     ch.solver->set_state(ch.setup.initial_state(ch.t));
     ch.started = true;
-    if (hook_) hook_(c, 0, ch.t);
+    notify(c, 0, ch.t);
     feed_children(c);
   }
   while (ch.input->covers(ch.t + ch.setup.dt)) step_grid(c, false);
 }
 
+// The one time step of every grid (§6.2 steps 1-5): t <- t + dt (accumulated, never recomputed), the boundary
+// forcing advanced to t and interpolated (§5.3), the x- and y-sweeps and the max-wave update; then the sinks and
+// the children.
 bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
   Node& n = nodes_[static_cast<size_t>(g)];
   const auto clock_start = std::chrono::steady_clock::now();
@@ -92,12 +130,13 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
   if (n.input) {
     if (n.input->advance(t)) {
       n.input_ended_at = n.steps + 1;
-      if (stop_when_forcing_ends) return false;
+      for (GridSink* s : sinks_) s->input_ended(g, n.input_ended_at);
+      if (stop_when_forcing_ends) return false;  // the rest of this step is skipped (numerics.md §12 quirk 9)
     }
     forcing = n.input->active();
     if (forcing) n.input->fill(t, n.west, n.east, n.south, n.north);
   }
-  SweepForcing fx, fy;
+  SweepForcing fx, fy;  // null: still water outside
   if (forcing) {
     fx = {n.west.data(), n.east.data()};
     fy = {n.south.data(), n.north.data()};
@@ -106,11 +145,26 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
   n.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   n.t = t;
   ++n.steps;
-  if (hook_) hook_(g, n.steps, n.t);
+  notify(g, n.steps, n.t);
   feed_children(g);
   return true;
 }
 
 bool NestTree::step_root(bool stop_when_forcing_ends) { return step_grid(0, stop_when_forcing_ends); }
+
+long NestTree::run(const Loop& loop) {
+  start();
+  // Cliffs' freeze needs a boundary input of >= 2 records (one record is a constant forcing that never ends).
+  const BoundaryInput* input = nodes_[0].input.get();
+  const bool freeze = loop.stop_when_input_ends && input != nullptr && input->records() >= 2;
+  long taken = 0;
+  for (long istep = 1; istep <= loop.steps; ++istep) {
+    if (loop.stop_requested && loop.stop_requested()) break;
+    if (!step_root(freeze)) break;
+    taken = istep;
+    if (loop.after_root_step) loop.after_root_step(istep);
+  }
+  return taken;
+}
 
 }  // namespace scarp

@@ -1,4 +1,7 @@
-// nesting.hpp — a tree of one-way nested grids run together in one process (numerics.md §10, §15).
+// nesting.hpp — the run engine: a tree of one-way nested grids and its one time loop (numerics.md §6.2, §10, §15).
+// Both run modes use it: `scarp cliffs` as a tree of one grid whose children are fed through files (Cliffs'
+// feed files), `scarp run` as a tree of one or more grids run together. What a run writes is up to the sinks
+// (GridSink) the mode adds: the engine calls them after each step of each grid, and nowhere else.
 //
 // Each time a grid completes a step (and once at its start time), every child of it runs the §10.1 arrival
 // test on the parent's state; once the wave has arrived, the child receives the parent's values interpolated
@@ -24,6 +27,12 @@
 
 namespace scarp {
 
+// The one set of checks of a nested grid against its parent (§10.2): both 2-D (3 nodes or more along x and y), the
+// same coordinates, and the child's outermost nodes within the parent's lattice. Returns what is wrong (a phrase
+// naming the grid `name`), "" if nothing.
+std::string nesting_problem(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
+                            bool spherical, const Grid& parent);
+
 class NestTree {
  public:
   // What the tree needs to know about one grid. The root comes first; every parent before its children.
@@ -47,6 +56,27 @@ class NestTree {
 
   // Called after a grid starts (step 0) and after each of its steps, with the grid's index, step and time.
   using StepHook = std::function<void(int grid, long step, double t)>;
+  // Receives one record of a child's boundary: time, s, and the four sides' (u, v, eta) as ChildFeed::sides.
+  using FeedRecord = std::function<void(double t, const std::vector<double>& west, const std::vector<double>& east,
+                                        const std::vector<double>& south, const std::vector<double>& north)>;
+
+  // An output of the run (frames, maxima, gauges, log, ...): the engine calls it, in the order added.
+  class GridSink {
+   public:
+    virtual ~GridSink() = default;
+    // After grid g starts (step 0) and after each of its steps.
+    virtual void stepped(int g, long step, double t) = 0;
+    // Grid g's boundary input ended in its step `step` (1-based; a step that is not taken when the run stops).
+    virtual void input_ended(int /*g*/, long /*step*/) {}
+  };
+
+  // How the time loop runs: the number of root steps, Cliffs' freeze, and the mode's own checks.
+  struct Loop {
+    long steps = 0;                     // root steps to take at most
+    bool stop_when_input_ends = false;  // Cliffs' freeze (flag 0): stop when the root's boundary input ends
+    std::function<bool()> stop_requested;             // before each root step: true ends the run there
+    std::function<void(long step)> after_root_step;   // after each root step (progress, syncing)
+  };
 
   NestTree(std::vector<GridSetup> grids, double t_start);
 
@@ -68,19 +98,35 @@ class NestTree {
   long input_ended_at(int g) const { return nodes_[static_cast<size_t>(g)].input_ended_at; }
 
   void set_step_hook(StepHook hook) { hook_ = std::move(hook); }
+  // Adds an output; the tree does not own it.
+  void add_sink(GridSink* sink) { sinks_.push_back(sink); }
+  // A child fed through files rather than run here (Cliffs' feed files, §10.3): from the start of grid `g`, at its
+  // start and after every `every_steps` of its steps, once the wave has arrived (the arrival test of `feed`), the
+  // record of the child's sides goes to `record`. Call before start().
+  void add_file_feed(int g, ChildFeed feed, long every_steps, FeedRecord record);
   // Starts the root (and feeds its children at the start time).
   void start();
   // One step of the root and, recursively, every child as far as its parent's records reach. Returns false if
   // the root's boundary input ended and the run stops there (Cliffs' freeze).
   bool step_root(bool stop_when_forcing_ends);
 
+  // The time loop of every run: start(), then up to loop.steps root steps. Cliffs' freeze applies only to a
+  // boundary input of >= 2 records. Returns the root steps taken.
+  long run(const Loop& loop);
+
  private:
+  // A child of a grid: run here (child >= 0, a record every step) or fed through files (child = -1).
+  struct Feed {
+    std::unique_ptr<ChildFeed> feed;  // the interpolation onto the child's sides and the arrival test
+    int child = -1;                   // the child's grid, or -1
+    long every_steps = 1;             // records at the parent's start and after every every_steps of its steps
+    FeedRecord record;
+  };
   struct Node {
     GridSetup setup;
     std::unique_ptr<Solver> solver;
-    std::unique_ptr<ChildFeed> feed;             // parent grid -> this grid's boundary (children only)
     std::shared_ptr<BoundaryInput> input;        // file input (root) or in-memory records (children)
-    std::vector<int> children;
+    std::vector<Feed> feeds;                     // this grid's children
     bool started = false;
     double t_start = 0;  // the start time: the run's (root), the start record's (children)
     double t = 0;
@@ -88,13 +134,15 @@ class NestTree {
     double step_seconds = 0;
     long input_ended_at = -1;
     std::vector<double> west, east, south, north;  // forcing of the current step, 3 per line
-    std::vector<double> fw, fe, fs, fn;            // a record being fed to this grid
+    std::vector<double> fw, fe, fs, fn;            // a record being fed to a child of this grid
   };
   void feed_children(int g);
   void advance_child(int c);
   bool step_grid(int g, bool stop_when_forcing_ends);
+  void notify(int g, long step, double t);
   std::vector<Node> nodes_;
   StepHook hook_;
+  std::vector<GridSink*> sinks_;
   double feed_seconds_ = 0;
   double t_start_;
 };

@@ -24,6 +24,15 @@ PassDumper::PassDumper(const std::string& dir, int nx, int ny, long first_step, 
   if (ec) throw Error(dir + ": cannot create the dump directory: " + ec.message());
 }
 
+std::unique_ptr<PassDumper> attach_pass_dumper(Backend& backend, const std::string& dir, const std::string& steps,
+                                               int nx, int ny) {
+  if (dir.empty()) return nullptr;
+  const auto [first, last] = steps.empty() ? std::pair<long, long>{1, -1} : parse_dump_steps(steps);
+  auto dumper = std::make_unique<PassDumper>(dir, nx, ny, first, last);
+  backend.set_pass_observer(dumper.get());
+  return dumper;
+}
+
 void PassDumper::pass(Direction dir, const char* pass, const PassFields& f) {
   const long seq = seq_++, step = step_;
   if (std::strcmp(pass, "max") == 0) ++step_;  // the last pass of a time step

@@ -11,6 +11,7 @@
 //   x fastest), front_flags (nx*ny bytes), line_wet (nlines bytes: nx for the y-sweep, ny for the x-sweep).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -36,6 +37,11 @@ class PassDumper final : public PassObserver {
 // The first difference between two dump directories, in pass order; "" if they are identical.
 // Post-front scratch values are compared only on the lines swept in that pass.
 std::string first_dump_difference(const std::string& dir_a, const std::string& dir_b);
+
+// `--dump-dir DIR [--dump-steps FIRST:LAST]` of a run (both modes): a dumper observing `backend` for a grid of
+// nx x ny nodes, or null when dir is "". Keep it alive as long as the backend steps.
+std::unique_ptr<PassDumper> attach_pass_dumper(Backend& backend, const std::string& dir, const std::string& steps,
+                                               int nx, int ny);
 
 // "A:B" (or "A", one step) -> {A, B}; an error names the option if the text is not two steps A <= B.
 std::pair<long, long> parse_dump_steps(const std::string& text);

@@ -53,5 +53,7 @@ double elevation(const State& s, size_t k);
 
 // Total water volume sum(h * area) over wet nodes (c > celmin), m^3 (per unit width in 1-D grids).
 double water_volume(const Grid& grid, const State& s, double celmin);
+// The relative change (to - from) / from of a water volume, 0 when `from` is not > 0 (logs and summaries).
+inline double relative_change(double from, double to) { return from > 0 ? (to - from) / from : 0.0; }
 
 }  // namespace scarp

@@ -1,5 +1,5 @@
 // commands.cpp — native-mode subcommands:
-//   scarp run [--backend B] [--device D] [--quiet] [--out DIR] CASE.toml
+//   scarp run [--backend B] [--device D] [--quiet] [--profile] [--dump-dir DIR [--dump-steps A:B]] [--out DIR] CASE.toml
 //   scarp convert-cliffs [-o CASE.toml] [--child PARAMS]... OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMS [notes...]
 #include <fmt/format.h>
 
@@ -17,12 +17,15 @@ void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions
   auto* run = app.add_subcommand("run", "Run a TOML case (docs/case-file.md): CF-1.8 NetCDF-4 outputs, progress, "
                                         "mass balance");
   add_common_options(run, common);
+  add_dump_options(run, common);
   run->add_option("case", run_options->case_path, "the case file")->required();
   run->add_option("--out", run_options->out_dir,
                   "output directory (default: output.directory of the case, else <case name>-output)");
   reg.add(run, [run_options, &common] {
     run_options->backend = common.backend;
     run_options->backend_options = common.backend_options;
+    run_options->dump_dir = common.dump_dir;
+    run_options->dump_steps = common.dump_steps;
     run_options->quiet = common.quiet;
     run_options->profile = common.profile;
     const native::RunSummary s = native::run_case(*run_options);

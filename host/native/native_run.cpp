@@ -18,6 +18,7 @@
 
 #include "../../kernels/portable.h"
 #include "../case_setup.hpp"
+#include "../pass_dump.hpp"
 #include "../nesting.hpp"
 #include "../profile.hpp"
 #include "../progress.hpp"
@@ -120,28 +121,13 @@ struct RunInputs {
   std::string directory;                   // output directory
 };
 
-// The checks of a nested grid against its parent that need the grid files (NestTree makes them too, but
-// without naming the case file and the key).
+// The nesting checks (nesting_problem, the engine's) of a grid against its parent, naming the case file and key.
 void check_nesting(const Case& c, const GridInputs& child, const GridInputs& parent) {
   const GridSpec& s = *child.spec;
-  const Grid &g = child.grid, &p = parent.grid;
-  const std::string where = c.where(s.key + ".parent");
-  if (g.nx < 3 || g.ny < 3 || p.nx < 3 || p.ny < 3)
-    throw CaseError(fmt::format("{} = \"{}\": nesting needs 2-D grids (3 nodes or more along x and y); grid \"{}\" "
-                                "has {} x {} nodes and its parent {} x {}",
-                                where, s.parent, s.name, g.nx, g.ny, p.nx, p.ny));
-  if (g.spherical != p.spherical)
-    throw CaseError(fmt::format("{} = \"{}\": grid \"{}\" is {} but its parent is {}: a nested grid uses its "
-                                "parent's coordinates",
-                                where, s.parent, s.name, g.spherical ? "spherical" : "Cartesian",
-                                p.spherical ? "spherical" : "Cartesian"));
-  // §10.2: the child's outermost nodes lie within the parent's lattice.
-  if (g.x.front() < p.x.front() || g.x.back() > p.x.back() || g.y.front() < p.y.front() || g.y.back() > p.y.back())
-    throw CaseError(fmt::format("{} = \"{}\": grid \"{}\" ({} {} .. {}, {} {} .. {}) is not inside its parent ({} .. {}, "
-                                "{} .. {})",
-                                where, s.parent, s.name, g.spherical ? "lon" : "x", g.x.front(), g.x.back(),
-                                g.spherical ? "lat" : "y", g.y.front(), g.y.back(), p.x.front(), p.x.back(),
-                                p.y.front(), p.y.back()));
+  const Grid& g = child.grid;
+  const std::string problem = nesting_problem(s.name, g.x, g.y, g.spherical, parent.grid);
+  if (!problem.empty())
+    throw CaseError(fmt::format("{} = \"{}\": {}", c.where(s.key + ".parent"), s.parent, problem));
 }
 
 RunInputs read_inputs(const RunOptions& opt) {
@@ -289,8 +275,6 @@ void find_runup(const Grid& grid, const State& s, double celmin, GridSummary& su
   }
 }
 
-double relative_change(double from, double to) { return from > 0 ? (to - from) / from : 0.0; }
-
 // The first node where the state is not finite, as an error message; "" if all is finite.
 std::string non_finite(const RunInputs& in, const GridSpec& spec, const Grid& g, const State& s, double t) {
   for (size_t k = 0; k < g.size(); ++k)
@@ -369,14 +353,254 @@ struct GridOutputs {
   double volume_start = 0;
 };
 
+// The CF outputs of every grid as a sink of the engine: frames, maxima (with first arrival) and gauges on their
+// cadences, the frame lines of the log, the finiteness check at each frame.
+class NativeSink final : public NestTree::GridSink {
+ public:
+  NativeSink(const RunInputs& in, NestTree& tree, OutputFiles& files, std::ostream& log)
+      : in_(in), tree_(tree), log_(log), out_(static_cast<size_t>(tree.size())) {
+    const Case& c = in.c;
+    CfContext cf;
+    cf.event_start = c.event_start;
+    cf.title = c.title;
+    cf.case_file = c.path;
+    cf.history = local_time_text() + ": scarp run " + c.path;
+    cf.deflate_level = c.output.deflate_level;
+    const double dt_root = c.grids.front().time_step_s;
+    for (int g = 0; g < tree.size(); ++g) {
+      const GridInputs& gi = in.grids[static_cast<size_t>(g)];
+      const Grid& grid = tree.grid(g);
+      const std::string& name = gi.spec->name;
+      GridOutputs& o = out_[static_cast<size_t>(g)];
+      o.frames = std::make_unique<FramesWriter>(files.add(name + "_frames.nc"), grid, gi.frame_variables,
+                                                c.output.subsample_x, c.output.subsample_y, cf);
+      o.maxima = std::make_unique<MaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
+      if (!gi.gauges.empty())
+        o.gauges = std::make_unique<GaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
+      o.frames_due = Cadence(static_cast<double>(c.output.frames_every_steps) * dt_root);
+      o.maxima_due = Cadence(static_cast<double>(c.output.maxima_every_steps) * dt_root);
+      o.gauges_due = Cadence(static_cast<double>(c.output.gauges_every_steps) * dt_root);
+      o.arrival_due = Cadence(static_cast<double>(c.output.arrival_every_steps) * dt_root);
+      o.dt = gi.spec->time_step_s;
+    }
+  }
+
+  // After grid g starts (step 0) and after each of its steps: the outputs on their cadences.
+  void stepped(int g, long step, double t) override {
+    const auto io_start = std::chrono::steady_clock::now();
+    if (step == 0)
+      start_grid(g, t);
+    else
+      after_step(g, step, t);
+    io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io_start).count();
+  }
+  void input_ended(int g, long step) override {
+    if (g != 0) return;
+    log_ << fmt::format("boundary input ended at step {} (t = {} s)\n", step,
+                        in_.t0 + static_cast<double>(step) * in_.c.grids.front().time_step_s);
+  }
+
+  // Files are synced (readable even if the program is killed) after each maxima rewrite and at most every 5 s
+  // otherwise: an HDF5 flush per record would cost more than the time step of a small grid.
+  void sync(bool now) {
+    const auto clock = std::chrono::steady_clock::now();
+    if (!now && clock - last_sync_ < std::chrono::seconds(5)) return;
+    last_sync_ = clock;
+    for (GridOutputs& o : out_) {
+      o.frames->sync();
+      o.maxima->sync();
+      if (o.gauges) o.gauges->sync();
+    }
+  }
+  // The last maxima of a started grid; its summary's volumes and frames.
+  void finish_grid(int g, GridSummary& s) {
+    GridOutputs& o = out_[static_cast<size_t>(g)];
+    s.frames = o.frames->records();
+    if (!s.started) return;
+    const State& now = tree_.solver(g).state();
+    tree_.solver(g).backend().download_arrival(o.arrival_s);
+    o.maxima->write(now, tree_.solver(g).celmin(), o.arrival_s);
+    s.volume_start = o.volume_start;
+    s.volume_end = water_volume(tree_.grid(g), now, tree_.solver(g).celmin());
+  }
+  void close() {
+    for (GridOutputs& o : out_) {
+      o.frames->close();
+      o.maxima->close();
+      if (o.gauges) o.gauges->close();
+    }
+  }
+  std::string blow_up;     // set when the solution stops being finite (checked at each frame)
+  double io_seconds = 0;   // wall time in the outputs, s
+
+ private:
+  void start_grid(int g, double t) {
+    GridOutputs& o = out_[static_cast<size_t>(g)];
+    if (const int p = tree_.parent(g); p >= 0) {
+      // A nested grid starts at a step of its parent (its boundary input's start record), whose number the clocks
+      // give to within far less than a step.
+      const GridOutputs& po = out_[static_cast<size_t>(p)];
+      o.start_s = po.elapsed_s(std::lround((t - tree_.start_time(p)) / po.dt));
+      log_ << fmt::format("grid '{}' starts at t = {} s: the wave reached it\n", tree_.name(g), t);
+    }
+    for (Cadence* k : {&o.frames_due, &o.maxima_due, &o.gauges_due, &o.arrival_due}) k->start(o.start_s);
+    const State& now = tree_.solver(g).state();
+    const double celmin = tree_.solver(g).celmin();
+    o.volume_start = water_volume(tree_.grid(g), now, celmin);
+    write_frame(g, t);
+    if (o.gauges) o.gauges->write(t, now, celmin);
+    tree_.solver(g).backend().update_arrival(t, in_.c.output.arrival_threshold_m);
+  }
+  void after_step(int g, long step, double t) {
+    GridOutputs& o = out_[static_cast<size_t>(g)];
+    Backend& backend = tree_.solver(g).backend();
+    // The arrival check runs on the backend; the state is fetched only when an output is due.
+    const double elapsed = o.elapsed_s(step);
+    if (o.arrival_due.due(elapsed)) backend.update_arrival(t, in_.c.output.arrival_threshold_m);
+    const bool frame = o.frames_due.due(elapsed), maxima = o.maxima_due.due(elapsed);
+    const bool gauges = o.gauges_due.due(elapsed) && o.gauges;
+    if (!frame && !gauges && !maxima) return;
+    const State& now = tree_.solver(g).state();
+    const double celmin = tree_.solver(g).celmin();
+    if (frame) write_frame(g, t);
+    if (gauges) o.gauges->write(t, now, celmin);
+    if (maxima) {
+      backend.download_arrival(o.arrival_s);
+      o.maxima->write(now, celmin, o.arrival_s);
+    }
+  }
+  // A frame, its mass balance in the file and the log, a finiteness check.
+  void write_frame(int g, double t) {
+    GridOutputs& o = out_[static_cast<size_t>(g)];
+    const State& now = tree_.solver(g).state();
+    const GridSpec& spec = *in_.grids[static_cast<size_t>(g)].spec;
+    if (blow_up.empty()) blow_up = non_finite(in_, spec, tree_.grid(g), now, t);
+    const double volume = water_volume(tree_.grid(g), now, tree_.solver(g).celmin());
+    o.frames->write(t, now, tree_.solver(g).celmin(), volume);
+    log_ << fmt::format("{}frame {} at t = {} s: water volume {:.10g} (relative change since its start {:.3e})\n",
+                        tree_.size() > 1 ? "grid '" + spec.name + "' " : "", o.frames->records(), t, volume,
+                        relative_change(o.volume_start, volume));
+  }
+
+  const RunInputs& in_;
+  NestTree& tree_;
+  std::ostream& log_;
+  std::vector<GridOutputs> out_;
+  std::chrono::steady_clock::time_point last_sync_ = std::chrono::steady_clock::now();
+};
+
+// The time loop: the root's steps (and every nested grid's as far as their parents' records reach) until the
+// case's steps are done, the boundary input ends (stop_when_input_ends), Ctrl-C or a blow-up.
+double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, NativeSink& sink, RunSummary& summary) {
+  const Case& c = in.c;
+  const double dt_root = c.grids.front().time_step_s;
+  Progress progress(opt.quiet, c.steps, in.t0, dt_root);
+  NestTree::Loop loop;
+  loop.steps = c.steps;
+  loop.stop_when_input_ends = c.stop_when_input_ends;
+  loop.stop_requested = [&] {
+    if (!sink.blow_up.empty()) return true;
+    if (InterruptGuard::requested()) summary.interrupted = true;
+    return summary.interrupted;
+  };
+  loop.after_root_step = [&](long istep) {
+    sink.sync(istep % c.output.maxima_every_steps == 0);
+    double nodes = 0;  // node-steps per root step
+    for (int g = 0; g < tree.size(); ++g)
+      if (tree.started(g))
+        nodes += static_cast<double>(tree.grid(g).size()) * in.grids[static_cast<size_t>(g)].spec->steps_per_root_step;
+    progress.update(istep, tree.time(0), nodes);
+  };
+  const auto loop_start = std::chrono::steady_clock::now();
+  tree.run(loop);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  progress.finish();
+  return wall;
+}
+
+// The summary of every grid (with the last maxima), and the case's runup: the highest on flooded land of all
+// grids, else the highest water level.
+void summarize(const RunInputs& in, NestTree& tree, NativeSink& sink, double wall, RunSummary& summary) {
+  summary.steps = tree.steps(0);
+  summary.t_end = tree.time(0);
+  summary.wall_seconds = wall;
+  double node_steps = 0;
+  bool have_runup = false;
+  for (int g = 0; g < tree.size(); ++g) {
+    const Grid& grid = tree.grid(g);
+    GridSummary s;
+    s.name = tree.name(g);
+    s.parent = tree.parent(g) >= 0 ? tree.name(tree.parent(g)) : "";
+    s.nx = grid.nx;
+    s.ny = grid.ny;
+    s.spherical = grid.spherical;
+    s.dt = in.grids[static_cast<size_t>(g)].spec->time_step_s;
+    s.started = tree.started(g);
+    s.steps = tree.steps(g);
+    s.step_seconds = tree.step_seconds(g);
+    s.node_steps_per_second = s.step_seconds > 0 ? static_cast<double>(grid.size()) * s.steps / s.step_seconds : 0;
+    node_steps += static_cast<double>(grid.size()) * s.steps;
+    sink.finish_grid(g, s);
+    if (s.started) {
+      s.t_end = tree.time(g);
+      s.t_start = tree.start_time(g);
+      find_runup(grid, tree.solver(g).state(), tree.solver(g).celmin(), s);
+      if (!have_runup || (s.land_flooded && !summary.land_flooded) ||
+          (s.land_flooded == summary.land_flooded && s.max_runup_m > summary.max_runup_m)) {
+        summary.max_runup_m = s.max_runup_m;
+        summary.land_flooded = s.land_flooded;
+        have_runup = true;
+      }
+    }
+    summary.grids.push_back(s);
+  }
+  summary.node_steps_per_second = wall > 0 ? node_steps / wall : 0;
+}
+
+// The end of the log: how the run ended, and each grid's steps, runup and mass balance.
+void log_end(std::ostream& log, const RunSummary& summary, const std::string& blow_up) {
+  const bool nest = summary.grids.size() > 1;
+  if (!blow_up.empty()) log << "error: " << blow_up << "\n";
+  if (summary.interrupted)
+    log << fmt::format("interrupted (SIGINT) at t = {} s after {} steps\n", summary.t_end, summary.steps);
+  log << fmt::format("end at t = {} s after {} steps; {:.3f} s in the time loop, {:.4g} node-steps/s\n", summary.t_end,
+                     summary.steps, summary.wall_seconds, summary.node_steps_per_second);
+  for (const GridSummary& s : summary.grids) {
+    const std::string grid = nest ? "grid '" + s.name + "': " : "";
+    if (!s.started) {
+      log << grid << "not started: the wave did not reach it\n";
+      continue;
+    }
+    if (nest)
+      log << fmt::format("{}{} steps from t = {} to {} s, {:.3f} s in its steps, {:.4g} node-steps/s\n", grid, s.steps,
+                         s.t_start, s.t_end, s.step_seconds, s.node_steps_per_second);
+    log << fmt::format("{}max runup {:.6g} m at x = {}, y = {}{}\n", grid, s.max_runup_m, s.runup_x, s.runup_y,
+                       s.land_flooded ? "" : " (no land was flooded: highest water level)");
+    log << fmt::format("{}water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", grid,
+                       s.volume_start, s.volume_end, relative_change(s.volume_start, s.volume_end));
+  }
+  log << "finished " << local_time_text() << "\n";
+}
+
+// --dump-dir: the passes of every grid, in DIR itself for a run of one grid, else in DIR/<grid name>.
+std::vector<std::unique_ptr<PassDumper>> attach_dumpers(const RunOptions& opt, NestTree& tree) {
+  std::vector<std::unique_ptr<PassDumper>> dumpers;
+  if (opt.dump_dir.empty()) return dumpers;
+  for (int g = 0; g < tree.size(); ++g) {
+    const std::string dir = tree.size() > 1 ? opt.dump_dir + "/" + tree.name(g) : opt.dump_dir;
+    dumpers.push_back(attach_pass_dumper(tree.solver(g).backend(), dir, opt.dump_steps, tree.grid(g).nx,
+                                         tree.grid(g).ny));
+  }
+  return dumpers;
+}
+
 }  // namespace
 
 RunSummary run_case(const RunOptions& opt) {
   RunInputs in = read_inputs(opt);  // every check of the inputs, before any output exists
   const Case& c = in.c;
-  std::unique_ptr<NestTree> tree_owner = make_tree(in, opt);
-  NestTree& tree = *tree_owner;
-  const int n_grids = tree.size();
+  std::unique_ptr<NestTree> tree = make_tree(in, opt);
+  const auto dumpers = attach_dumpers(opt, *tree);
 
   RunSummary summary;
   summary.case_path = c.path;
@@ -388,212 +612,29 @@ RunSummary run_case(const RunOptions& opt) {
   // Outputs: under temporary names, renamed at the end (also after Ctrl-C); removed if anything fails.
   InterruptGuard interrupt;
   OutputFiles files(in.directory);
-  std::string blow_up;  // set when the solution stops being finite (checked at each frame)
-  CfContext cf;
-  cf.event_start = c.event_start;
-  cf.title = c.title;
-  cf.case_file = c.path;
-  cf.history = local_time_text() + ": scarp run " + c.path;
-  cf.deflate_level = c.output.deflate_level;
   const std::string log_path = files.add("log.txt");
   std::ofstream log(log_path);
   if (!log) throw Error(log_path + ": cannot create the log");
-  log_inputs(log, in, tree);
+  log_inputs(log, in, *tree);
+  std::string blow_up;
   {
-    std::vector<GridOutputs> out(static_cast<size_t>(n_grids));
-    for (int g = 0; g < n_grids; ++g) {
-      const GridInputs& gi = in.grids[static_cast<size_t>(g)];
-      const Grid& grid = tree.grid(g);
-      const std::string& name = gi.spec->name;
-      GridOutputs& o = out[static_cast<size_t>(g)];
-      o.frames = std::make_unique<FramesWriter>(files.add(name + "_frames.nc"), grid, gi.frame_variables,
-                                                c.output.subsample_x, c.output.subsample_y, cf);
-      o.maxima = std::make_unique<MaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
-      if (!gi.gauges.empty())
-        o.gauges = std::make_unique<GaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
-      const double dt_root = c.grids.front().time_step_s;
-      o.frames_due = Cadence(static_cast<double>(c.output.frames_every_steps) * dt_root);
-      o.maxima_due = Cadence(static_cast<double>(c.output.maxima_every_steps) * dt_root);
-      o.gauges_due = Cadence(static_cast<double>(c.output.gauges_every_steps) * dt_root);
-      o.arrival_due = Cadence(static_cast<double>(c.output.arrival_every_steps) * dt_root);
-      o.dt = gi.spec->time_step_s;
-    }
-
-    auto write_frame = [&](int g, double t) {  // a frame, its mass balance in the file and the log, a finiteness check
-      GridOutputs& o = out[static_cast<size_t>(g)];
-      const State& now = tree.solver(g).state();
-      const GridSpec& spec = *in.grids[static_cast<size_t>(g)].spec;
-      if (blow_up.empty()) blow_up = non_finite(in, spec, tree.grid(g), now, t);
-      const double volume = water_volume(tree.grid(g), now, tree.solver(g).celmin());
-      o.frames->write(t, now, tree.solver(g).celmin(), volume);
-      log << fmt::format("{}frame {} at t = {} s: water volume {:.10g} (relative change since its start {:.3e})\n",
-                         n_grids > 1 ? "grid '" + spec.name + "' " : "", o.frames->records(), t, volume,
-                         relative_change(o.volume_start, volume));
-    };
-    // After grid g starts (step 0) and after each of its steps: the outputs on their cadences.
+    NativeSink sink(in, *tree, files, log);
+    tree->add_sink(&sink);
     PhaseProfile profile;  // --profile: every grid's passes, the feeds and the outputs
     if (opt.profile)
-      for (int g = 0; g < n_grids; ++g) tree.solver(g).backend().set_pass_timer(&profile.passes);
-    tree.set_step_hook([&](int g, long step, double t) {
-      const auto io_start = std::chrono::steady_clock::now();
-      struct AddIo {  // the hook's time is output time
-        PhaseProfile& p;
-        std::chrono::steady_clock::time_point t0;
-        ~AddIo() { p.io += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
-      } add_io{profile, io_start};
-      GridOutputs& o = out[static_cast<size_t>(g)];
-      const double celmin = tree.solver(g).celmin();
-      Backend& backend = tree.solver(g).backend();
-      const double arrival_threshold = c.output.arrival_threshold_m;
-      if (step == 0) {
-        if (const int p = tree.parent(g); p >= 0) {
-          // A nested grid starts at a step of its parent (its boundary input's start record), whose number the
-          // clocks give to within far less than a step.
-          const GridOutputs& po = out[static_cast<size_t>(p)];
-          o.start_s = po.elapsed_s(std::lround((t - tree.start_time(p)) / po.dt));
-          log << fmt::format("grid '{}' starts at t = {} s: the wave reached it\n", tree.name(g), t);
-        }
-        for (Cadence* k : {&o.frames_due, &o.maxima_due, &o.gauges_due, &o.arrival_due}) k->start(o.start_s);
-        const State& now = tree.solver(g).state();
-        o.volume_start = water_volume(tree.grid(g), now, celmin);
-        write_frame(g, t);
-        if (o.gauges) o.gauges->write(t, now, celmin);
-        backend.update_arrival(t, arrival_threshold);
-        return;
-      }
-      // The arrival check runs on the backend; the state is fetched only when an output is due.
-      const double elapsed = o.elapsed_s(step);
-      if (o.arrival_due.due(elapsed)) backend.update_arrival(t, arrival_threshold);
-      const bool frame = o.frames_due.due(elapsed), maxima = o.maxima_due.due(elapsed);
-      const bool gauges = o.gauges_due.due(elapsed) && o.gauges;
-      if (!frame && !gauges && !maxima) return;
-      const State& now = tree.solver(g).state();
-      if (frame) write_frame(g, t);
-      if (gauges) o.gauges->write(t, now, celmin);
-      if (maxima) {
-        backend.download_arrival(o.arrival_s);
-        o.maxima->write(now, celmin, o.arrival_s);
-      }
-    });
-    // Files are synced (readable even if the program is killed) after each maxima rewrite and at most every 5 s
-    // otherwise: an HDF5 flush per record would cost more than the time step of a small grid.
-    auto last_sync = std::chrono::steady_clock::now();
-    auto sync = [&](bool now) {
-      const auto clock = std::chrono::steady_clock::now();
-      if (!now && clock - last_sync < std::chrono::seconds(5)) return;
-      last_sync = clock;
-      for (GridOutputs& o : out) {
-        o.frames->sync();
-        o.maxima->sync();
-        if (o.gauges) o.gauges->sync();
-      }
-    };
-
-    tree.start();  // the root's initial outputs (and a nested grid's, where the wave is there at once)
-    // Cliffs' freeze (flag 0) needs a boundary input of >= 2 records, as TimeStepper.
-    const bool stop_when_input_ends = in.boundary && c.stop_when_input_ends && in.boundary->records() >= 2;
-    const double dt_root = c.grids.front().time_step_s;
-    Progress progress(opt.quiet, c.steps, in.t0, dt_root);
-    const auto loop_start = std::chrono::steady_clock::now();
-    long input_end_logged = -1;
-    for (long istep = 1; istep <= c.steps && blow_up.empty(); ++istep) {
-      if (InterruptGuard::requested()) {
-        summary.interrupted = true;
-        break;
-      }
-      // The root's step (t + dt, forcing, x- and y-sweeps, max wave, §6.2), and every nested grid's as far as
-      // their parents' records reach; the hook writes the outputs.
-      const bool stepped = tree.step_root(stop_when_input_ends);
-      if (tree.input_ended_at(0) > 0 && input_end_logged < 0) {
-        input_end_logged = tree.input_ended_at(0);
-        log << fmt::format("boundary input ended at step {} (t = {} s)\n", input_end_logged,
-                           in.t0 + static_cast<double>(input_end_logged) * dt_root);
-      }
-      if (!stepped) break;
-      sync(istep % c.output.maxima_every_steps == 0);
-      double nodes = 0;  // node-steps per root step
-      for (int g = 0; g < n_grids; ++g)
-        if (tree.started(g))
-          nodes += static_cast<double>(tree.grid(g).size()) * in.grids[static_cast<size_t>(g)].spec->steps_per_root_step;
-      progress.update(istep, tree.time(0), nodes);
-    }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
-    progress.finish();
+      for (int g = 0; g < tree->size(); ++g) tree->solver(g).backend().set_pass_timer(&profile.passes);
+    const double wall = run_loop(in, opt, *tree, sink, summary);
     if (opt.profile) {
-      profile.nesting = tree.feed_seconds();
+      profile.nesting = tree->feed_seconds();
+      profile.io = sink.io_seconds;
       const std::string table = profile.table(wall);
       log << "profile (passes run one at a time over each grid while profiling):\n" << table;
       if (!opt.quiet) fmt::print("profile of the time loop (passes run one at a time over each grid):\n{}", table);
     }
-
-    summary.steps = tree.steps(0);
-    summary.t_end = tree.time(0);
-    summary.wall_seconds = wall;
-    double node_steps = 0;
-    bool have_runup = false;
-    for (int g = 0; g < n_grids; ++g) {
-      const Grid& grid = tree.grid(g);
-      GridOutputs& o = out[static_cast<size_t>(g)];
-      GridSummary s;
-      s.name = tree.name(g);
-      s.parent = tree.parent(g) >= 0 ? tree.name(tree.parent(g)) : "";
-      s.nx = grid.nx;
-      s.ny = grid.ny;
-      s.spherical = grid.spherical;
-      s.dt = in.grids[static_cast<size_t>(g)].spec->time_step_s;
-      s.started = tree.started(g);
-      s.steps = tree.steps(g);
-      s.step_seconds = tree.step_seconds(g);
-      s.node_steps_per_second = s.step_seconds > 0 ? static_cast<double>(grid.size()) * s.steps / s.step_seconds : 0;
-      s.frames = o.frames->records();
-      node_steps += static_cast<double>(grid.size()) * s.steps;
-      if (s.started) {
-        const State& now = tree.solver(g).state();
-        const double celmin = tree.solver(g).celmin();
-        tree.solver(g).backend().download_arrival(o.arrival_s);
-        o.maxima->write(now, celmin, o.arrival_s);
-        s.t_end = tree.time(g);
-        s.t_start = tree.start_time(g);
-        s.volume_start = o.volume_start;
-        s.volume_end = water_volume(grid, now, celmin);
-        find_runup(grid, now, celmin, s);
-        // The case's runup: the highest on flooded land of all grids, else the highest water level.
-        if (!have_runup || (s.land_flooded && !summary.land_flooded) ||
-            (s.land_flooded == summary.land_flooded && s.max_runup_m > summary.max_runup_m)) {
-          summary.max_runup_m = s.max_runup_m;
-          summary.land_flooded = s.land_flooded;
-          have_runup = true;
-        }
-      }
-      summary.grids.push_back(s);
-    }
-    summary.node_steps_per_second = wall > 0 ? node_steps / wall : 0;
-
-    if (!blow_up.empty()) log << "error: " << blow_up << "\n";
-    if (summary.interrupted)
-      log << fmt::format("interrupted (SIGINT) at t = {} s after {} steps\n", summary.t_end, summary.steps);
-    log << fmt::format("end at t = {} s after {} steps; {:.3f} s in the time loop, {:.4g} node-steps/s\n",
-                       summary.t_end, summary.steps, wall, summary.node_steps_per_second);
-    for (const GridSummary& s : summary.grids) {
-      const std::string grid = n_grids > 1 ? "grid '" + s.name + "': " : "";
-      if (!s.started) {
-        log << grid << "not started: the wave did not reach it\n";
-        continue;
-      }
-      if (n_grids > 1)
-        log << fmt::format("{}{} steps from t = {} to {} s, {:.3f} s in its steps, {:.4g} node-steps/s\n", grid,
-                           s.steps, s.t_start, s.t_end, s.step_seconds, s.node_steps_per_second);
-      log << fmt::format("{}max runup {:.6g} m at x = {}, y = {}{}\n", grid, s.max_runup_m, s.runup_x, s.runup_y,
-                         s.land_flooded ? "" : " (no land was flooded: highest water level)");
-      log << fmt::format("{}water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", grid,
-                         s.volume_start, s.volume_end, relative_change(s.volume_start, s.volume_end));
-    }
-    log << "finished " << local_time_text() << "\n";
-    for (GridOutputs& o : out) {
-      o.frames->close();
-      o.maxima->close();
-      if (o.gauges) o.gauges->close();
-    }
+    summarize(in, *tree, sink, wall, summary);
+    blow_up = sink.blow_up;
+    log_end(log, summary, blow_up);
+    sink.close();
   }
   log.close();
   if (!log) throw Error(log_path + ": cannot write the log");

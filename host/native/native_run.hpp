@@ -14,6 +14,8 @@ struct RunOptions {
   std::string out_dir;             // --out; "" = the case's output.directory, else "<case stem>-output"
   std::string backend = "openmp";
   BackendOptions backend_options;
+  std::string dump_dir;            // --dump-dir: every field after every pass (pass_dump.hpp); per grid in a nest
+  std::string dump_steps;          // --dump-steps FIRST:LAST: only these time steps are dumped ("" = all)
   bool quiet = false;              // no progress line
   bool profile = false;            // per-phase timer table (front, update, shore, edge, max, nesting, I/O)
 };
