@@ -39,41 +39,54 @@ if(SCARP_REAL STREQUAL "float")
   target_compile_definitions(scarp_flags INTERFACE SCARP_REAL_FLOAT=1)
 endif()
 
-# The numerics (kernels/), the backends and the backend-neutral host code, in one library that the
-# program and the tests link.
-# Native mode (host/native) and the companion tools (host/tools) are picked up by glob.
-file(GLOB scarp_native_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/native/*.cpp)
-file(GLOB scarp_tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/tools/*.cpp)
-add_library(scarp_core STATIC
-  ${scarp_native_sources}
-  ${scarp_tool_sources}
+# The layers (docs/architecture.md), one library each, so that the direction of the includes is enforced by
+# the link: kernels/ (headers) <- scarp_backends <- scarp_host_core <- scarp_cliffs, scarp_native, scarp_tools
+# <- the scarp program. scarp_lib is all of them, for the tests and perf/.
+
+# backends/: the Backend interface, its implementations over kernels/ and their process-wide runtime. Includes
+# nothing from host/.
+add_library(scarp_backends STATIC
   backends/factory.cpp
+  backends/runtime.cpp
   backends/openmp/openmp_backend.cpp
-  host/netcdf.cpp
-  host/grid.cpp
-  host/cliffs_tan.cpp
-  host/cliffs_params.cpp
-  host/cliffs_inputs.cpp
-  host/cliffs_outputs.cpp
-  host/cliffs_run.cpp
-  host/solver.cpp
-  host/demo.cpp
-  host/pass_dump.cpp
-  host/nesting.cpp
 )
-target_include_directories(scarp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# glibc's vector math library: the original Cliffs computes its latitude tangents with it (host/cliffs_tan.hpp).
+target_include_directories(scarp_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(scarp_backends PUBLIC scarp_flags OpenMP::OpenMP_CXX)
+
+# host/core: grid, solver, boundary input, interpolation, start-up, the run engine (nest tree and its time loop),
+# output-file lifetime, per-pass dumps.
+file(GLOB scarp_host_core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/core/*.cpp)
+add_library(scarp_host_core STATIC ${scarp_host_core_sources})
+target_link_libraries(scarp_host_core PUBLIC scarp_backends PkgConfig::NETCDF fmt::fmt)
+# glibc's vector math library: the original Cliffs computes its latitude tangents with it (host/core/cliffs_tan.hpp).
 find_library(SCARP_LIBMVEC mvec)
 if(SCARP_LIBMVEC AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_link_libraries(scarp_core PUBLIC ${SCARP_LIBMVEC})
-  target_compile_definitions(scarp_core PRIVATE SCARP_HAVE_LIBMVEC=1)
+  target_link_libraries(scarp_host_core PUBLIC ${SCARP_LIBMVEC})
+  target_compile_definitions(scarp_host_core PRIVATE SCARP_HAVE_LIBMVEC=1)
 else()
   message(WARNING "scarp: libmvec not found: geographic grids use the scalar tan and may differ from Cliffs in the last bits")
 endif()
-target_link_libraries(scarp_core PUBLIC scarp_flags OpenMP::OpenMP_CXX PkgConfig::NETCDF fmt::fmt CLI11::CLI11 tomlplusplus::tomlplusplus)
-target_compile_definitions(scarp_core PUBLIC SCARP_VERSION="${PROJECT_VERSION}"
+target_compile_definitions(scarp_host_core PUBLIC SCARP_VERSION="${PROJECT_VERSION}"
   SCARP_BUILD_FLAGS="${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} -ffp-contract=off"
   SCARP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
+# host/cliffs: `scarp cliffs` (Cliffs' parameter file, input files and writers).
+file(GLOB scarp_cliffs_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/cliffs/*.cpp)
+add_library(scarp_cliffs STATIC ${scarp_cliffs_sources})
+target_link_libraries(scarp_cliffs PUBLIC scarp_host_core)
+
+# host/native: `scarp run` (case file, CF inputs and outputs) and `scarp convert-cliffs` (reads Cliffs' files).
+file(GLOB scarp_native_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/native/*.cpp)
+add_library(scarp_native STATIC ${scarp_native_sources})
+target_link_libraries(scarp_native PUBLIC scarp_cliffs scarp_host_core CLI11::CLI11 tomlplusplus::tomlplusplus)
+
+# host/tools: the companion tools and the demo.
+file(GLOB scarp_tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/tools/*.cpp)
+add_library(scarp_tools STATIC ${scarp_tool_sources})
+target_link_libraries(scarp_tools PUBLIC scarp_cliffs scarp_host_core CLI11::CLI11)
+
+add_library(scarp_lib INTERFACE)
+target_link_libraries(scarp_lib INTERFACE scarp_native scarp_tools scarp_cliffs scarp_host_core scarp_backends)
 
 # Optional backends, all compiled into the one binary.
 if(SCARP_WITH_OPENCL)
@@ -86,9 +99,9 @@ if(SCARP_WITH_OPENCL)
             -DSYMBOL=scarp_opencl_sweep_source -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_opencl.cmake
     DEPENDS ${scarp_kernel_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_opencl.cmake
     COMMENT "Embedding the OpenCL kernel source")
-  target_sources(scarp_core PRIVATE backends/opencl/opencl_backend.cpp ${scarp_cl_generated})
-  target_link_libraries(scarp_core PUBLIC OpenCL::OpenCL)
-  target_compile_definitions(scarp_core PUBLIC SCARP_HAVE_OPENCL=1)
+  target_sources(scarp_backends PRIVATE backends/opencl/opencl_backend.cpp ${scarp_cl_generated})
+  target_link_libraries(scarp_backends PUBLIC OpenCL::OpenCL)
+  target_compile_definitions(scarp_backends PUBLIC SCARP_HAVE_OPENCL=1)
 endif()
 if(SCARP_WITH_KOKKOS)
   find_package(ScarpKokkos)
@@ -97,13 +110,13 @@ if(SCARP_WITH_KOKKOS)
                         "Kokkos_ROOT to your own Kokkos, or configure with -DSCARP_WITH_KOKKOS=OFF)")
   endif()
   message(STATUS "scarp: Kokkos backend with ${ScarpKokkos_DESCRIPTION}")
-  target_sources(scarp_core PRIVATE backends/kokkos/kokkos_backend.cpp)
-  target_link_libraries(scarp_core PUBLIC scarp::kokkos)
-  target_compile_definitions(scarp_core PUBLIC SCARP_HAVE_KOKKOS=1)
+  target_sources(scarp_backends PRIVATE backends/kokkos/kokkos_backend.cpp)
+  target_link_libraries(scarp_backends PUBLIC scarp::kokkos)
+  target_compile_definitions(scarp_backends PUBLIC SCARP_HAVE_KOKKOS=1)
 endif()
 
 add_executable(scarp host/main.cpp)
-target_link_libraries(scarp PRIVATE scarp_core CLI11::CLI11)
+target_link_libraries(scarp PRIVATE scarp_lib CLI11::CLI11)
 target_compile_definitions(scarp PRIVATE SCARP_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 if(SCARP_BUILD_TESTS)
@@ -113,11 +126,11 @@ endif()
 
 # Throughput benchmark runner (perf/README.md).
 add_executable(scarp_bench perf/scarp_bench.cpp)
-target_link_libraries(scarp_bench PRIVATE scarp_core CLI11::CLI11)
+target_link_libraries(scarp_bench PRIVATE scarp_lib CLI11::CLI11)
 target_include_directories(scarp_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Per-pass micro-benchmarks with Google Benchmark (perf/README.md).
 find_package(benchmark REQUIRED)
 add_executable(scarp_microbench perf/microbench.cpp)
-target_link_libraries(scarp_microbench PRIVATE scarp_core benchmark::benchmark)
+target_link_libraries(scarp_microbench PRIVATE scarp_lib benchmark::benchmark)
 target_include_directories(scarp_microbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -67,7 +67,7 @@ struct SweepLines {
 SweepLines sweep_lines(const SweepGeometry& g, Direction dir);
 
 struct State;
-// Throws std::invalid_argument("<backend> backend: ...") unless every array of the state has nx*ny values.
+// Throws Error("<backend> backend: ...") unless every array of the state has nx*ny values.
 void check_state_size(const State& s, const SweepGeometry& g, const char* backend);
 
 // The host copy of the backend's arrival times: SCARP_NOT_ARRIVED becomes NaN.
@@ -166,7 +166,7 @@ struct BackendOptions {
 
 // Backends compiled into this binary, reference first.
 std::vector<std::string> available_backends();
-// Makes a backend by name ("openmp", ...); throws std::invalid_argument naming the choices.
+// Makes a backend by name ("openmp", ...); throws Error naming the choices.
 std::unique_ptr<Backend> make_backend(const std::string& name, const SweepGeometry& geometry,
                                       const BackendOptions& options = {});
 

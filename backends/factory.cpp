@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "backend.hpp"
+#include "error.hpp"
 #include "openmp/openmp_backend.hpp"
 #ifdef SCARP_HAVE_OPENCL
 #include "opencl/opencl_backend.hpp"
@@ -29,7 +30,7 @@ void check_state_size(const State& s, const SweepGeometry& g, const char* backen
   const size_t n = static_cast<size_t>(g.nx) * g.ny;
   for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
     if (a->size() != n)
-      throw std::invalid_argument(std::string(backend) + " backend: state array size does not match the grid");
+      throw Error(std::string(backend) + " backend: state array size does not match the grid");
 }
 
 void arrival_to_host(const scarp_real* arrival, size_t n, std::vector<double>& out) {
@@ -67,7 +68,7 @@ std::unique_ptr<Backend> make_backend(const std::string& name, const SweepGeomet
   (void)options;
   std::string choices;
   for (auto& b : available_backends()) choices += (choices.empty() ? "" : ", ") + b;
-  throw std::invalid_argument("unknown backend '" + name + "' (this build has: " + choices + ")");
+  throw Error("unknown backend '" + name + "' (this build has: " + choices + ")");
 }
 
 }  // namespace scarp

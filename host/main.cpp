@@ -11,21 +11,13 @@
 #include <fmt/format.h>
 
 #include "../backends/backend.hpp"
+#include "../backends/runtime.hpp"
 #include "cli.hpp"
-#include "cliffs_run.hpp"
-#include "demo.hpp"
-#include "error.hpp"
-#include "pass_dump.hpp"
+#include "cliffs/cliffs_run.hpp"
+#include "tools/demo.hpp"
+#include "../backends/error.hpp"
+#include "core/pass_dump.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-#ifdef SCARP_HAVE_OPENCL
-#include "../backends/opencl/opencl_backend.hpp"
-#endif
-#ifdef SCARP_HAVE_KOKKOS
-#include "../backends/kokkos/kokkos_backend.hpp"
-#endif
 
 namespace scarp {
 
@@ -53,17 +45,7 @@ int print_info() {
   std::string list;
   for (auto& b : available_backends()) list += (list.empty() ? "" : ", ") + b;
   fmt::print("backends: {} (default: openmp)\n", list);
-#ifdef _OPENMP
-  fmt::print("  openmp: {} threads available (OMP_NUM_THREADS sets it)\n", omp_get_max_threads());
-#endif
-#ifdef SCARP_HAVE_KOKKOS
-  fmt::print("  kokkos: {}\n", KokkosRuntime::initialized() ? KokkosRuntime::description() : "not initialised");
-#endif
-#ifdef SCARP_HAVE_OPENCL
-  auto devices = opencl_device_list();
-  fmt::print("  opencl: {} device(s){}\n", devices.size(), devices.empty() ? " (no platform found)" : "");
-  for (auto& d : devices) fmt::print("    {}\n", d);
-#endif
+  for (const std::string& line : BackendRuntime::description_lines()) fmt::print("  {}\n", line);
   return 0;
 }
 
@@ -79,15 +61,7 @@ int main(int argc, char** argv) {
   CommonOptions common;
   if (const char* env = std::getenv("SCARP_BACKEND")) common.backend = env;
   if (const char* env = std::getenv("SCARP_OPENCL_DEVICE")) common.backend_options.opencl_device = env;
-#ifdef SCARP_HAVE_KOKKOS
-  // Once per process, for the whole run. Kokkos sees only its own --kokkos-* options (it would print its
-  // banner on scarp's --help), and scarp's parser does not see them.
-  std::vector<char*> kokkos_args = {argv[0]}, scarp_args = {argv[0]};
-  for (int k = 1; k < argc; ++k)
-    (std::string(argv[k]).rfind("--kokkos-", 0) == 0 ? kokkos_args : scarp_args).push_back(argv[k]);
-  int kokkos_argc = static_cast<int>(kokkos_args.size());
-  KokkosRuntime kokkos(kokkos_argc, kokkos_args.data());
-#endif
+  BackendRuntime runtime(argc, argv);  // once per process, for the whole run; takes the --kokkos-* options
 
   std::vector<std::string> cliffs_args;
   auto* cliffs = app.add_subcommand("cliffs", "Run a case with Cliffs' own arguments, parameter file and file layout");
@@ -138,11 +112,7 @@ int main(int argc, char** argv) {
   reg.add(app.add_subcommand("info", "Print version, backends and build options"), [] { return print_info(); });
 
   try {
-#ifdef SCARP_HAVE_KOKKOS
-    app.parse(static_cast<int>(scarp_args.size()), scarp_args.data());
-#else
     app.parse(argc, argv);
-#endif
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

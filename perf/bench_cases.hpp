@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "host/grid.hpp"
-#include "host/solver.hpp"
+#include "host/core/grid.hpp"
+#include "host/core/solver.hpp"
 
 namespace scarp_perf {
 

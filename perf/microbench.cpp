@@ -49,12 +49,10 @@
 #include <vector>
 
 #include "backends/backend.hpp"
-#include "host/grid.hpp"
-#include "host/solver.hpp"
+#include "backends/runtime.hpp"
+#include "host/core/grid.hpp"
+#include "host/core/solver.hpp"
 #include "perf/bench_cases.hpp"
-#ifdef SCARP_HAVE_KOKKOS
-#include "backends/kokkos/kokkos_backend.hpp"
-#endif
 
 extern "C" {
 #include "kernels/sweep.h"
@@ -276,16 +274,14 @@ void BM_grid_sweep(benchmark::State& state, std::string backend, scarp::Directio
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef SCARP_HAVE_KOKKOS
-  scarp::KokkosRuntime kokkos(argc, argv);  // before benchmark::Initialize: removes the --kokkos-* arguments
-#endif
+  scarp::BackendRuntime runtime(argc, argv);  // before benchmark::Initialize: removes the --kokkos-* arguments
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::AddCustomContext("scarp_real", std::is_same_v<scarp_real, double> ? "double" : "float");
   benchmark::AddCustomContext("compiler", SCARP_COMPILER);
   benchmark::AddCustomContext("build_flags", SCARP_BUILD_FLAGS);
 #ifdef SCARP_HAVE_KOKKOS
-  benchmark::AddCustomContext("kokkos", scarp::KokkosRuntime::description());
+  benchmark::AddCustomContext("kokkos", scarp::BackendRuntime::kokkos_description());
 #endif
   auto lines = [](benchmark::internal::Benchmark* bm) {  // the line lengths
     for (int64_t n : {256, 1024, 4096}) bm->Arg(n);

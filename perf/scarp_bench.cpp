@@ -25,15 +25,10 @@
 #include <fmt/format.h>
 
 #include "backends/backend.hpp"
-#include "host/grid.hpp"
-#include "host/solver.hpp"
+#include "backends/runtime.hpp"
+#include "host/core/grid.hpp"
+#include "host/core/solver.hpp"
 #include "perf/bench_cases.hpp"
-#ifdef SCARP_HAVE_KOKKOS
-#include "backends/kokkos/kokkos_backend.hpp"
-#endif
-#ifdef SCARP_HAVE_OPENCL
-#include "backends/opencl/opencl_backend.hpp"
-#endif
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -64,9 +59,7 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv, "also write the results as CSV to this file");
   app.add_option("--device", device, "OpenCL device (P:D or name part)");
   CLI11_PARSE(app, argc, argv);
-#ifdef SCARP_HAVE_KOKKOS
-  scarp::KokkosRuntime kokkos(argc, argv);
-#endif
+  scarp::BackendRuntime runtime(argc, argv);
   int threads = 1;
 #ifdef _OPENMP
   threads = omp_get_max_threads();
@@ -74,9 +67,7 @@ int main(int argc, char** argv) {
   fmt::print("# scarp_bench: {} steps x {} reps (+1 warm-up), {} bytes/node-step, OpenMP threads {}\n", steps, reps,
              kBytesPerNodeStep, threads);
   fmt::print("# compiler {}; flags {}\n", SCARP_COMPILER, SCARP_BUILD_FLAGS);
-#ifdef SCARP_HAVE_OPENCL
-  for (auto& d : scarp::opencl_device_list()) fmt::print("# opencl {}\n", d);
-#endif
+  for (auto& d : scarp::BackendRuntime::opencl_devices()) fmt::print("# opencl {}\n", d);
   std::ofstream out;
   if (!csv.empty()) {
     out.open(csv);

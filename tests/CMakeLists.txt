@@ -6,7 +6,7 @@ include(GoogleTest)
 
 # The main of every test: GoogleTest plus the process-wide Kokkos runtime.
 add_library(scarp_test_main STATIC support/test_main.cpp)
-target_link_libraries(scarp_test_main PUBLIC scarp_core GTest::gtest)
+target_link_libraries(scarp_test_main PUBLIC scarp_lib GTest::gtest)
 target_include_directories(scarp_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # scarp_test(NAME LABEL src...) — one gtest executable, every TEST registered with the label.

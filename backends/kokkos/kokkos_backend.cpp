@@ -8,7 +8,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "../../host/error.hpp"
+#include "../error.hpp"
 #include "../../kernels/sweep.h"
 
 namespace scarp {

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "../../host/error.hpp"
+#include "../error.hpp"
 
 extern const char* const scarp_opencl_sweep_source;  // kernels/cl/sweep.cl, flattened at build time
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "../error.hpp"
+#include "../../backends/error.hpp"
 #include "toml_reader.hpp"
 
 namespace scarp::native {

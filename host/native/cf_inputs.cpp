@@ -8,8 +8,8 @@
 
 #include <fmt/format.h>
 
-#include "../case_setup.hpp"
-#include "../netcdf.hpp"
+#include "../core/start_up.hpp"
+#include "../core/netcdf.hpp"
 
 namespace scarp::native {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "../cliffs_inputs.hpp"
-#include "../grid.hpp"
+#include "../core/interpolation.hpp"
+#include "../core/grid.hpp"
 #include "case_file.hpp"
 
 namespace scarp::native {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "../../backends/backend.hpp"
-#include "../grid.hpp"
-#include "../netcdf.hpp"
+#include "../core/grid.hpp"
+#include "../core/netcdf.hpp"
 
 namespace scarp::native {
 

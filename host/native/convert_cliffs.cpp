@@ -9,10 +9,10 @@
 
 #include <fmt/format.h>
 
-#include "../case_setup.hpp"
-#include "../cliffs_params.hpp"
-#include "../error.hpp"
-#include "../netcdf.hpp"
+#include "../core/start_up.hpp"
+#include "../cliffs/cliffs_params.hpp"
+#include "../../backends/error.hpp"
+#include "../core/netcdf.hpp"
 #include "case_file.hpp"
 
 namespace scarp::native {

@@ -17,17 +17,17 @@
 #include <fmt/format.h>
 
 #include "../../kernels/portable.h"
-#include "../case_setup.hpp"
-#include "../pass_dump.hpp"
-#include "../nesting.hpp"
-#include "../profile.hpp"
-#include "../progress.hpp"
-#include "../solver.hpp"
+#include "../core/start_up.hpp"
+#include "../core/pass_dump.hpp"
+#include "../core/nest_tree.hpp"
+#include "../core/profile.hpp"
+#include "../core/progress.hpp"
+#include "../core/solver.hpp"
 #include "case_file.hpp"
 #include "cf_inputs.hpp"
 #include "cf_outputs.hpp"
 #include "interrupt.hpp"
-#include "output_files.hpp"
+#include "../core/output_files.hpp"
 
 namespace scarp::native {
 

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "../error.hpp"
+#include "../../backends/error.hpp"
 
 namespace scarp::native {
 

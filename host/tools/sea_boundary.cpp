@@ -11,11 +11,12 @@
 
 #include <fmt/format.h>
 
-#include "../cliffs_outputs.hpp"
-#include "../cliffs_params.hpp"
-#include "../error.hpp"
-#include "../grid.hpp"
-#include "../netcdf.hpp"
+#include "../cliffs/cliffs_outputs.hpp"
+#include "../core/child_feed.hpp"
+#include "../cliffs/cliffs_params.hpp"
+#include "../../backends/error.hpp"
+#include "../core/grid.hpp"
+#include "../core/netcdf.hpp"
 
 namespace scarp {
 

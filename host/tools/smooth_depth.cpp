@@ -9,9 +9,9 @@
 
 #include <fmt/format.h>
 
-#include "../error.hpp"
-#include "../grid.hpp"
-#include "../netcdf.hpp"
+#include "../../backends/error.hpp"
+#include "../core/grid.hpp"
+#include "../core/netcdf.hpp"
 
 namespace scarp {
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "backends/backend.hpp"
-#include "host/cliffs_inputs.hpp"
-#include "host/netcdf.hpp"
+#include "host/cliffs/cliffs_inputs.hpp"
+#include "host/core/netcdf.hpp"
 #include "support/parity_cases.hpp"
 
 using scarp::Backend;

@@ -10,7 +10,7 @@
 #include <iterator>
 #include <string>
 
-#include "host/netcdf.hpp"
+#include "host/core/netcdf.hpp"
 #include "support/precision.hpp"
 
 namespace fs = std::filesystem;

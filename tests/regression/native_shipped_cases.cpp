@@ -5,7 +5,7 @@
 #include <map>
 #include <toml++/toml.h>
 
-#include "host/cliffs_params.hpp"
+#include "host/cliffs/cliffs_params.hpp"
 #include "native_support.hpp"
 #include "support/precision.hpp"
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "host/netcdf.hpp"
+#include "host/core/netcdf.hpp"
 
 namespace native_test {
 

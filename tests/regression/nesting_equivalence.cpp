@@ -11,8 +11,8 @@
 #include <cstring>
 #include <fstream>
 
-#include "host/cliffs_inputs.hpp"
-#include "host/nesting.hpp"
+#include "host/cliffs/cliffs_inputs.hpp"
+#include "host/core/nest_tree.hpp"
 #include "support/tool_files.hpp"
 
 namespace {

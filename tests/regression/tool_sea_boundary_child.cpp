@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "host/netcdf.hpp"
+#include "host/core/netcdf.hpp"
 #include "../support/tool_files.hpp"
 #include "support/precision.hpp"
 

@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include "host/grid.hpp"
-#include "host/netcdf.hpp"
-#include "host/solver.hpp"
+#include "host/core/grid.hpp"
+#include "host/core/netcdf.hpp"
+#include "host/core/solver.hpp"
 #include "kernels/portable.h"
 
 namespace scarp_test {

@@ -1,15 +1,11 @@
-// test_main.cpp — the main of every test executable: GoogleTest plus the process-wide Kokkos runtime
-// (initialised once per process, never by a backend).
+// test_main.cpp — the main of every test executable: GoogleTest plus the process-wide backend runtime
+// (Kokkos initialised once per process, never by a backend).
 #include <gtest/gtest.h>
 
-#ifdef SCARP_HAVE_KOKKOS
-#include "backends/kokkos/kokkos_backend.hpp"
-#endif
+#include "backends/runtime.hpp"
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-#ifdef SCARP_HAVE_KOKKOS
-  scarp::KokkosRuntime kokkos(argc, argv);
-#endif
+  scarp::BackendRuntime runtime(argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "host/netcdf.hpp"
+#include "host/core/netcdf.hpp"
 
 namespace scarp_test {
 

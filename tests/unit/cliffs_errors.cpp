@@ -12,7 +12,7 @@
 #include <iterator>
 #include <string>
 
-#include "host/netcdf.hpp"
+#include "host/core/netcdf.hpp"
 
 namespace fs = std::filesystem;
 using scarp::NcFile;

@@ -33,8 +33,8 @@
 #include <vector>
 
 #include "backends/backend.hpp"
-#include "host/grid.hpp"
-#include "host/solver.hpp"
+#include "host/core/grid.hpp"
+#include "host/core/solver.hpp"
 #include "tests/reference/cliffs_scan.hpp"
 #include "support/precision.hpp"
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "host/cliffs_inputs.hpp"
-#include "host/grid.hpp"
-#include "host/netcdf.hpp"
+#include "host/core/boundary_input.hpp"
+#include "host/core/grid.hpp"
+#include "host/core/netcdf.hpp"
 #include "host/tools/sea_boundary.hpp"
 #include "../support/tool_files.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "host/netcdf.hpp"
+#include "host/core/netcdf.hpp"
 #include "host/tools/depth_smoothing.hpp"
 #include "../support/tool_files.hpp"
 

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "../backends/backend.hpp"
-#include "cliffs_inputs.hpp"
-#include "cliffs_outputs.hpp"
+#include "../../backends/backend.hpp"
+#include "boundary_input.hpp"
+#include "child_feed.hpp"
 #include "grid.hpp"
 #include "solver.hpp"
 

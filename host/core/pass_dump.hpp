@@ -15,7 +15,7 @@
 #include <string>
 #include <utility>
 
-#include "../backends/backend.hpp"
+#include "../../backends/backend.hpp"
 
 namespace scarp {
 

@@ -6,9 +6,9 @@
 
 #include <fmt/format.h>
 
-#include "cliffs_run.hpp"
-#include "error.hpp"
-#include "netcdf.hpp"
+#include "../cliffs/cliffs_run.hpp"
+#include "../../backends/error.hpp"
+#include "../core/netcdf.hpp"
 
 namespace scarp {
 

@@ -1,4 +1,5 @@
-// cliffs_inputs.hpp — Cliffs' initial-condition files (numerics.md §4) and boundary-input files (§5).
+// boundary_input.hpp — the boundary input of a grid (docs/scheme.md §5): the four side files (west, east, south,
+// north; components u east, v north, eta), or the records a parent grid feeds in the same run, and their time stepping.
 #pragma once
 
 #include <array>
@@ -10,39 +11,6 @@
 
 namespace scarp {
 
-// locate() of numerics.md §4.3 on a strictly increasing array: returns the 0-based left bracket index ip and
-// the weight w of xx[ip] (value = f[ip]*w + f[ip+1]*(1-w)); w = 0.5 when xx has one value.
-struct Bracket {
-  int ip = 0;
-  double w = 0.5;
-};
-Bracket locate(const std::vector<double>& xx, double xp);
-
-// ---- Initial conditions -------------------------------------------------------------------------------
-// One IC field on its source lattice, one time record, values widened from float32 (below -1e10 -> 0).
-struct IcField {
-  std::string path;
-  std::vector<double> values;  // (nx_src * ny_src), x fastest
-};
-struct InitialConditions {
-  std::vector<double> xs, ys, ts;  // source lattice and record times (from the primary file)
-  int record = 0;                  // 0-based record used
-  std::optional<IcField> h, u, v;  // present files
-  std::string primary;             // primary file path
-  // Log figures (numerics.md §9.4): max and min of each field, -99999 when absent.
-  double max_u = -99999, max_v = -99999, max_h = -99999, min_u = -99999, min_v = -99999, min_h = -99999;
-};
-
-// Which IC files exist for prefix `base` (= srcdir + aprefix): base_h.nc, base_u.nc, base_v.nc.
-// Reads them at the record chosen by §4.1 (boundary start time `t_start`, or the first record if none).
-// Returns nullopt when none of the three exists.
-std::optional<InitialConditions> read_initial_conditions(const std::string& base, std::optional<double> t_start);
-
-// Adds the interpolation I[q] of a source field onto the grid's nodes to `target` (nx*ny), §4.3.
-void add_interpolated(const InitialConditions& ic, const std::vector<double>& q, const Grid& grid,
-                      std::vector<double>& target, double sign = 1.0);
-
-// ---- Boundary input -----------------------------------------------------------------------------------
 // One side's boundary series: vals(tim, uvq, pnt) with components (u east, v north, eta).
 struct BoundarySide {
   std::string path;

@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "../error.hpp"
+#include "../../backends/error.hpp"
 
 namespace scarp::native {
 

@@ -1,12 +1,12 @@
 // nesting.cpp — the run engine: the nest tree and its one time loop.
-#include "nesting.hpp"
+#include "nest_tree.hpp"
 
 #include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "error.hpp"
+#include "../../backends/error.hpp"
 
 namespace scarp {
 

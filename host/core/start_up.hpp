@@ -14,9 +14,9 @@
 
 #include <fmt/format.h>
 
-#include "../backends/backend.hpp"
-#include "cliffs_inputs.hpp"
-#include "error.hpp"
+#include "../../backends/backend.hpp"
+#include "interpolation.hpp"
+#include "../../backends/error.hpp"
 #include "grid.hpp"
 #include "netcdf.hpp"
 #include "solver.hpp"

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "error.hpp"
+#include "../../backends/error.hpp"
 
 namespace scarp {
 

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../kernels/portable.h"
+#include "../../kernels/portable.h"
 #include "cliffs_inputs.hpp"
-#include "error.hpp"
+#include "../../backends/error.hpp"
 
 namespace scarp {
 
@@ -177,65 +177,6 @@ void MaxwaveWriter::write(const State& s, const std::vector<double>& dep, double
   file_.write_float(e_var_, start, count, e_.data());
   file_.write_float(v_var_, start, count, v_.data());
   file_.sync();
-}
-
-// ---- Child feeds ----------------------------------------------------------------------------------------
-
-FeedInterpolation::FeedInterpolation(const std::vector<double>& x, const std::vector<double>& y,
-                                     const std::vector<double>& xc, const std::vector<double>& yc) {
-  Bracket b;
-  b = locate(y, yc.front()); S_j_ = b.ip; S_w_ = b.w;
-  b = locate(y, yc.back());  N_j_ = b.ip; N_w_ = b.w;
-  b = locate(x, xc.front()); W_i_ = b.ip; W_w_ = b.w;
-  b = locate(x, xc.back());  E_i_ = b.ip; E_w_ = b.w;
-  for (double xp : xc) {
-    b = locate(x, xp);
-    SN_i_.push_back(b.ip);
-    SN_w_.push_back(b.w);
-  }
-  for (double yp : yc) {
-    b = locate(y, yp);
-    WE_j_.push_back(b.ip);
-    WE_w_.push_back(b.w);
-  }
-}
-
-ChildFeed::ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc,
-                     const Grid& parent, double cuke, double hmin)
-    : name_(name), parent_nx_(parent.nx), cuke_(cuke), hmin_(hmin), interp_(parent.x, parent.y, xc, yc) {}
-
-bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
-  if (arrived_) return true;
-  const double tenth = static_cast<double>(0.1f);
-  for (int k = interp_.k_first(); k <= interp_.k_last() && !arrived_; ++k) {
-    for (int i = interp_.i_first(); i <= interp_.i_last(); ++i) {
-      const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
-      if (!(dep[n] > hmin_)) continue;
-      const double c = s.cel[n];
-      if (std::fabs((c * c) / SCARP_G - dep[n]) > tenth * cuke_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > cuke_) {
-        arrived_ = true;
-        break;
-      }
-    }
-  }
-  return arrived_;
-}
-
-void ChildFeed::value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const {
-  const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
-  if (dep[n] > hmin_) {
-    const double c = s.cel[n];
-    out[0] = w * s.xvel[n];
-    out[1] = w * s.yvel[n];
-    out[2] = w * ((c * c) / SCARP_G - dep[n]);
-  } else {
-    out[0] = out[1] = out[2] = 0.0;
-  }
-}
-
-void ChildFeed::sides(const State& s, const std::vector<double>& dep, std::vector<double>& west,
-                      std::vector<double>& east, std::vector<double>& south, std::vector<double>& north) const {
-  interp_.sides([&](int i, int k, double w, double out[3]) { value(s, dep, i, k, w, out); }, west, east, south, north);
 }
 
 FeedWriter::FeedWriter(const std::string& out, const ChildFeed& child) : FeedWriter(out, child.name(), child.m(), child.l()) {}

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "../backends/backend.hpp"
+#include "../../backends/backend.hpp"
 
 namespace scarp {
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "../kernels/portable.h"
+#include "../../kernels/portable.h"
 #include "cliffs_tan.hpp"
 #include "netcdf.hpp"
 

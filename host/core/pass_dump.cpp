@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "error.hpp"
+#include "../../backends/error.hpp"
 
 namespace fs = std::filesystem;
 

@@ -12,17 +12,17 @@
 
 #include <fmt/format.h>
 
-#include "case_setup.hpp"
+#include "../core/start_up.hpp"
 #include "cliffs_inputs.hpp"
 #include "cliffs_outputs.hpp"
 #include "cliffs_params.hpp"
-#include "error.hpp"
-#include "grid.hpp"
-#include "nesting.hpp"
-#include "pass_dump.hpp"
-#include "profile.hpp"
-#include "progress.hpp"
-#include "solver.hpp"
+#include "../../backends/error.hpp"
+#include "../core/grid.hpp"
+#include "../core/nest_tree.hpp"
+#include "../core/pass_dump.hpp"
+#include "../core/profile.hpp"
+#include "../core/progress.hpp"
+#include "../core/solver.hpp"
 
 namespace scarp {
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "../kernels/portable.h"
-#include "error.hpp"
+#include "../../kernels/portable.h"
+#include "../../backends/error.hpp"
 
 namespace scarp {
 

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "../backends/backend.hpp"
+#include "../../backends/backend.hpp"
 
 namespace scarp {
 

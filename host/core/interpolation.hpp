@@ -1,0 +1,39 @@
+// interpolation.hpp — fields on a source lattice (initial conditions of either mode) and their interpolation onto
+// a grid: locate() and I[q] of docs/scheme.md §4.3.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "grid.hpp"
+
+namespace scarp {
+
+// locate() of numerics.md §4.3 on a strictly increasing array: returns the 0-based left bracket index ip and
+// the weight w of xx[ip] (value = f[ip]*w + f[ip+1]*(1-w)); w = 0.5 when xx has one value.
+struct Bracket {
+  int ip = 0;
+  double w = 0.5;
+};
+Bracket locate(const std::vector<double>& xx, double xp);
+
+// One initial field on its source lattice, one time record, values widened from float32 (below -1e10 -> 0).
+struct IcField {
+  std::string path;
+  std::vector<double> values;  // (nx_src * ny_src), x fastest
+};
+struct InitialConditions {
+  std::vector<double> xs, ys, ts;  // source lattice and record times (from the primary file)
+  int record = 0;                  // 0-based record used
+  std::optional<IcField> h, u, v;  // present files
+  std::string primary;             // primary file path
+  // Log figures (numerics.md §9.4): max and min of each field, -99999 when absent.
+  double max_u = -99999, max_v = -99999, max_h = -99999, min_u = -99999, min_v = -99999, min_h = -99999;
+};
+
+// Adds the interpolation I[q] of a source field onto the grid's nodes to `target` (nx*ny), §4.3.
+void add_interpolated(const InitialConditions& ic, const std::vector<double>& q, const Grid& grid,
+                      std::vector<double>& target, double sign = 1.0);
+
+}  // namespace scarp
