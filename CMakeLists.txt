@@ -31,7 +31,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 
-# Flags every scarp target gets: warnings, and the floating-point discipline of numerics.md.
+# Flags every scarp target gets: warnings, and the floating-point discipline of docs/scheme.md.
 add_library(scarp_flags INTERFACE)
 # -fno-math-errno only stops sqrt from setting errno (same results, and lets it be inlined and vectorised).
 target_compile_options(scarp_flags INTERFACE -Wall -Wextra -ffp-contract=off -fno-fast-math -fno-math-errno)

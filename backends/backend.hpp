@@ -46,7 +46,7 @@ struct SweepGeometry {
   double celmin() const { return std::sqrt(SCARP_G * ground); }  // celerity of h_min: dry at or below it, m/s
   bool xrun() const { return nx > 2; }
   bool yrun() const { return ny > 2; }
-  // Lines of each sweep (numerics.md §3.1): x-sweep rows and y-sweep columns, 0-based.
+  // Lines of each sweep (docs/scheme.md §3.1): x-sweep rows and y-sweep columns, 0-based.
   int first_row() const { return ny > 2 ? 1 : 0; }
   int last_row() const { return ny > 2 ? ny - 2 : 0; }
   int first_column() const { return nx > 2 ? 1 : 0; }
@@ -141,9 +141,9 @@ class Backend {
   virtual void upload(const State& state) = 0;
   // Copies cel, xvel, yvel, hmax and velmax back (dep never changes during a run).
   virtual void download(State& state) = 0;
-  // One 1-D sweep of every line in direction `dir` (numerics.md §7/§14).
+  // One 1-D sweep of every line in direction `dir` (docs/scheme.md §7/§14).
   virtual void sweep(Direction dir, const SweepForcing& forcing) = 0;
-  // Max-wave tracking after both sweeps (numerics.md §8).
+  // Max-wave tracking after both sweeps (docs/scheme.md §8).
   virtual void update_max() = 0;
   // First arrival (kernels/sweep.h scarp_arrival_node): every node not yet arrived that is wet with |eta| above
   // threshold_m gets the time t (s). The times stay on the backend (none arrived at construction), so a check

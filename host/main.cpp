@@ -1,7 +1,9 @@
-// main.cpp — the scarp command line. Each subcommand is registered by its module:
-//   scarp cliffs [--backend B] [--quiet] OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes...]
-//   scarp demo [--data DIR] [--out DIR]
-//   scarp info
+// main.cpp — the scarp command line. Each mode registers its own subcommands (host/cli.hpp):
+//   scarp cliffs [--backend B] [--device D] [--quiet] [--profile] [--dump-dir DIR [--dump-steps A:B]]
+//                OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes...]    (here; host/cliffs)
+//   scarp run [...] CASE.toml, scarp convert-cliffs [...]                          (host/native/commands.cpp)
+//   scarp smooth-depth [...], scarp boundary-from-sea [...]                        (host/tools/commands.cpp)
+//   scarp demo [--data DIR] [--out DIR], scarp dump-diff DIR_A DIR_B, scarp info   (here)
 #include <cstdio>
 #include <cstdlib>
 #include <exception>

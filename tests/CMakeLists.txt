@@ -58,6 +58,12 @@ add_test(NAME python_native_outputs
                  ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(python_native_outputs PROPERTIES LABELS regression ENVIRONMENT SCARP_REAL=${SCARP_REAL})
 
+# Regression: --dump-dir and dump-diff in `scarp run`, against the same dumps of `scarp cliffs`.
+add_test(NAME regression_run_dump_dir
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/regression/dump_dir_run.sh $<TARGET_FILE:scarp> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/dump_dir_run)
+set_tests_properties(regression_run_dump_dir PROPERTIES LABELS regression)
+
 # Regression: the latitude tangents of the original (host/cliffs_tan.hpp), pinned by its numbers on a 5-node case.
 add_test(NAME python_cliffs_latitude_tangent
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cliffs_latitude_tangent.py $<TARGET_FILE:scarp>)

@@ -179,7 +179,7 @@ class Grid:
     @classmethod
     def from_cliffs(cls, workdir, title):
         """From `<title>_maxwave.nc` of the two-stage run; the depth is the grid file's minus the deformation
-        (quake = 1: the final depth, numerics.md 4.2)."""
+        (quake = 1: the final depth, docs/scheme.md §4.2)."""
         lon, lat, dep0 = cio.read_grid(os.path.join(GRIDS, GRID_FILES[title]))
         _, _, maxe, _ = cio.read_maxwave(os.path.join(workdir, f"{title}_maxwave.nc"))
         return cls(title, lon, lat, dep0 - deformation(lon, lat), maxe)

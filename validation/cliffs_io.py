@@ -1,4 +1,4 @@
-"""Cliffs input/output files for the validation suite (numerics.md sections 2, 4, 5, 9, 10).
+"""Cliffs input/output files for the validation suite (docs/scheme.md §§2, 4, 5, 9, 10).
 
 Writers for the Cartesian master grids, the boundary-input files and the parameter file that
 `scarp cliffs` (and the original Cliffs program) read, a runner for `scarp cliffs`, and readers for
@@ -12,14 +12,14 @@ import time as _time
 import numpy as np
 import netCDF4
 
-GRAV = 9.80000019073486328      # float32(9.8), numerics.md 1.2
+GRAV = 9.80000019073486328      # float32(9.8), docs/scheme.md §1.2
 NAN_FILL = -1.0e32               # Cliffs' "dry / never wet" fill (float32 -1e32)
 
 
 # ---------------------------------------------------------------- writers
 
 def write_cartesian_grid(path, x, y, depth):
-    """Master bathymetry file (numerics.md 2.3): dims/vars in Cliffs' ID order.
+    """Master bathymetry file (docs/scheme.md §2.3): dims/vars in Cliffs' ID order.
 
     dim 1 = xxx (nX), dim 2 = yyy (nY); var 1 = xxx(xxx), var 2 = yyy(yyy), var 3 = bathy(yyy, xxx),
     still-water depth in m, positive down (land negative)."""
@@ -44,7 +44,7 @@ def write_cartesian_grid(path, x, y, depth):
 
 
 def write_boundary_file(path, time, vals):
-    """Boundary-input / feed file (numerics.md 5.1): vals(tim, uvq, pnt) with uvq = (u, v, eta)."""
+    """Boundary-input / feed file (docs/scheme.md §5.1): vals(tim, uvq, pnt) with uvq = (u, v, eta)."""
     time = np.asarray(time, dtype=np.float64)
     vals = np.asarray(vals, dtype=np.float64)
     assert vals.ndim == 3 and vals.shape[0] == time.size and vals.shape[1] == 3
@@ -76,7 +76,7 @@ def simple_wave_u(eta, depth):
 
 def write_params(path, *, cartesian, grid, children=(), cuke, ground, crough, itopo, dwall, dt, steps,
                  quake, freeze, seaout, lonsub=1, latsub=1, bndout=1, maxout, gauges=(), gout=1):
-    """Cliffs parameter file (numerics.md 2.2). File-name lines carry no comment."""
+    """Cliffs parameter file (docs/scheme.md §2.2). File-name lines carry no comment."""
     lines = [f"{1 if cartesian else 0}\t(1 - cartesian, otherwise-spherical)", grid,
              f"{len(children)}\tNumber of grids enclosed in Master"]
     lines += list(children)

@@ -453,7 +453,7 @@ def bp09_section(res, cross, summary):
         "(R_model = 0); leaving them out (a choice that depends on the model result) would give "
         f"{100 * st['mean_abs_flooded_only']:.0f}% over {st['n_flooded_only']} points. "
         "How Cliffs arrived at its 15% is not stated. The two-stage run above follows Cliffs' own workflow and "
-        "parameter files through `scarp cliffs` (bit for bit with the original program on numerics.md 13.1, not "
+        "parameter files through `scarp cliffs` (bit for bit with the original program on docs/scheme.md §13.1, not "
         "compared with it on BP9) and agrees with the one command on these statistics, so the one-command nesting "
         "with its other time steps does not change them. The highest flooded ground is a "
         "lower bound of the runup on a grid whose shoreline moves node by node (most survey points north of "

@@ -11,7 +11,6 @@
 namespace scarp {
 
 namespace {
-constexpr double kMissing = -1.0e10;                      // IC values below this become 0 (nanum)
 
 bool file_exists(const std::string& path) {
   std::ifstream f(path);
@@ -22,17 +21,6 @@ bool file_exists(const std::string& path) {
 // ---- Initial conditions -------------------------------------------------------------------------------
 
 namespace {
-
-// Dimension or variable id whose name starts with one of the prefixes (first three characters), or -1.
-int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*> prefixes) {
-  const int n = dims ? f.ndims() : f.nvars();
-  for (int id = 0; id < n; ++id) {
-    std::string name = dims ? f.dim_name(id) : f.var_name(id);
-    for (const char* p : prefixes)
-      if (name.compare(0, 3, p) == 0) return id;
-  }
-  return -1;
-}
 
 struct SourceLayout {
   int tdim = -1, xdim = -1, ydim = -1;
@@ -52,20 +40,6 @@ SourceLayout read_layout(const NcFile& f) {
   L.ny = f.dim_len(L.ydim);
   if (L.nt < 1) throw Error(f.path() + ": the time dimension '" + f.dim_name(L.tdim) + "' has no records");
   return L;
-}
-
-std::vector<double> read_coordinate(const NcFile& f, std::initializer_list<const char*> prefixes, size_t n,
-                                    const std::string& what) {
-  int id = find_by_prefix(f, false, prefixes);
-  if (id < 0) throw Error(f.path() + ": no " + what + " variable");
-  auto v = f.read_double(id);
-  if (v.size() != n)
-    throw Error(f.path() + ": " + what + " variable '" + f.var_name(id) + "' has " + std::to_string(v.size()) +
-                " values, expected " + std::to_string(n));
-  for (size_t k = 0; k + 1 < v.size(); ++k)
-    if (!(v[k + 1] > v[k]))
-      throw Error(f.path() + ": " + what + " variable '" + f.var_name(id) + "' is not strictly increasing");
-  return v;
 }
 
 IcField read_ic_field(const std::string& path, const SourceLayout& primary, int record) {
@@ -88,7 +62,7 @@ IcField read_ic_field(const std::string& path, const SourceLayout& primary, int 
   for (size_t k = 0; k < slab.size(); ++k) {
     double v = static_cast<double>(slab[k]);
     if (std::isnan(v)) throw Error(path + ": data variable '" + f.var_name(var) + "' has NaN values");
-    field.values[k] = v < kMissing ? 0.0 : v;
+    field.values[k] = v < kMissingBelow ? 0.0 : v;
   }
   return field;
 }
@@ -116,7 +90,7 @@ std::optional<InitialConditions> read_initial_conditions(const std::string& base
     ic.ts = read_coordinate(f, {"tim"}, L.nt, "time");
   }
   // Record: the first one without boundary input; else the left bracket of the boundary start time, which
-  // picks the previous record on an exact match (numerics.md §4.1, quirk 7).
+  // picks the previous record on an exact match (docs/scheme.md §4.1, quirk 7).
   ic.record = t_start ? locate(ic.ts, *t_start).ip : 0;
   if (has_h) ic.h = read_ic_field(ph, L, ic.record);
   if (has_u) ic.u = read_ic_field(pu, L, ic.record);

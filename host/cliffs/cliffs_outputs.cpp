@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../../kernels/portable.h"
+#include "../core/solver.hpp"
 #include "cliffs_inputs.hpp"
 #include "../../backends/error.hpp"
 
@@ -12,22 +13,28 @@ namespace scarp {
 
 namespace {
 
-const float kFill = -1e32f;           // Cliffs' mask value (float32 -1e32)
-const double kFillDouble = -1e32f;    // its double widening, used in the gauge file
+const float kFill = static_cast<float>(SCARP_CLIFFS_FILL);  // Cliffs' mask value (float32 -1e32)
+const double kFillDouble = kFill;                             // its double widening, used in the gauge file
 const char* kNameAtt = "name";  // Cliffs names its descriptive attribute "name" (file sizes match the original)
+
+// Cliffs' two attributes of a variable, in its order: "name" (the description), then "units".
+void describe(NcFile& f, int var, const std::string& name, const std::string& units) {
+  f.put_att(var, kNameAtt, name);
+  f.put_att(var, "units", units);
+}
 
 std::string x_name(const Grid& g) { return g.spherical ? "lon" : "xxx"; }
 std::string y_name(const Grid& g) { return g.spherical ? "lat" : "yyy"; }
 
 double eta_of(const State& s, const std::vector<double>& dep, size_t k) {
-  return (s.cel[k] * s.cel[k]) / SCARP_G - dep[k];
+  return surface_elevation(s.cel[k], dep[k]);
 }
 
 }  // namespace
 
 // ---- Screenshots ----------------------------------------------------------------------------------------
 
-ScreenshotWriter::ScreenshotWriter(const std::string& out, const Grid& grid, long lonsub, long latsub)
+CliffsScreenshotWriter::CliffsScreenshotWriter(const std::string& out, const Grid& grid, long lonsub, long latsub)
     : grid_(grid), lonsub_(grid.nx <= 2 ? 1 : lonsub), latsub_(grid.ny <= 2 ? 1 : latsub),
       has_u_(grid.nx > 2), has_v_(grid.ny > 2) {
   for (int i = 0; i < grid.nx; i += static_cast<int>(lonsub_)) is_.push_back(i);
@@ -45,14 +52,10 @@ ScreenshotWriter::ScreenshotWriter(const std::string& out, const Grid& grid, lon
     int vy = o.file.def_var(y_name(grid), NC_DOUBLE, {dy});
     o.time_var = o.file.def_var("time", NC_DOUBLE, {dt});
     o.data_var = o.file.def_var(var, NC_FLOAT, {dt, dy, dx});
-    o.file.put_att(vx, kNameAtt, grid.spherical ? "subset_longitude" : "subset_x");
-    o.file.put_att(vx, "units", grid.spherical ? "degrees_east" : "meters");
-    o.file.put_att(vy, kNameAtt, grid.spherical ? "subset_latitude" : "subset_y");
-    o.file.put_att(vy, "units", grid.spherical ? "degrees_north" : "meters");
-    o.file.put_att(o.time_var, kNameAtt, "time");
-    o.file.put_att(o.time_var, "units", "seconds");
-    o.file.put_att(o.data_var, kNameAtt, long_name);
-    o.file.put_att(o.data_var, "units", units);
+    describe(o.file, vx, grid.spherical ? "subset_longitude" : "subset_x", grid.spherical ? "degrees_east" : "meters");
+    describe(o.file, vy, grid.spherical ? "subset_latitude" : "subset_y", grid.spherical ? "degrees_north" : "meters");
+    describe(o.file, o.time_var, "time", "seconds");
+    describe(o.file, o.data_var, long_name, units);
     o.file.enddef();
     o.file.write_double(vx, {0}, {xs.size()}, xs.data());
     o.file.write_double(vy, {0}, {ys.size()}, ys.data());
@@ -63,7 +66,7 @@ ScreenshotWriter::ScreenshotWriter(const std::string& out, const Grid& grid, lon
   buf_.resize(is_.size() * js_.size());
 }
 
-void ScreenshotWriter::write(double t, const State& s, double celmin) {
+void CliffsScreenshotWriter::write(double t, const State& s, double celmin) {
   const std::vector<size_t> start = {record_, 0, 0}, count = {1, js_.size(), is_.size()};
   auto put = [&](Out& o, auto value) {
     size_t n = 0;
@@ -85,7 +88,7 @@ void ScreenshotWriter::write(double t, const State& s, double celmin) {
 
 // ---- Gauges ---------------------------------------------------------------------------------------------
 
-GaugeWriter::GaugeWriter(const std::string& out, const Grid& grid, const std::vector<std::pair<int, int>>& gauges)
+CliffsGaugeWriter::CliffsGaugeWriter(const std::string& out, const Grid& grid, const std::vector<std::pair<int, int>>& gauges)
     : grid_(grid), file_(out + "_gages.nc", NcFile::Mode::create_classic) {
   std::vector<double> gx, gy;
   for (auto [I, J] : gauges) {
@@ -101,22 +104,16 @@ GaugeWriter::GaugeWriter(const std::string& out, const Grid& grid, const std::ve
   gage_var_ = file_.def_var("gage", NC_DOUBLE, {dt, dp});
   if (grid.nx > 2) u_var_ = file_.def_var("u", NC_DOUBLE, {dt, dp});
   if (grid.ny > 2) v_var_ = file_.def_var("v", NC_DOUBLE, {dt, dp});
-  file_.put_att(gage_var_, kNameAtt, "wave elevation at the gage");
-  file_.put_att(gage_var_, "units", "meters");
+  describe(file_, gage_var_, "wave elevation at the gage", "meters");
   if (u_var_ >= 0) {
-    file_.put_att(u_var_, kNameAtt, "x (zonal) velocity");
-    file_.put_att(u_var_, "units", "m/s");
+    describe(file_, u_var_, "x (zonal) velocity", "m/s");
   }
   if (v_var_ >= 0) {
-    file_.put_att(v_var_, kNameAtt, "y (meridional) velocity");
-    file_.put_att(v_var_, "units", "m/s");
+    describe(file_, v_var_, "y (meridional) velocity", "m/s");
   }
-  file_.put_att(vx, kNameAtt, grid.spherical ? "longitude" : "x-axis");
-  file_.put_att(vx, "units", grid.spherical ? "degrees_east" : "meters");
-  file_.put_att(vy, kNameAtt, grid.spherical ? "latitude" : "y-axis");
-  file_.put_att(vy, "units", grid.spherical ? "degrees_north" : "meters");
-  file_.put_att(time_var_, kNameAtt, "time");
-  file_.put_att(time_var_, "units", "seconds");  // the original writes 35 garbage bytes here (§9.2)
+  describe(file_, vx, grid.spherical ? "longitude" : "x-axis", grid.spherical ? "degrees_east" : "meters");
+  describe(file_, vy, grid.spherical ? "latitude" : "y-axis", grid.spherical ? "degrees_north" : "meters");
+  describe(file_, time_var_, "time", "seconds");  // the original writes 35 garbage bytes here (§9.2)
   file_.put_att(NC_GLOBAL, "model", "Cliffs");
   file_.enddef();
   file_.write_double(vx, {0}, {gx.size()}, gx.data());
@@ -124,7 +121,7 @@ GaugeWriter::GaugeWriter(const std::string& out, const Grid& grid, const std::ve
   buf_.resize(nodes_.size());
 }
 
-void GaugeWriter::write(double t, const State& s, double celmin) {
+void CliffsGaugeWriter::write(double t, const State& s, double celmin) {
   const std::vector<size_t> start = {record_, 0}, count = {1, nodes_.size()};
   file_.write_double(time_var_, {record_}, {1}, &t);
   for (size_t g = 0; g < nodes_.size(); ++g)
@@ -144,7 +141,7 @@ void GaugeWriter::write(double t, const State& s, double celmin) {
 
 // ---- Max wave -------------------------------------------------------------------------------------------
 
-MaxwaveWriter::MaxwaveWriter(const std::string& out, const Grid& grid)
+CliffsMaxwaveWriter::CliffsMaxwaveWriter(const std::string& out, const Grid& grid)
     : grid_(grid), file_(out + "_maxwave.nc", NcFile::Mode::create_classic) {
   int dx = file_.def_dim(x_name(grid), static_cast<size_t>(grid.nx));
   int dy = file_.def_dim(y_name(grid), static_cast<size_t>(grid.ny));
@@ -152,14 +149,10 @@ MaxwaveWriter::MaxwaveWriter(const std::string& out, const Grid& grid)
   int vy = file_.def_var(y_name(grid), NC_DOUBLE, {dy});
   e_var_ = file_.def_var("MaxE", NC_FLOAT, {dy, dx});
   v_var_ = file_.def_var("MaxV", NC_FLOAT, {dy, dx});
-  file_.put_att(e_var_, kNameAtt, "Maximal Water Elevation");
-  file_.put_att(e_var_, "units", "m");
-  file_.put_att(v_var_, kNameAtt, "Maximal Current");
-  file_.put_att(v_var_, "units", "m/s");
-  file_.put_att(vx, kNameAtt, grid.spherical ? "longitude" : "x-axis");
-  file_.put_att(vx, "units", grid.spherical ? "degrees East" : "meters");
-  file_.put_att(vy, kNameAtt, grid.spherical ? "latitude" : "y-axis");
-  file_.put_att(vy, "units", grid.spherical ? "degrees North" : "meters");
+  describe(file_, e_var_, "Maximal Water Elevation", "m");
+  describe(file_, v_var_, "Maximal Current", "m/s");
+  describe(file_, vx, grid.spherical ? "longitude" : "x-axis", grid.spherical ? "degrees East" : "meters");
+  describe(file_, vy, grid.spherical ? "latitude" : "y-axis", grid.spherical ? "degrees North" : "meters");
   file_.enddef();
   file_.write_double(vx, {0}, {grid.x.size()}, grid.x.data());
   file_.write_double(vy, {0}, {grid.y.size()}, grid.y.data());
@@ -167,10 +160,10 @@ MaxwaveWriter::MaxwaveWriter(const std::string& out, const Grid& grid)
   v_.resize(grid.size());
 }
 
-void MaxwaveWriter::write(const State& s, const std::vector<double>& dep, double celmin) {
+void CliffsMaxwaveWriter::write(const State& s, const std::vector<double>& dep, double celmin) {
   for (size_t k = 0; k < grid_.size(); ++k) {
     const bool wet = s.hmax[k] > celmin;
-    e_[k] = wet ? static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G - dep[k]) : kFill;
+    e_[k] = wet ? static_cast<float>(surface_elevation(s.hmax[k], dep[k])) : kFill;
     v_[k] = wet ? static_cast<float>(std::sqrt(s.velmax[k])) : kFill;
   }
   const std::vector<size_t> start = {0, 0}, count = {static_cast<size_t>(grid_.ny), static_cast<size_t>(grid_.nx)};
@@ -179,9 +172,9 @@ void MaxwaveWriter::write(const State& s, const std::vector<double>& dep, double
   file_.sync();
 }
 
-FeedWriter::FeedWriter(const std::string& out, const ChildFeed& child) : FeedWriter(out, child.name(), child.m(), child.l()) {}
+CliffsFeedWriter::CliffsFeedWriter(const std::string& out, const ChildFeed& child) : CliffsFeedWriter(out, child.name(), child.m(), child.l()) {}
 
-FeedWriter::FeedWriter(const std::string& out, const std::string& name, int m, int l) {
+CliffsFeedWriter::CliffsFeedWriter(const std::string& out, const std::string& name, int m, int l) {
   const char* names[4] = {"west", "east", "south", "north"};
   for (int s = 0; s < 4; ++s) {
     Side& side = sides_[s];
@@ -196,13 +189,13 @@ FeedWriter::FeedWriter(const std::string& out, const std::string& name, int m, i
   }
 }
 
-std::vector<std::string> FeedWriter::files() const {
+std::vector<std::string> CliffsFeedWriter::files() const {
   std::vector<std::string> f;
   for (const auto& s : sides_) f.push_back(s.file.path());
   return f;
 }
 
-void FeedWriter::write(double t, const std::vector<double>& west, const std::vector<double>& east,
+void CliffsFeedWriter::write(double t, const std::vector<double>& west, const std::vector<double>& east,
                        const std::vector<double>& south, const std::vector<double>& north) {
   const std::vector<double>* data[4] = {&west, &east, &south, &north};
   for (int s = 0; s < 4; ++s) {

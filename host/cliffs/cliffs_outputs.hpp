@@ -1,4 +1,4 @@
-// cliffs_outputs.hpp — Cliffs' output files with Cliffs' names, variables and layout (numerics.md §9, §10.3):
+// cliffs_outputs.hpp — Cliffs' output files with Cliffs' names, variables and layout (docs/scheme.md §9, §10.3):
 // screenshots <out>_sea_{h,u,v}.nc, gauges <out>_gages.nc, max wave <out>_maxwave.nc and the feed files of
 // nested grids <out>_<child>_{west,east,south,north}.nc. All netCDF classic; masked values are -1e32.
 #pragma once
@@ -15,9 +15,9 @@
 namespace scarp {
 
 // Screenshots: one record at t0, then every `seaout` steps; subsampled by lonsub/latsub.
-class ScreenshotWriter {
+class CliffsScreenshotWriter {
  public:
-  ScreenshotWriter(const std::string& out_prefix, const Grid& grid, long lonsub, long latsub);
+  CliffsScreenshotWriter(const std::string& out_prefix, const Grid& grid, long lonsub, long latsub);
   void write(double t, const State& s, double celmin);
   const std::vector<std::string>& files() const { return files_; }
   // Max of the float ha array of the last record (fill included), for the log.
@@ -41,9 +41,9 @@ class ScreenshotWriter {
 };
 
 // Gauges at 1-based grid indices: masked eta and (unmasked) u and v in double.
-class GaugeWriter {
+class CliffsGaugeWriter {
  public:
-  GaugeWriter(const std::string& out_prefix, const Grid& grid, const std::vector<std::pair<int, int>>& gauges);
+  CliffsGaugeWriter(const std::string& out_prefix, const Grid& grid, const std::vector<std::pair<int, int>>& gauges);
   void write(double t, const State& s, double celmin);
   const std::string& file() const { return file_.path(); }
 
@@ -57,9 +57,9 @@ class GaugeWriter {
 };
 
 // Max wave: MaxE = hmax^2/g - dep and MaxV = sqrt(velmax) where hmax > celmin, else -1e32; rewritten whole.
-class MaxwaveWriter {
+class CliffsMaxwaveWriter {
  public:
-  MaxwaveWriter(const std::string& out_prefix, const Grid& grid);
+  CliffsMaxwaveWriter(const std::string& out_prefix, const Grid& grid);
   void write(const State& s, const std::vector<double>& dep, double celmin);
   const std::string& file() const { return file_.path(); }
 
@@ -71,11 +71,11 @@ class MaxwaveWriter {
 };
 
 // The four Cliffs feed files of one child (§10.3), one record per feed.
-class FeedWriter {
+class CliffsFeedWriter {
  public:
-  FeedWriter(const std::string& out_prefix, const ChildFeed& child);
+  CliffsFeedWriter(const std::string& out_prefix, const ChildFeed& child);
   // Files <out_prefix>_<name>_{west,east,south,north}.nc for a grid of m x l nodes.
-  FeedWriter(const std::string& out_prefix, const std::string& name, int m, int l);
+  CliffsFeedWriter(const std::string& out_prefix, const std::string& name, int m, int l);
   void write(double t, const std::vector<double>& west, const std::vector<double>& east,
              const std::vector<double>& south, const std::vector<double>& north);
   std::vector<std::string> files() const;

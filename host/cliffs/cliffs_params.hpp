@@ -1,4 +1,4 @@
-// cliffs_params.hpp — Cliffs' positional parameter file (numerics.md §2.2), read unchanged.
+// cliffs_params.hpp — Cliffs' positional parameter file (docs/scheme.md §2.2), read unchanged.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// cliffs_run.cpp — `scarp cliffs`: Cliffs' command line, parameter file, inputs and outputs (numerics.md §6), run
+// cliffs_run.cpp — `scarp cliffs`: Cliffs' command line, parameter file, inputs and outputs (docs/scheme.md §6), run
 // by the engine (nesting.hpp) as a tree of one grid whose children are fed through Cliffs' feed files.
 #include "cliffs_run.hpp"
 
@@ -159,11 +159,11 @@ class CliffsSink final : public NestTree::GridSink {
       : P_(P), tree_(tree), log_(log), maxwave_(out, tree.grid(0)) {
     created.push_back(maxwave_.file());
     if (P.seaout <= P.steps_total) {
-      shots_ = std::make_unique<ScreenshotWriter>(out, tree.grid(0), P.lonsub, P.latsub);
+      shots_ = std::make_unique<CliffsScreenshotWriter>(out, tree.grid(0), P.lonsub, P.latsub);
       for (auto& f : shots_->files()) created.push_back(f);
     }
     if (!P.gauges.empty()) {
-      gauges_ = std::make_unique<GaugeWriter>(out, tree.grid(0), P.gauges);
+      gauges_ = std::make_unique<CliffsGaugeWriter>(out, tree.grid(0), P.gauges);
       created.push_back(gauges_->file());
     }
   }
@@ -193,19 +193,19 @@ class CliffsSink final : public NestTree::GridSink {
   const CliffsParams& P_;
   NestTree& tree_;
   std::ostream& log_;
-  MaxwaveWriter maxwave_;
-  std::unique_ptr<ScreenshotWriter> shots_;
-  std::unique_ptr<GaugeWriter> gauges_;
+  CliffsMaxwaveWriter maxwave_;
+  std::unique_ptr<CliffsScreenshotWriter> shots_;
+  std::unique_ptr<CliffsGaugeWriter> gauges_;
 };
 
 // The children's feed files (§10.3), fed by the engine every bndout steps once the wave has arrived.
-std::vector<std::unique_ptr<FeedWriter>> add_feed_files(const std::string& out, CliffsInputs& in, NestTree& tree,
+std::vector<std::unique_ptr<CliffsFeedWriter>> add_feed_files(const std::string& out, CliffsInputs& in, NestTree& tree,
                                                         std::ostream& log, std::vector<std::string>& created) {
-  std::vector<std::unique_ptr<FeedWriter>> feeds;
+  std::vector<std::unique_ptr<CliffsFeedWriter>> feeds;
   for (size_t c = 0; c < in.children.size(); ++c) {
-    feeds.push_back(std::make_unique<FeedWriter>(out, in.children[c]));
+    feeds.push_back(std::make_unique<CliffsFeedWriter>(out, in.children[c]));
     for (auto& f : feeds.back()->files()) created.push_back(f);
-    FeedWriter* writer = feeds.back().get();
+    CliffsFeedWriter* writer = feeds.back().get();
     auto reached = std::make_shared<bool>(false);
     tree.add_file_feed(0, std::move(in.children[c]), in.P.bndout,
                        [writer, reached, c, &log](double t, const std::vector<double>& w, const std::vector<double>& e,

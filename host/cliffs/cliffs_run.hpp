@@ -1,5 +1,5 @@
 // cliffs_run.hpp — `scarp cliffs`: the original program's command line, parameter file, inputs and outputs
-// (numerics.md §2–§10), run on a scarp backend.
+// (docs/scheme.md §2–§10), run on a scarp backend.
 #pragma once
 
 #include <string>

@@ -34,7 +34,7 @@ class BoundaryInput {
   BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double cuke, const std::string& label);
 
   // In-memory input fed record by record: a nested grid's boundary from its parent in the same run
-  // (numerics.md §15). The start record is found as the records arrive; records older than needed are dropped.
+  // (docs/scheme.md §15). The start record is found as the records arrive; records older than needed are dropped.
   BoundaryInput(const Grid& grid, double cuke);
   // Appends the record of time t (after every record so far); sides as ChildFeed::sides gives them:
   // west/east [j*3 + c] for every row j, south/north [i*3 + c] for every column i; c = (u east, v north, eta).

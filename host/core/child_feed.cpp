@@ -5,6 +5,7 @@
 
 #include "../../kernels/portable.h"
 #include "interpolation.hpp"
+#include "solver.hpp"
 
 namespace scarp {
 
@@ -39,7 +40,7 @@ bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
       const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
       if (!(dep[n] > hmin_)) continue;
       const double c = s.cel[n];
-      if (std::fabs((c * c) / SCARP_G - dep[n]) > tenth * cuke_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > cuke_) {
+      if (std::fabs(surface_elevation(c, dep[n])) > tenth * cuke_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > cuke_) {
         arrived_ = true;
         break;
       }
@@ -54,7 +55,7 @@ void ChildFeed::value(const State& s, const std::vector<double>& dep, int i, int
     const double c = s.cel[n];
     out[0] = w * s.xvel[n];
     out[1] = w * s.yvel[n];
-    out[2] = w * ((c * c) / SCARP_G - dep[n]);
+    out[2] = w * surface_elevation(c, dep[n]);
   } else {
     out[0] = out[1] = out[2] = 0.0;
   }

@@ -12,7 +12,7 @@
 
 namespace scarp {
 
-// The interpolation of numerics.md §10.1 from a parent lattice (x, y) onto the boundary nodes of a child
+// The interpolation of docs/scheme.md §10.1 from a parent lattice (x, y) onto the boundary nodes of a child
 // lattice (xc, yc) inside it: the brackets and weights of locate() per side, and the two-stage bilinear
 // interpolation (across the side between two parent lines, then along the side). Shared by the feed of a
 // nested grid (ChildFeed, with its static land mask) and by `scarp boundary-from-sea` (sea-state files, no mask).
@@ -83,7 +83,7 @@ void FeedInterpolation::sides(const NodeValue& value, std::vector<double>& west,
   row_side(N_j_, N_w_, north);
 }
 
-// One child grid fed by its parent (numerics.md §10.1): the interpolation set-up, the arrival test and the
+// One child grid fed by its parent (docs/scheme.md §10.1): the interpolation set-up, the arrival test and the
 // four side records.
 class ChildFeed {
  public:

@@ -1,5 +1,5 @@
 // grid.hpp — a structured grid: coordinates, still-water depth and the metric arrays of the sweeps
-// (numerics.md §2.3, §3).
+// (docs/scheme.md §2.3, §3).
 #pragma once
 
 #include <optional>
@@ -27,7 +27,7 @@ struct Grid {
 // variable, if any, is the zeta override. Coordinates must be strictly increasing.
 Grid read_cliffs_grid(const std::string& path, bool spherical);
 
-// Reads only the lattice (x, y) of a grid file by ID (child grids, numerics.md §10.2).
+// Reads only the lattice (x, y) of a grid file by ID (child grids, docs/scheme.md §10.2).
 void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::vector<double>& y);
 
 // The metric arrays of §3.2 (s1, s2, zeta) for the sweeps, with the run parameters.

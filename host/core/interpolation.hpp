@@ -10,8 +10,11 @@
 
 namespace scarp {
 
-// locate() of numerics.md §4.3 on a strictly increasing array: returns the 0-based left bracket index ip and
+// locate() of docs/scheme.md §4.3 on a strictly increasing array: returns the 0-based left bracket index ip and
 // the weight w of xx[ip] (value = f[ip]*w + f[ip+1]*(1-w)); w = 0.5 when xx has one value.
+// Values of initial fields and sea states below this are missing and count as 0 (Cliffs' nanum, docs/scheme.md §1.2).
+constexpr double kMissingBelow = -1.0e10;
+
 struct Bracket {
   int ip = 0;
   double w = 0.5;
@@ -28,7 +31,7 @@ struct InitialConditions {
   int record = 0;                  // 0-based record used
   std::optional<IcField> h, u, v;  // present files
   std::string primary;             // primary file path
-  // Log figures (numerics.md §9.4): max and min of each field, -99999 when absent.
+  // Log figures (docs/scheme.md §9.4): max and min of each field, -99999 when absent.
   double max_u = -99999, max_v = -99999, max_h = -99999, min_u = -99999, min_v = -99999, min_h = -99999;
 };
 

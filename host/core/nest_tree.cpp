@@ -131,7 +131,7 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
     if (n.input->advance(t)) {
       n.input_ended_at = n.steps + 1;
       for (GridSink* s : sinks_) s->input_ended(g, n.input_ended_at);
-      if (stop_when_forcing_ends) return false;  // the rest of this step is skipped (numerics.md §12 quirk 9)
+      if (stop_when_forcing_ends) return false;  // the rest of this step is skipped (docs/scheme.md §12 quirk 9)
     }
     forcing = n.input->active();
     if (forcing) n.input->fill(t, n.west, n.east, n.south, n.north);

@@ -1,4 +1,4 @@
-// nesting.hpp — the run engine: a tree of one-way nested grids and its one time loop (numerics.md §6.2, §10, §15).
+// nesting.hpp — the run engine: a tree of one-way nested grids and its one time loop (docs/scheme.md §6.2, §10, §15).
 // Both run modes use it: `scarp cliffs` as a tree of one grid whose children are fed through files (Cliffs'
 // feed files), `scarp run` as a tree of one or more grids run together. What a run writes is up to the sinks
 // (GridSink) the mode adds: the engine calls them after each step of each grid, and nowhere else.

@@ -204,4 +204,28 @@ void NcFile::write_strings(int varid, size_t start, const std::vector<std::strin
   check(nc_put_vara_string(id_, varid, &start, &count, p.data()), "cannot write '" + var_name(varid) + "'");
 }
 
+int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*> prefixes) {
+  const int n = dims ? f.ndims() : f.nvars();
+  for (int id = 0; id < n; ++id) {
+    std::string name = dims ? f.dim_name(id) : f.var_name(id);
+    for (const char* p : prefixes)
+      if (name.compare(0, 3, p) == 0) return id;
+  }
+  return -1;
+}
+
+std::vector<double> read_coordinate(const NcFile& f, std::initializer_list<const char*> prefixes, size_t n,
+                                    const std::string& what) {
+  int id = find_by_prefix(f, false, prefixes);
+  if (id < 0) throw Error(f.path() + ": no " + what + " variable");
+  auto v = f.read_double(id);
+  if (v.size() != n)
+    throw Error(f.path() + ": " + what + " variable '" + f.var_name(id) + "' has " + std::to_string(v.size()) +
+                " values, expected " + std::to_string(n));
+  for (size_t k = 0; k + 1 < v.size(); ++k)
+    if (!(v[k + 1] > v[k]))
+      throw Error(f.path() + ": " + what + " variable '" + f.var_name(id) + "' is not strictly increasing");
+  return v;
+}
+
 }  // namespace scarp

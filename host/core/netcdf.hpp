@@ -4,6 +4,7 @@
 
 #include <netcdf.h>
 
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -78,5 +79,13 @@ class NcFile {
   int id_ = -1;
   std::string path_;
 };
+
+// The id of the first dimension (dims) or variable whose name starts (first three characters) with one of the
+// prefixes, -1 if none: how Cliffs and its tools find coordinates in initial-condition and sea-state files.
+int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*> prefixes);
+
+// The coordinate variable found by prefix: n values, strictly increasing (`what` names it in the error).
+std::vector<double> read_coordinate(const NcFile& f, std::initializer_list<const char*> prefixes, size_t n,
+                                    const std::string& what);
 
 }  // namespace scarp

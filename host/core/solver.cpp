@@ -53,7 +53,6 @@ State make_state(const Grid& grid, const std::vector<double>& eta, const std::ve
   return s;
 }
 
-double elevation(const State& s, size_t k) { return (s.cel[k] * s.cel[k]) / SCARP_G - s.dep[k]; }
 
 double water_volume(const Grid& grid, const State& s, double celmin) {
   const std::vector<double> area = node_areas(grid);

@@ -1,5 +1,5 @@
 // solver.hpp — one grid's time step, backend-neutral:
-//   x-sweep of every row (Jx), then y-sweep of every column (Iy), then max-wave tracking (numerics.md §6.2).
+//   x-sweep of every row (Jx), then y-sweep of every column (Iy), then max-wave tracking (docs/scheme.md §6.2).
 #pragma once
 
 #include <memory>
@@ -48,8 +48,11 @@ double celerity_of_depth(double depth, double ground);
 State make_state(const Grid& grid, const std::vector<double>& eta, const std::vector<double>& u,
                  const std::vector<double>& v, double ground);
 
-// Surface elevation eta = c*c/g - dep of node k (meaningful where wet).
-double elevation(const State& s, size_t k);
+// Surface elevation eta = c*c/g - dep over still-water depth dep at celerity c (docs/scheme.md §1.3), meaningful
+// where wet; at the running maximum of c it is the maximum elevation (§8). The one copy of the formula in host/.
+inline double surface_elevation(double cel, double dep) { return (cel * cel) / SCARP_G - dep; }
+// surface_elevation() of node k.
+inline double elevation(const State& s, size_t k) { return surface_elevation(s.cel[k], s.dep[k]); }
 
 // Total water volume sum(h * area) over wet nodes (c > celmin), m^3 (per unit width in 1-D grids).
 double water_volume(const Grid& grid, const State& s, double celmin);

@@ -1,5 +1,5 @@
 // case_setup.hpp — (header-only) the start-up and time-step pieces that both run modes share, so that `scarp cliffs` (Cliffs'
-// files) and `scarp run` (a TOML case) compute the same numbers from the same inputs (numerics.md §15):
+// files) and `scarp run` (a TOML case) compute the same numbers from the same inputs (docs/scheme.md §15):
 //   walls (§3.3), checks of the depth and of the time step, and the initial state (§4.2). The time loop is the
 //   engine's (nesting.hpp).
 #pragma once

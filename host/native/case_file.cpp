@@ -38,7 +38,7 @@ long read_cadence(TableReader& t, double dt, long fallback) {
     const double n = std::round(*seconds / dt);
     if (!(*seconds > 0) || n < 1)
       t.fail("every_s", fmt::format("must be at least one time step ({} s), found {}", dt, *seconds));
-    if (std::fabs(n * dt - *seconds) > 1e-9 * *seconds)
+    if (std::fabs(n * dt - *seconds) > kRelativeTolerance * *seconds)
       t.fail("every_s", fmt::format("= {} s is not a whole number of time steps of {} s", *seconds, dt));
     return static_cast<long>(n);
   }
@@ -257,6 +257,80 @@ OutputSpec read_output(std::optional<TableReader> t, const std::string& dir, dou
   return o;
 }
 
+// [run]: the number of steps (given, or from duration_s and the root's time step dt) and the event start.
+void read_run(TableReader& top, double dt, Case& c) {
+  auto run = top.table("run");
+  if (!run) throw Error(c.path + ": no [run] table: give [run] steps or duration_s");
+  const auto steps = run->integer("steps");
+  const auto duration = run->number("duration_s");
+  if (steps && duration) run->fail("duration_s", "and 'steps' are both given: give one of them");
+  if (!steps && !duration) run->fail("steps", "is missing: give 'steps' or 'duration_s'");
+  if (steps) {
+    if (*steps < 0) run->fail("steps", fmt::format("must be >= 0, found {}", *steps));
+    c.steps = *steps;
+  } else {
+    if (!(*duration >= 0)) run->fail("duration_s", fmt::format("must be >= 0, found {}", *duration));
+    c.steps = static_cast<long>(std::ceil(*duration / dt - kRelativeTolerance));  // whole steps, rounded up
+  }
+  c.event_start = "1970-01-01 00:00:00";
+  if (auto d = run->date_time("event_start")) c.event_start = utc_text(*run, "event_start", *d);
+  run->finish();
+}
+
+// [physics], and every grid's physics: its own keys, else the root's.
+void read_physics(TableReader& top, Case& c) {
+  auto physics = top.table("physics");
+  if (!physics) throw Error(c.path + ": no [physics] table: give [physics] min_flow_depth_m (h_min)");
+  c.min_flow_depth_m = physics->required_number("min_flow_depth_m");
+  if (!(c.min_flow_depth_m > 0))
+    physics->fail("min_flow_depth_m", fmt::format("(h_min) must be > 0, found {}", c.min_flow_depth_m));
+  c.manning_n_squared = non_negative(*physics, "manning_n_squared", 0.0);
+  c.still_sea_threshold_m = non_negative(*physics, "still_sea_threshold_m", 0.0);
+  physics->finish();
+  for (auto& g : c.grids)
+    g.physics = {g.min_flow_depth_m.value_or(c.min_flow_depth_m), g.manning_n_squared.value_or(c.manning_n_squared),
+                 g.still_sea_threshold_m.value_or(c.still_sea_threshold_m)};
+}
+
+// [initial] and [boundary]; a case needs one of them.
+void read_inputs(TableReader& top, Case& c) {
+  if (auto initial = top.table("initial")) {
+    c.surface_deformation = read_field(*initial, "surface_deformation", c.dir);
+    c.bottom_deformation = read_field(*initial, "bottom_deformation", c.dir);
+    c.u_velocity = read_field(*initial, "u_velocity", c.dir);
+    c.v_velocity = read_field(*initial, "v_velocity", c.dir);
+    if (c.surface_deformation && c.bottom_deformation)
+      initial->fail("bottom_deformation", "and 'initial.surface_deformation' are both given: give one of them");
+    initial->finish();
+  }
+  if (auto b = top.table("boundary")) {
+    c.has_boundary = true;
+    for (size_t s = 0; s < kBoundarySides.size(); ++s)
+      c.boundary_files[s] = resolve(c.dir, b->text(kBoundarySides[s]).value_or(""));
+    c.stop_when_input_ends = b->flag("stop_when_input_ends").value_or(false);
+    b->finish();
+  }
+  if (!c.has_boundary && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity)
+    throw Error(c.path + ": the case has no input: give [initial] fields or [boundary] files (docs/case-file.md)");
+}
+
+// [[gauge]], each placed on its grid (the root's unless it names one).
+void read_gauges(TableReader& top, Case& c) {
+  std::vector<TableReader> gauge_tables = top.tables("gauge");
+  std::set<std::string> names;
+  for (size_t k = 0; k < gauge_tables.size(); ++k) {
+    c.gauges.push_back(read_gauge(gauge_tables[k], static_cast<int>(k + 1)));
+    if (!names.insert(c.gauges.back().name).second)
+      gauge_tables[k].fail("name", fmt::format("= \"{}\" is the name of an earlier gauge too", c.gauges.back().name));
+    GaugeSpec& g = c.gauges.back();
+    g.grid_index = -1;
+    for (size_t n = 0; n < c.grids.size(); ++n)
+      if (g.grid.empty() ? c.grids[n].parent_index < 0 : c.grids[n].name == g.grid) g.grid_index = static_cast<int>(n);
+    if (g.grid_index < 0)
+      gauge_tables[k].fail("grid", fmt::format("= \"{}\" names no grid (the grids are {})", g.grid, grid_names(c.grids)));
+  }
+}
+
 }  // namespace
 
 Case read_case(const std::string& path) {
@@ -280,72 +354,11 @@ Case read_case(const std::string& path) {
   resolve_nest_tree(c);
   const double dt = c.grids.front().time_step_s;  // the root's
 
-  auto run = top.table("run");
-  if (!run) throw Error(path + ": no [run] table: give [run] steps or duration_s");
-  {
-    const auto steps = run->integer("steps");
-    const auto duration = run->number("duration_s");
-    if (steps && duration) run->fail("duration_s", "and 'steps' are both given: give one of them");
-    if (!steps && !duration) run->fail("steps", "is missing: give 'steps' or 'duration_s'");
-    if (steps) {
-      if (*steps < 0) run->fail("steps", fmt::format("must be >= 0, found {}", *steps));
-      c.steps = *steps;
-    } else {
-      if (!(*duration >= 0)) run->fail("duration_s", fmt::format("must be >= 0, found {}", *duration));
-      c.steps = static_cast<long>(std::ceil(*duration / dt - 1e-9));  // whole steps, rounded up
-    }
-    c.event_start = "1970-01-01 00:00:00";
-    if (auto d = run->date_time("event_start")) c.event_start = utc_text(*run, "event_start", *d);
-    run->finish();
-  }
-
-  auto physics = top.table("physics");
-  if (!physics) throw Error(path + ": no [physics] table: give [physics] min_flow_depth_m (h_min)");
-  c.min_flow_depth_m = physics->required_number("min_flow_depth_m");
-  if (!(c.min_flow_depth_m > 0))
-    physics->fail("min_flow_depth_m", fmt::format("(h_min) must be > 0, found {}", c.min_flow_depth_m));
-  c.manning_n_squared = non_negative(*physics, "manning_n_squared", 0.0);
-  c.still_sea_threshold_m = non_negative(*physics, "still_sea_threshold_m", 0.0);
-  physics->finish();
-  for (auto& g : c.grids)
-    g.physics = {g.min_flow_depth_m.value_or(c.min_flow_depth_m), g.manning_n_squared.value_or(c.manning_n_squared),
-                 g.still_sea_threshold_m.value_or(c.still_sea_threshold_m)};
-
-  if (auto initial = top.table("initial")) {
-    c.surface_deformation = read_field(*initial, "surface_deformation", c.dir);
-    c.bottom_deformation = read_field(*initial, "bottom_deformation", c.dir);
-    c.u_velocity = read_field(*initial, "u_velocity", c.dir);
-    c.v_velocity = read_field(*initial, "v_velocity", c.dir);
-    if (c.surface_deformation && c.bottom_deformation)
-      initial->fail("bottom_deformation", "and 'initial.surface_deformation' are both given: give one of them");
-    initial->finish();
-  }
-
-  if (auto b = top.table("boundary")) {
-    c.has_boundary = true;
-    for (size_t s = 0; s < kBoundarySides.size(); ++s)
-      c.boundary_files[s] = resolve(c.dir, b->text(kBoundarySides[s]).value_or(""));
-    c.stop_when_input_ends = b->flag("stop_when_input_ends").value_or(false);
-    b->finish();
-  }
-  if (!c.has_boundary && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity)
-    throw Error(path + ": the case has no input: give [initial] fields or [boundary] files (docs/case-file.md)");
-
+  read_run(top, dt, c);
+  read_physics(top, c);
+  read_inputs(top, c);
   c.output = read_output(top.table("output"), c.dir, dt, c.steps);
-
-  std::vector<TableReader> gauge_tables = top.tables("gauge");
-  names.clear();
-  for (size_t k = 0; k < gauge_tables.size(); ++k) {
-    c.gauges.push_back(read_gauge(gauge_tables[k], static_cast<int>(k + 1)));
-    if (!names.insert(c.gauges.back().name).second)
-      gauge_tables[k].fail("name", fmt::format("= \"{}\" is the name of an earlier gauge too", c.gauges.back().name));
-    GaugeSpec& g = c.gauges.back();
-    g.grid_index = -1;
-    for (size_t n = 0; n < c.grids.size(); ++n)
-      if (g.grid.empty() ? c.grids[n].parent_index < 0 : c.grids[n].name == g.grid) g.grid_index = static_cast<int>(n);
-    if (g.grid_index < 0)
-      gauge_tables[k].fail("grid", fmt::format("= \"{}\" names no grid (the grids are {})", g.grid, grid_names(c.grids)));
-  }
+  read_gauges(top, c);
 
   if (auto r = top.table("reference")) {
     c.reference_max_runup_m = r->number("max_runup_m");

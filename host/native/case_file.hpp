@@ -13,6 +13,10 @@
 namespace scarp::native {
 
 // An error whose message already names the case file, the line and the key (so it is not prefixed again).
+// The relative tolerance of native mode's comparisons of times and coordinates given in a case file: a time that
+// is a whole number of steps to within it, a cadence interval reached, a gauge position on the grid's edge.
+constexpr double kRelativeTolerance = 1e-9;
+
 struct CaseError : Error {
   using Error::Error;
 };

@@ -339,7 +339,7 @@ InitialSource read_initial_source(const FieldSource& s, const Case& c, std::opti
                                      k % nx + 1, k / nx + 1));
       const bool fill = std::isnan(v) || std::find(fills.begin(), fills.end(), v) != fills.end();
       const double value = static_cast<double>(v);
-      src.values[k] = (fill || value < -1.0e10) ? 0.0 : value;  // no data: no deformation, no velocity
+      src.values[k] = (fill || value < kMissingBelow) ? 0.0 : value;  // no data: no deformation, no velocity
     }
     src.min = *std::min_element(src.values.begin(), src.values.end());
     src.max = *std::max_element(src.values.begin(), src.values.end());

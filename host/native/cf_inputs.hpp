@@ -25,7 +25,7 @@ struct GridReport {
 // finite coordinates, a depth at every node) and converted to depth positive down, m.
 Grid read_grid_file(const GridSpec& spec, const Case& c, GridReport& report);
 
-// One initial field on its own source lattice, at the record chosen for the start time (numerics.md §4.1: the
+// One initial field on its own source lattice, at the record chosen for the start time (docs/scheme.md §4.1: the
 // left bracket of the boundary start time, or the first record).
 struct InitialSource {
   InitialConditions lattice;   // xs, ys: the source lattice (strictly increasing), m or degrees

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../../kernels/portable.h"
+#include "../core/solver.hpp"
 
 namespace scarp::native {
 
@@ -108,7 +109,7 @@ std::vector<int> every(int n, long step) {
   return k;
 }
 
-double eta_of(const State& s, size_t k) { return (s.cel[k] * s.cel[k]) / SCARP_G - s.dep[k]; }
+double eta_of(const State& s, size_t k) { return elevation(s, k); }
 
 const FieldAttributes kEta = {"sea_surface_height_above_geoid",
                               "water surface elevation eta above the still-water datum", "m", nullptr};
@@ -124,7 +125,7 @@ FieldAttributes velocity(const Grid& g, bool is_u) {
 
 // ---- Frames ---------------------------------------------------------------------------------------------
 
-FramesWriter::FramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,
+CfFramesWriter::CfFramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,
                            long subsample_x, long subsample_y, const CfContext& cf)
     : grid_(grid), is_(every(grid.nx, grid.nx <= 2 ? 1 : subsample_x)),
       js_(every(grid.ny, grid.ny <= 2 ? 1 : subsample_y)), file_(create_cf_file(path, cf, "sea-state frames")) {
@@ -150,7 +151,7 @@ FramesWriter::FramesWriter(const std::string& path, const Grid& grid, const std:
   buf_.resize(nxs * nys);
 }
 
-void FramesWriter::write(double t, const State& s, double celmin, double water_volume) {
+void CfFramesWriter::write(double t, const State& s, double celmin, double water_volume) {
   const std::vector<size_t> start = {record_, 0, 0}, count = {1, js_.size(), is_.size()};
   auto put = [&](int var, auto value_at) {
     if (var < 0) return;
@@ -172,7 +173,7 @@ void FramesWriter::write(double t, const State& s, double celmin, double water_v
 
 // ---- Arrival and maxima ---------------------------------------------------------------------------------
 
-MaximaWriter::MaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m,
+CfMaximaWriter::CfMaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m,
                            const CfContext& cf)
     : grid_(grid), file_(create_cf_file(path, cf, "maxima and first arrival")) {
   const Axes axes = define_axes(file_, grid, every(grid.nx, 1), every(grid.ny, 1));
@@ -211,7 +212,7 @@ MaximaWriter::MaximaWriter(const std::string& path, const Grid& grid, double arr
   file_.write_float(depth_var, {0, 0}, {ny, nx}, buf_.data());
 }
 
-void MaximaWriter::write(const State& s, double celmin, const std::vector<double>& arrival_s) {
+void CfMaximaWriter::write(const State& s, double celmin, const std::vector<double>& arrival_s) {
   const std::vector<size_t> start = {0, 0};
   const std::vector<size_t> count = {static_cast<size_t>(grid_.ny), static_cast<size_t>(grid_.nx)};
   auto put = [&](int var, auto value_at) {
@@ -221,7 +222,7 @@ void MaximaWriter::write(const State& s, double celmin, const std::vector<double
     }
     file_.write_float(var, start, count, buf_.data());
   };
-  put(elevation_var_, [&](size_t k) { return static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G - s.dep[k]); });
+  put(elevation_var_, [&](size_t k) { return static_cast<float>(surface_elevation(s.hmax[k], s.dep[k])); });
   put(inundation_var_, [&](size_t k) {
     return s.dep[k] <= 0 ? static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G) : NAN;
   });
@@ -231,7 +232,7 @@ void MaximaWriter::write(const State& s, double celmin, const std::vector<double
 
 // ---- Gauges ---------------------------------------------------------------------------------------------
 
-GaugesWriter::GaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges,
+CfGaugesWriter::CfGaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges,
                            const CfContext& cf)
     : grid_(grid), file_(create_cf_file(path, cf, "gauge time series")) {
   file_.put_att(NC_GLOBAL, "featureType", "timeSeries");
@@ -294,7 +295,7 @@ GaugesWriter::GaugesWriter(const std::string& path, const Grid& grid, const std:
   file_.write_double(dvar, {0}, {n}, depth.data());
 }
 
-void GaugesWriter::write(double t, const State& s, double celmin) {
+void CfGaugesWriter::write(double t, const State& s, double celmin) {
   pending_time_.push_back(t);
   for (size_t g = 0; g < nodes_.size(); ++g) {
     const size_t k = nodes_[g];
@@ -306,7 +307,7 @@ void GaugesWriter::write(double t, const State& s, double celmin) {
   if (pending_time_.size() >= kTimeChunk) flush();
 }
 
-void GaugesWriter::flush() {
+void CfGaugesWriter::flush() {
   const size_t m = pending_time_.size(), n = nodes_.size();
   if (m == 0) return;
   file_.write_double(time_var_, {written_}, {m}, pending_time_.data());

@@ -27,10 +27,10 @@ struct CfContext {
 };
 
 // Sea-state frames of one grid, subsampled; one record at the start and at every frame step.
-class FramesWriter {
+class CfFramesWriter {
  public:
   // variables: of "eta", "u", "v". subsample_x/y >= 1 (forced to 1 along an axis of <= 2 nodes).
-  FramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,
+  CfFramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,
                long subsample_x, long subsample_y, const CfContext& cf);
   // One record: the fields at model time t (s) masked where cel <= celmin, and the water volume (m^3, or m^2
   // per metre of width on a grid of one row or column).
@@ -49,10 +49,10 @@ class FramesWriter {
   std::vector<float> buf_;  // one frame, (js_.size() x is_.size()), x fastest
 };
 
-// The maxima of one grid (numerics.md §8), rewritten whole at each call.
-class MaximaWriter {
+// The maxima of one grid (docs/scheme.md §8), rewritten whole at each call.
+class CfMaximaWriter {
  public:
-  MaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m, const CfContext& cf);
+  CfMaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m, const CfContext& cf);
   // arrival_s: the first-arrival time of every node, s, NaN where not arrived (Backend::download_arrival).
   void write(const State& s, double celmin, const std::vector<double>& arrival_s);
   void sync() { file_.sync(); }
@@ -74,9 +74,9 @@ struct GaugeNode {
 
 // Gauge time series of one grid. Records are kept in memory and written in blocks (a record every step would
 // cost a NetCDF call per variable per step): at every kTimeChunk records, sync() and close().
-class GaugesWriter {
+class CfGaugesWriter {
  public:
-  GaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges, const CfContext& cf);
+  CfGaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges, const CfContext& cf);
   void write(double t, const State& s, double celmin);
   void sync() {
     flush();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 #include <functional>
 
 #include <fmt/format.h>
@@ -156,7 +157,7 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
         throw Error(grids[b].params.file + ": grid name \"" + grids[b].name + "\" (its file's stem) is also the name of " +
                     grids[a].params.file + "'s grid");
   // What a nested grid's table says differs from Cliffs' run. Its time step is Cliffs' own: as in Cliffs, it need
-  // not divide its parent's (numerics.md §15).
+  // not divide its parent's (docs/scheme.md §15).
   for (size_t k = 1; k < grids.size(); ++k) {
     ConvertedGrid& g = grids[k];
     if (g.params.freeze_flag == 0)
@@ -196,46 +197,35 @@ std::string grid_table(const ConvertedGrid& g, const std::vector<ConvertedGrid>&
   return t + "\n";
 }
 
-}  // namespace
+// The arguments of the Cliffs run, as `scarp cliffs` takes them.
+struct ConvertArgs {
+  std::string outdir, casetitle, srcdir, bprefix, aprefix, notes;
+};
 
-std::string convert_cliffs(const ConvertOptions& opt) {
-  const auto& a = opt.cliffs_args;
+ConvertArgs parse_args(const std::vector<std::string>& a) {
   if (a.size() < 5)
     throw Error("usage: scarp convert-cliffs [-o CASE.toml] [--child PARAMS]... OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 "
                 "PARAMDIR/PARAMFILE [notes...]");
-  const auto [outdir, casetitle] = split_at_last_slash(a[0]);
-  if (casetitle.empty()) throw Error("argument 1 '" + a[0] + "': the case title after the last '/' is empty");
-  const std::string srcdir = a[1], bprefix = a[2], aprefix = a[3];
+  ConvertArgs r;
+  std::tie(r.outdir, r.casetitle) = split_at_last_slash(a[0]);
+  if (r.casetitle.empty()) throw Error("argument 1 '" + a[0] + "': the case title after the last '/' is empty");
+  r.srcdir = a[1];
+  r.bprefix = a[2];
+  r.aprefix = a[3];
   for (const auto& arg : a)
     if (arg == "--child" || arg == "-o" || arg == "--output" || arg.rfind("--child=", 0) == 0)
       throw Error("'" + arg + "' among the arguments of the Cliffs run: the options (-o, --child) go before "
                   "OUTDIR/CASETITLE");
-  std::string notes;
-  for (size_t k = 5; k < a.size(); ++k) notes += (k > 5 ? " " : "") + a[k];
-  if (bprefix == "0" && aprefix == "0") throw Error("no input of any kind (BPREFIX and APREFIX are both 0)");
+  for (size_t k = 5; k < a.size(); ++k) r.notes += (k > 5 ? " " : "") + a[k];
+  if (r.bprefix == "0" && r.aprefix == "0") throw Error("no input of any kind (BPREFIX and APREFIX are both 0)");
+  return r;
+}
 
-  const CliffsParams P = read_cliffs_params(a[4]);
-  if (!P.children.empty() && opt.child_params.empty())
-    throw Error(P.file + ": " + std::to_string(P.children.size()) +
-                " nested grid(s): give the parameter file of each nested grid (at any depth) with --child "
-                "PARAMFILE, and the nest becomes one case (docs/case-file.md, Nested grids)");
-  const std::vector<ConvertedGrid> grids = read_nest(P, opt.child_params);
-  const std::string case_path = opt.case_path.empty() ? casetitle + ".toml" : opt.case_path;
-  const fs::path case_dir = fs::absolute(case_path).parent_path();
-  // Paths relative to the case file, unless the two have nothing but the root in common.
-  auto relative = [&](const std::string& p) {
-    const fs::path target = fs::absolute(p).lexically_normal();
-    const auto first = [](const fs::path& q) { return std::next(q.begin()) == q.end() ? fs::path() : *std::next(q.begin()); };
-    if (first(target) != first(case_dir.lexically_normal())) return target.generic_string();
-    return target.lexically_relative(case_dir.lexically_normal()).generic_string();
-  };
+using RelativePath = std::function<std::string(const std::string&)>;
 
-  size_t nx = 0, ny = 0;
-  {
-    NcFile g(P.indir + P.master_grid, NcFile::Mode::read);
-    if (g.ndims() >= 2) nx = g.dim_len(0), ny = g.dim_len(1);
-  }
-
+// The comment at the top of the case, the title, [run] and [physics].
+std::string head_text(const std::vector<std::string>& a, const ConvertArgs& r, const CliffsParams& P,
+                      const std::vector<ConvertedGrid>& grids) {
   std::string t;
   t += "# Converted by `scarp convert-cliffs` from the Cliffs run\n";
   t += "#   scarp cliffs";
@@ -249,14 +239,18 @@ std::string convert_cliffs(const ConvertOptions& opt) {
          "# simulated time on every grid.\n";
   }
   t += "# Every key is described in docs/case-file.md; paths are relative to this file.\n";
-  t += "title = " + quoted(notes.empty() ? casetitle : casetitle + ": " + notes) + "\n\n";
+  t += "title = " + quoted(r.notes.empty() ? r.casetitle : r.casetitle + ": " + r.notes) + "\n\n";
   t += fmt::format("[run]\nsteps = {}\n\n", P.steps_total);
   t += fmt::format("[physics]\nmin_flow_depth_m = {}\nmanning_n_squared = {}\nstill_sea_threshold_m = {}\n\n", P.ground,
                    P.crough, P.cuke);
-  for (const auto& g : grids) t += grid_table(g, grids, relative);
+  return t;
+}
 
-  bool any_ic = false;
-  if (aprefix != "0") {
+// [initial] from the IC files that exist, and [boundary] for the sides the master grid sweeps.
+std::string inputs_text(const ConvertArgs& r, const CliffsParams& P, const RelativePath& relative) {
+  std::string t;
+  if (r.aprefix != "0") {
+    bool any_ic = false;
     std::string section = "[initial]\n";
     const struct {
       const char* suffix;
@@ -265,7 +259,7 @@ std::string convert_cliffs(const ConvertOptions& opt) {
                  {"_u.nc", "u_velocity"},
                  {"_v.nc", "v_velocity"}};
     for (const auto& f : files) {
-      const std::string path = srcdir + aprefix + f.suffix;
+      const std::string path = r.srcdir + r.aprefix + f.suffix;
       if (!fs::is_regular_file(path)) {
         section += "# " + f.key + ": " + path + " not found\n";
         continue;
@@ -274,20 +268,31 @@ std::string convert_cliffs(const ConvertOptions& opt) {
       any_ic = true;
     }
     t += section + "\n";
-    if (!any_ic && bprefix == "0")
-      throw Error(srcdir + aprefix + "_{h,u,v}.nc: no initial-condition file found and no boundary input");
+    if (!any_ic && r.bprefix == "0")
+      throw Error(r.srcdir + r.aprefix + "_{h,u,v}.nc: no initial-condition file found and no boundary input");
   }
-  if (bprefix != "0") {
+  if (r.bprefix != "0") {
+    size_t nx = 0, ny = 0;
+    {
+      NcFile g(P.indir + P.master_grid, NcFile::Mode::read);
+      if (g.ndims() >= 2) nx = g.dim_len(0), ny = g.dim_len(1);
+    }
     t += "[boundary]\n";
     for (size_t s = 0; s < kBoundarySides.size(); ++s) {
       const bool swept = s < 2 ? nx > 2 : ny > 2;
       if (swept)
         t += std::string(kBoundarySides[s]) + " = " +
-             quoted(relative(srcdir + bprefix + "_" + P.master_stem() + "_" + kBoundarySides[s] + ".nc")) + "\n";
+             quoted(relative(r.srcdir + r.bprefix + "_" + P.master_stem() + "_" + kBoundarySides[s] + ".nc")) + "\n";
     }
     t += fmt::format("stop_when_input_ends = {}\n\n", P.freeze_flag == 0 ? "true" : "false");
   }
-  t += "[output]\ndirectory = " + quoted(relative(outdir + casetitle)) + "\n\n";
+  return t;
+}
+
+// [output], its cadences and the gauges of every grid.
+std::string outputs_text(const ConvertArgs& r, const CliffsParams& P, const std::vector<ConvertedGrid>& grids,
+                         const RelativePath& relative) {
+  std::string t = "[output]\ndirectory = " + quoted(relative(r.outdir + r.casetitle)) + "\n\n";
   t += fmt::format("[output.frames]\nevery_steps = {}\nsubsample_x = {}\nsubsample_y = {}\n\n", P.seaout, P.lonsub,
                    P.latsub);
   t += fmt::format("[output.maxima]\nevery_steps = {}\n", P.maxout);
@@ -312,6 +317,33 @@ std::string convert_cliffs(const ConvertOptions& opt) {
         t += fmt::format("\n[[gauge]]\nname = \"{}_node_{}_{}\"\ngrid = {}\ni = {}\nj = {}\n", g.name, I, J,
                          quoted(g.name), I, J);
     }
+  return t;
+}
+
+}  // namespace
+
+std::string convert_cliffs(const ConvertOptions& opt) {
+  const ConvertArgs r = parse_args(opt.cliffs_args);
+  const CliffsParams P = read_cliffs_params(opt.cliffs_args[4]);
+  if (!P.children.empty() && opt.child_params.empty())
+    throw Error(P.file + ": " + std::to_string(P.children.size()) +
+                " nested grid(s): give the parameter file of each nested grid (at any depth) with --child "
+                "PARAMFILE, and the nest becomes one case (docs/case-file.md, Nested grids)");
+  const std::vector<ConvertedGrid> grids = read_nest(P, opt.child_params);
+  const std::string case_path = opt.case_path.empty() ? r.casetitle + ".toml" : opt.case_path;
+  const fs::path case_dir = fs::absolute(case_path).parent_path();
+  // Paths relative to the case file, unless the two have nothing but the root in common.
+  const RelativePath relative = [&](const std::string& p) {
+    const fs::path target = fs::absolute(p).lexically_normal();
+    const auto first = [](const fs::path& q) { return std::next(q.begin()) == q.end() ? fs::path() : *std::next(q.begin()); };
+    if (first(target) != first(case_dir.lexically_normal())) return target.generic_string();
+    return target.lexically_relative(case_dir.lexically_normal()).generic_string();
+  };
+
+  std::string t = head_text(opt.cliffs_args, r, P, grids);
+  for (const auto& g : grids) t += grid_table(g, grids, relative);
+  t += inputs_text(r, P, relative);
+  t += outputs_text(r, P, grids, relative);
 
   std::ofstream out(case_path);
   if (!out) throw Error(case_path + ": cannot create the case file");

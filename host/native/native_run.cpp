@@ -1,4 +1,4 @@
-// native_run.cpp — the program flow of `scarp run`: the start-up of numerics.md §6.1 from a TOML case, the time
+// native_run.cpp — the program flow of `scarp run`: the start-up of docs/scheme.md §6.1 from a TOML case, the time
 // loop of §6.2 for a tree of one-way nested grids (NestTree, §10, §15; a single grid is a tree of one), with CF
 // outputs per grid on their cadences, the mass balance and the summary.
 #include "native_run.hpp"
@@ -63,7 +63,7 @@ std::shared_ptr<BoundaryInput> read_boundary(const Case& c, const Grid& grid) {
 std::vector<GaugeNode> place_gauges(const Case& c, int grid_index, const Grid& grid) {
   auto nearest = [&](const std::string& key, const std::vector<double>& axis, double v, const char* name) {
     const double span = axis.back() - axis.front();
-    if (v < axis.front() - 1e-9 * span || v > axis.back() + 1e-9 * span)
+    if (v < axis.front() - kRelativeTolerance * span || v > axis.back() + kRelativeTolerance * span)
       throw CaseError(fmt::format("{} = {} is outside the grid ({} from {} to {})", c.where(key), v, name,
                                   axis.front(), axis.back()));
     const auto hi = std::lower_bound(axis.begin(), axis.end(), v);
@@ -189,7 +189,7 @@ RunInputs read_inputs(const RunOptions& opt) {
 // A ratio of time steps for the log: "4", or "3.33333" when it is not whole.
 std::string ratio_text(double r) {
   const double whole = std::round(r);
-  return std::fabs(r - whole) <= 1e-9 * r ? fmt::format("{}", static_cast<long>(whole)) : fmt::format("{:.6g}", r);
+  return std::fabs(r - whole) <= kRelativeTolerance * r ? fmt::format("{}", static_cast<long>(whole)) : fmt::format("{:.6g}", r);
 }
 
 // The log's account of one grid: what was read, how, and how it runs.
@@ -263,7 +263,7 @@ void find_runup(const Grid& grid, const State& s, double celmin, GridSummary& su
   for (int pass = 0; pass < 2 && !summary.land_flooded; ++pass) {  // land first, then any wet node
     for (size_t k = 0; k < grid.size(); ++k) {
       if (!(s.hmax[k] > celmin) || (pass == 0 && s.dep[k] > 0)) continue;
-      const double e = (s.hmax[k] * s.hmax[k]) / SCARP_G - s.dep[k];
+      const double e = surface_elevation(s.hmax[k], s.dep[k]);
       if (e > best) {
         best = e;
         summary.max_runup_m = e;
@@ -317,7 +317,7 @@ std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
 // One output cadence of a grid: an interval of simulated time, N root steps being N x the root's time step
 // seconds, the same on every grid whatever its time step (docs/case-file.md, [output]). A record is due at the
 // grid's start and after the first of its steps whose time since the run's start reaches each next multiple of
-// the interval; a tolerance of 1e-9 intervals makes 59.99999999 s count as 60. With a whole number of steps per
+// the interval; a tolerance of kRelativeTolerance (1e-9) intervals makes 59.99999999 s count as 60. With a whole number of steps per
 // root step this is every N x (steps per root step) of the grid's steps, counted from the run's start.
 class Cadence {
  public:
@@ -333,16 +333,16 @@ class Cadence {
   }
 
  private:
-  long multiples(double elapsed_s) const { return static_cast<long>(std::floor(elapsed_s / interval_s_ + 1e-9)); }
+  long multiples(double elapsed_s) const { return static_cast<long>(std::floor(elapsed_s / interval_s_ + kRelativeTolerance)); }
   double interval_s_;
   long next_ = 1;  // the multiple of the interval the next record waits for
 };
 
 // The outputs of one grid and what they track.
 struct GridOutputs {
-  std::unique_ptr<FramesWriter> frames;
-  std::unique_ptr<MaximaWriter> maxima;
-  std::unique_ptr<GaugesWriter> gauges;  // null: no gauge in this grid
+  std::unique_ptr<CfFramesWriter> frames;
+  std::unique_ptr<CfMaximaWriter> maxima;
+  std::unique_ptr<CfGaugesWriter> gauges;  // null: no gauge in this grid
   std::vector<double> arrival_s;  // host copy of the backend's first-arrival times, s (NaN: not arrived)
   Cadence frames_due, maxima_due, gauges_due, arrival_due;
   double dt = 0;  // the grid's time step, s
@@ -372,11 +372,11 @@ class NativeSink final : public NestTree::GridSink {
       const Grid& grid = tree.grid(g);
       const std::string& name = gi.spec->name;
       GridOutputs& o = out_[static_cast<size_t>(g)];
-      o.frames = std::make_unique<FramesWriter>(files.add(name + "_frames.nc"), grid, gi.frame_variables,
+      o.frames = std::make_unique<CfFramesWriter>(files.add(name + "_frames.nc"), grid, gi.frame_variables,
                                                 c.output.subsample_x, c.output.subsample_y, cf);
-      o.maxima = std::make_unique<MaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
+      o.maxima = std::make_unique<CfMaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
       if (!gi.gauges.empty())
-        o.gauges = std::make_unique<GaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
+        o.gauges = std::make_unique<CfGaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
       o.frames_due = Cadence(static_cast<double>(c.output.frames_every_steps) * dt_root);
       o.maxima_due = Cadence(static_cast<double>(c.output.maxima_every_steps) * dt_root);
       o.gauges_due = Cadence(static_cast<double>(c.output.gauges_every_steps) * dt_root);

@@ -1,5 +1,5 @@
 // native_run.hpp — `scarp run CASE.toml`: a TOML case (docs/case-file.md), the numerics of `scarp cliffs`
-// (numerics.md §15), CF-1.8 NetCDF-4 outputs, a progress line, a mass balance and a summary.
+// (docs/scheme.md §15), CF-1.8 NetCDF-4 outputs, a progress line, a mass balance and a summary.
 #pragma once
 
 #include <string>

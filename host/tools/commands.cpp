@@ -1,4 +1,4 @@
-// commands.cpp — the companion tools' subcommands (numerics.md §11):
+// commands.cpp — the companion tools' subcommands (docs/scheme.md §11):
 //   scarp smooth-depth IN.nc OUTDIR/ [--ratio A] [--min-depth D] [--name OUT] [--quiet]       (depth_ssl)
 //   scarp boundary-from-sea H.nc TARGET.nc OUTDIR/CASE [--units m|cm] [--threshold T] [--quiet]
 //                                                                                  (ComputeBoundaryInput)

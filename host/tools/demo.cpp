@@ -8,6 +8,7 @@
 
 #include "../cliffs/cliffs_run.hpp"
 #include "../../backends/error.hpp"
+#include "../../kernels/portable.h"
 #include "../core/netcdf.hpp"
 
 namespace scarp {
@@ -30,7 +31,7 @@ DemoResult run_demo(const std::string& data_dir, const std::string& out_dir, con
   auto x = m.read_double(m.find_var("xxx"));
   r.runup = -1e30;
   for (size_t k = 0; k < E.size(); ++k) {
-    if (E[k] == -1e32f) continue;
+    if (E[k] == static_cast<float>(SCARP_CLIFFS_FILL)) continue;
     if (E[k] > r.runup) {
       r.runup = E[k];
       r.runup_x = x[k];

@@ -1,4 +1,4 @@
-// depth_smoothing.cpp — depth_ssl's open-water and coastline passes (numerics.md §11.1).
+// depth_smoothing.cpp — depth_ssl's open-water and coastline passes (docs/scheme.md §11.1).
 #include "depth_smoothing.hpp"
 
 #include <cmath>

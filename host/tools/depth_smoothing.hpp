@@ -1,4 +1,4 @@
-// depth_smoothing.hpp — the depth smoothing of Cliffs' companion tool depth_ssl (numerics.md §11.1): node-wise
+// depth_smoothing.hpp — the depth smoothing of Cliffs' companion tool depth_ssl (docs/scheme.md §11.1): node-wise
 // changes to a depth map that limit abrupt depth jumps, which destabilise VTCS-2. Pure numerics on an
 // in-memory array; the file tool around it is smooth_depth.hpp.
 #pragma once

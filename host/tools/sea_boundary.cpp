@@ -1,4 +1,4 @@
-// sea_boundary.cpp — ComputeBoundaryInput (numerics.md §11.2): boundary-input files from a sea-state record.
+// sea_boundary.cpp — ComputeBoundaryInput (docs/scheme.md §11.2): boundary-input files from a sea-state record.
 // The original read the sea-state lattice with a wrong argument list (8 arguments for 2); here each file's
 // lattice is read and checked on its own, and the u and v files must match the h file's lattice and times.
 #include "sea_boundary.hpp"
@@ -13,6 +13,7 @@
 
 #include "../cliffs/cliffs_outputs.hpp"
 #include "../core/child_feed.hpp"
+#include "../core/interpolation.hpp"
 #include "../cliffs/cliffs_params.hpp"
 #include "../../backends/error.hpp"
 #include "../core/grid.hpp"
@@ -24,19 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kMissing = -1.0e10;  // values below this are missing and become 0 (as in the IC reader, §4.1)
 constexpr float kCentimetre = 0.01f;  // the cm -> m factor, applied in float32 to the float32 values
-
-// Dimension or variable whose name starts (first three characters) with one of the prefixes, or -1.
-int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*> prefixes) {
-  const int n = dims ? f.ndims() : f.nvars();
-  for (int id = 0; id < n; ++id) {
-    const std::string name = dims ? f.dim_name(id) : f.var_name(id);
-    for (const char* p : prefixes)
-      if (name.compare(0, 3, p) == 0) return id;
-  }
-  return -1;
-}
 
 const std::initializer_list<const char*> kTimeNames = {"tim", "TIM"};
 const std::initializer_list<const char*> kXNames = {"xxx", "lon", "LON"};
@@ -56,9 +45,9 @@ struct SeaStateFile {
     if (tdim < 0) throw Error(path + ": no time dimension (a dimension named tim... or TIM...)");
     if (xdim < 0) throw Error(path + ": no x dimension (a dimension named xxx..., lon... or LON...)");
     if (ydim < 0) throw Error(path + ": no y dimension (a dimension named yyy..., lat... or LAT...)");
-    xs = coordinate(kXNames, file.dim_len(xdim), "x coordinate");
-    ys = coordinate(kYNames, file.dim_len(ydim), "y coordinate");
-    ts = coordinate(kTimeNames, file.dim_len(tdim), "time");
+    xs = read_coordinate(file, kXNames, file.dim_len(xdim), "x coordinate");
+    ys = read_coordinate(file, kYNames, file.dim_len(ydim), "y coordinate");
+    ts = read_coordinate(file, kTimeNames, file.dim_len(tdim), "time");
     if (ts.empty()) throw Error(path + ": the time dimension '" + file.dim_name(tdim) + "' has no records");
     if (xs.size() < 2 || ys.size() < 2)
       throw Error(path + ": a sea-state lattice needs at least 2 nodes along x and y (it has " +
@@ -73,19 +62,6 @@ struct SeaStateFile {
       throw Error(path + ": data variable '" + file.var_name(data_var) + "' is not numeric");
   }
 
-  std::vector<double> coordinate(std::initializer_list<const char*> prefixes, size_t n, const std::string& what) const {
-    const int id = find_by_prefix(file, false, prefixes);
-    if (id < 0) throw Error(file.path() + ": no " + what + " variable");
-    auto v = file.read_double(id);
-    if (v.size() != n)
-      throw Error(file.path() + ": " + what + " variable '" + file.var_name(id) + "' has " + std::to_string(v.size()) +
-                  " values, expected " + std::to_string(n));
-    for (size_t k = 0; k + 1 < v.size(); ++k)
-      if (!(v[k + 1] > v[k]))
-        throw Error(file.path() + ": " + what + " variable '" + file.var_name(id) + "' is not strictly increasing");
-    return v;
-  }
-
   // Record `rec` of the data over columns i0.., rows k0.. (ni x nk values, x fastest), read as float32, missing
   // values (below -1e10) replaced by 0.
   std::vector<float> block(int rec, int i0, int ni, int k0, int nk) const {
@@ -95,7 +71,7 @@ struct SeaStateFile {
       if (std::isnan(a))
         throw Error(file.path() + ": data variable '" + file.var_name(data_var) + "' has NaN values in record " +
                     std::to_string(rec + 1));
-      if (static_cast<double>(a) < kMissing) a = 0.0f;
+      if (static_cast<double>(a) < kMissingBelow) a = 0.0f;
     }
     return v;
   }
@@ -182,7 +158,7 @@ SeaBoundaryResult run_boundary_from_sea(const SeaBoundaryOptions& o) {
   for (const char* side : {"west", "east", "south", "north"})
     result.files.push_back(o.out_case + "_" + result.stem + "_" + side + ".nc");
   try {
-    FeedWriter writer(o.out_case, result.stem, interp.m(), interp.l());
+    CliffsFeedWriter writer(o.out_case, result.stem, interp.m(), interp.l());
     const bool centimetres = o.units == "cm";
     std::vector<double> west, east, south, north;
     for (int r = first; r < nt; ++r) {

@@ -1,4 +1,4 @@
-// sea_boundary.hpp — `scarp boundary-from-sea`: Cliffs' ComputeBoundaryInput tool (numerics.md §11.2). Builds the
+// sea_boundary.hpp — `scarp boundary-from-sea`: Cliffs' ComputeBoundaryInput tool (docs/scheme.md §11.2). Builds the
 // boundary-input files of a target grid (§5.1 format, read by `scarp cliffs` with BPREFIX = the case) from a
 // lon x lat x time sea-state data set: an h file plus u and v files whose paths differ from it only in the last
 // 'h' (for example a parent run's screenshots <case>_sea_h.nc, _sea_u.nc, _sea_v.nc).

@@ -1,4 +1,4 @@
-// smooth_depth.hpp — `scarp smooth-depth`: Cliffs' depth_ssl tool (numerics.md §11.1) on a grid file.
+// smooth_depth.hpp — `scarp smooth-depth`: Cliffs' depth_ssl tool (docs/scheme.md §11.1) on a grid file.
 // Reads a Cliffs bathymetry grid (by ID: dims 1, 2 = x, y; vars 1, 2, 3 = x, y, depth(y, x)), smooths the depth
 // and writes a copy of the file in which only the depth values differ: every dimension, attribute and other
 // variable is copied with its type, and the depth keeps its type (computed in double, rounded if float).

@@ -3,7 +3,7 @@
 the Cliffs-mode outputs of the same run.
 
 The run: Cliffs' slope-beach example (data/bp01_analytic_beach/cliffs_inputs) with the four gauges of
-numerics.md section 13.1, once through `scarp cliffs` and once converted by `scarp convert-cliffs` and run by
+docs/scheme.md §13.1, once through `scarp cliffs` and once converted by `scarp convert-cliffs` and run by
 `scarp run`. Checked: NetCDF-4 with zlib, Conventions CF-1.8, units and standard names, NaN as _FillValue where
 Cliffs writes -1e32, time decoded as datetimes from "seconds since <event start>", frames, maxima and gauges
 equal to Cliffs' values to the last bit, the mass balance water_volume(time).
@@ -117,7 +117,7 @@ class NativeOutputs(unittest.TestCase):
         np.testing.assert_array_equal(self.frames.x.values, self.sea_h.xxx.values)
         np.testing.assert_array_equal(self.frames.eta.values, masked(self.sea_h.ha.values))
         np.testing.assert_array_equal(self.frames.u.values, masked(self.sea_u.ua.values))
-        # Frame 1: 81 wet nodes (304..384), max eta 0.01843788 at node 357 (numerics.md 13.1).
+        # Frame 1: 81 wet nodes (304..384), max eta 0.01843788 at node 357 (docs/scheme.md §13.1).
         first = self.frames.eta.isel(time=0, y=0)
         self.assertEqual(int(first.notnull().sum()), 81)
         self.assertEqual(int(np.nanargmax(first.values)), 356)
@@ -151,7 +151,7 @@ class NativeOutputs(unittest.TestCase):
         np.testing.assert_array_equal(g.eta.values, masked(self.gages.gage.values).T)
         wet = np.isfinite(g.u.values)
         np.testing.assert_array_equal(g.u.values[wet], self.gages.u.values.T[wet])
-        self.assertEqual(g.eta.values[1, 1], 0.041489409755802301)  # gauge 296 at t = 15 s (numerics.md 13.1)
+        self.assertEqual(g.eta.values[1, 1], 0.041489409755802301)  # gauge 296 at t = 15 s (docs/scheme.md §13.1)
 
     def test_mass_balance_per_frame(self):
         volume = self.frames.water_volume

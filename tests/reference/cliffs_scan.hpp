@@ -1,8 +1,8 @@
 // cliffs_scan.hpp — TEST-ONLY sequential implementation of the Cliffs 1-D sweep, written straight from
-// numerics.md §7.1–§7.9 (the scan form), independently of kernels/ (which use the per-node form of §14).
+// docs/scheme.md §7.1–§7.9 (the scan form), independently of kernels/ (which use the per-node form of §14).
 // Its only purpose is to prove, bit for bit, that the data-parallel kernels equal the original scan.
 //
-// Every formula is evaluated exactly as parenthesised in numerics.md, left to right where there are no
+// Every formula is evaluated exactly as parenthesised in docs/scheme.md, left to right where there are no
 // parentheses, with x*x (never pow). The project builds with -ffp-contract=off, so no FMA contraction.
 //
 // Internally all line arrays are 1-based as in the spec (index 0 unused), so that the code can be read
@@ -21,7 +21,7 @@
 namespace scarp {
 namespace reference {
 
-// Constants of numerics.md §1.2: float32 literals widened to double.
+// Constants of docs/scheme.md §1.2: float32 literals widened to double.
 inline constexpr double kG = static_cast<double>(9.8f);
 inline constexpr double kSqrt2 = static_cast<double>(1.41421356f);
 

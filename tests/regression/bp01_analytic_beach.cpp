@@ -166,7 +166,7 @@ TEST(Bp1AnalyticBeach, CliffsExampleRunup_H0185) {
   ASSERT_EQ(run.solver().steps(), 2000);
   auto ru = runup_maxe(g, run.solver().state(), run.solver().celmin());
   std::cout << std::setprecision(9) << "BP1 H/d = 0.0185 (Cliffs IC files), h_min = 3 mm, 2000 steps\n"
-            << "  IC: " << wet0 << " wet nodes, max eta " << max0 << " (numerics.md §13.1: 81, 0.01843788)\n"
+            << "  IC: " << wet0 << " wet nodes, max eta " << max0 << " (docs/scheme.md §13.1: 81, 0.01843788)\n"
             << "  run-up: MaxE at leftmost ever-wet node " << ru.first + 1 << " = " << ru.second
             << " (§13.1: node 287, 0.0851290524); E_R " << pct(rel_err(ru.second, 0.0861)) << " vs 0.0861 law, "
             << pct(rel_err(ru.second, 0.087)) << " vs Cliffs' reported 0.087\n"

@@ -1,4 +1,4 @@
-// The original program's own numbers on its slope-beach example (numerics.md §13.1), reproduced through the
+// The original program's own numbers on its slope-beach example (docs/scheme.md §13.1), reproduced through the
 // `scarp cliffs` command with Cliffs' unchanged inputs from data/bp01_analytic_beach/cliffs_inputs.
 // Every figure below was produced by the original Fortran Cliffs; floats are compared exactly against the
 // value the printed digits round to (9 significant digits identify a float32 uniquely, 17 a double).

@@ -1,7 +1,7 @@
 // Mass balance in closed basins (nothing reaches the open edges, so every change of the water volume is made by
 // the scheme). Volume = water_volume(): sum of h * node area over wet nodes (c > celmin).
 //
-// What the Cliffs scheme allows (numerics.md §7):
+// What the Cliffs scheme allows (docs/scheme.md §7):
 //  * it evolves the Riemann invariants P, Q (non-conservative form), so even in the wet interior mass is
 //    conserved only to truncation error, not to rounding;
 //  * flooding creates water: a newly flooded node starts at c = celmin (h = h_min) or, after the shoreline

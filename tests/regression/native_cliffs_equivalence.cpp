@@ -1,4 +1,4 @@
-// `scarp convert-cliffs` + `scarp run` compute the same numbers as `scarp cliffs` (numerics.md §15): the case
+// `scarp convert-cliffs` + `scarp run` compute the same numbers as `scarp cliffs` (docs/scheme.md §15): the case
 // converted from a Cliffs run, run in native mode, gives frames, maxima and gauges equal to the last bit to Cliffs'
 // outputs of the same run (Cliffs' -1e32 masks are NaN in native mode; native gauges also mask dry u, v).
 // Three runs: Cliffs' own slope-beach example with the §13.1 gauges (and its published figures), a spherical
@@ -87,7 +87,7 @@ class CliffsEquivalence : public ScratchTest {
   std::string case_text_;
 };
 
-// Cliffs' slope-beach example (numerics.md §13.1) with its four gauges "287 1 / 296 1 / 304 1 / 384 1" every 500 steps.
+// Cliffs' slope-beach example (docs/scheme.md §13.1) with its four gauges "287 1 / 296 1 / 304 1 / 384 1" every 500 steps.
 TEST_F(CliffsEquivalence, SlopeBeachExample) {
   SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact numbers");
   std::string params = slurp(kBp01Inputs + "/slpbeach_params.txt");

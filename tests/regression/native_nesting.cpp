@@ -1,4 +1,4 @@
-// Nested grids in `scarp run` (docs/case-file.md, numerics.md §10, §15): a tree of [[grid]] tables runs in one
+// Nested grids in `scarp run` (docs/case-file.md, docs/scheme.md §10, §15): a tree of [[grid]] tables runs in one
 // command through NestTree.
 //   * Two levels, child refined 2x with nodes not on the parent's: the native run equals, bit for bit, Cliffs'
 //     two-stage workflow (`scarp cliffs` for the parent writing the child's feed files, then `scarp cliffs` for
@@ -59,7 +59,7 @@ long differences(const std::vector<double>& cliffs, const std::vector<double>& n
   return bad;
 }
 
-// A Cliffs parameter file (numerics.md §2.2) with the test's physics: cuke 0.001, h_min 0.1, n^2 0.0004.
+// A Cliffs parameter file (docs/scheme.md §2.2) with the test's physics: cuke 0.001, h_min 0.1, n^2 0.0004.
 std::string cliffs_params(const std::string& grid, const std::string& child, double dt, long steps, int freeze_flag,
                           long gout, const std::vector<std::pair<int, int>>& gauges) {
   std::ostringstream f;

@@ -1,5 +1,5 @@
 // The example cases shipped in cases/ run through `scarp run` and give their benchmark's numbers; cases/bp01.toml
-// is the README's default case; cases/bp09.toml is checked against Cliffs' parameter files. Checked on its outputs: the maximum runup of the original program (numerics.md
+// is the README's default case; cases/bp09.toml is checked against Cliffs' parameter files. Checked on its outputs: the maximum runup of the original program (docs/scheme.md
 // §13.1: MaxE = 0.0851290524 at node 287), the runup-law comparison of the summary, the gauges placed by
 // coordinates at their nearest nodes, the frame cadence of every_s = 0.09, and the first-arrival times.
 #include <map>

@@ -145,7 +145,7 @@ inline void write_cliffs_field(const fs::path& path, const std::vector<double>& 
   f.write_double(vd, {0, 0, 0}, {times.size(), y.size(), x.size()}, d.data());
 }
 
-// One side of Cliffs' boundary input (numerics.md §5.1): vals(tim, uvq, pnt), time(tim).
+// One side of Cliffs' boundary input (docs/scheme.md §5.1): vals(tim, uvq, pnt), time(tim).
 inline void write_boundary_side(const fs::path& path, int points, const std::vector<double>& times,
                                 const std::function<double(double, int, int)>& value /* (t, component, point) */) {
   NcFile f(path.string(), NcFile::Mode::create_classic);
@@ -168,7 +168,7 @@ inline std::vector<double> read_all(const fs::path& path, const std::string& var
   return id < 0 ? std::vector<double>{} : f.read_double(id);
 }
 
-// Cliffs' parameter file (numerics.md §2.2) of one grid without nesting.
+// Cliffs' parameter file (docs/scheme.md §2.2) of one grid without nesting.
 struct CliffsParams {
   int coord_flag = 1;
   std::string grid = "grid.nc";

@@ -1,6 +1,6 @@
 // Nested grids in one process (NestTree) give the same numbers, bit for bit, as Cliffs' two-stage workflow:
 // a `scarp cliffs` parent run writing feed files for its child every step, then a `scarp cliffs` child run
-// reading them as boundary input (numerics.md §10, §15). The child here is refined 2x in space and its nodes do
+// reading them as boundary input (docs/scheme.md §10, §15). The child here is refined 2x in space and its nodes do
 // not align with the parent's, so the space and time interpolation are both exercised; its time step is half the
 // parent's, or (as Cliffs allows) one that does not divide it: 0.3 s and 0.375 s under 1 s, and even 1.5 s (the
 // child then takes no step after some parent steps).

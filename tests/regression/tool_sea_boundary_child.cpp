@@ -1,5 +1,5 @@
 // Boundary files built by `scarp boundary-from-sea` from a parent run's screenshots drive a child run that agrees
-// with the same child driven by the parent's own feed files (numerics.md §10, §11.2), to the precision of the
+// with the same child driven by the parent's own feed files (docs/scheme.md §10, §11.2), to the precision of the
 // float32 screenshots.
 //
 // Case: a 2-D Cartesian basin (61 x 41 nodes, 100 m spacing, depth 15 m + 0.002 x) with a Gaussian hump of
@@ -55,7 +55,7 @@ void write_hump(const std::string& path) {
   write_sea_state(path, kParentX, kParentY, {0.0}, "ha", {eta});
 }
 
-// Parameter files (numerics.md §2.2).
+// Parameter files (docs/scheme.md §2.2).
 void write_parent_params(const std::string& path) {
   std::ofstream(path) << "1\tCartesian\nparent.nc\n1\tnested grids\nchild.nc\n"
                          "0.0001\tstill sea threshold (m)\n0.01\tminimal flow depth (m)\n0\tfriction\n"

@@ -1,7 +1,7 @@
 // metrics.hpp — helpers shared by the regression tests: reading the benchmark text files (CRLF, NaN,
 // '#' comments), linear interpolation without extrapolation, the NRMSD / MAX / runup error measures of
 // data/METRICS.md, sampling a 1-D model run in space and time, the BP1/BP4 solitary-wave set-up and the
-// Cliffs initial-condition files (numerics.md §4).
+// Cliffs initial-condition files (docs/scheme.md §4).
 #pragma once
 
 #include <algorithm>
@@ -258,7 +258,7 @@ class Run1D {
   double max_wet_ground_ = -1e300, max_wet_ground_t_ = kNaN;
 };
 
-// MaxE of numerics.md §8 at the leftmost node that was ever wet (hmax > celmin): the highest water level reached
+// MaxE of docs/scheme.md §8 at the leftmost node that was ever wet (hmax > celmin): the highest water level reached
 // at the highest flooded node, Cliffs' run-up estimate. Returns (node index 0-based, MaxE).
 inline std::pair<int, double> runup_maxe(const scarp::Grid& g, const scarp::State& s, double celmin) {
   for (int i = 0; i < g.nx; ++i) {
@@ -299,7 +299,7 @@ inline scarp::State solitary_state(const scarp::Grid& g, const Solitary& w, doub
 }
 
 // ------------------------------------------------------------------------------------------------------------
-// Cliffs IC files (numerics.md §4): 1-D x source, last variable read through float32, values < -1e10 -> 0,
+// Cliffs IC files (docs/scheme.md §4): 1-D x source, last variable read through float32, values < -1e10 -> 0,
 // locate + linear weights, added only inside [xs(1) - zero, xs(n) + zero].
 
 inline std::vector<double> read_cliffs_ic_1d(const std::string& path, const scarp::Grid& g) {

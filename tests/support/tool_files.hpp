@@ -98,7 +98,7 @@ inline void write_grid(const std::string& path, const GridSpec& g) {
   f.write_double(vd, {0, 0}, {g.y.size(), g.x.size()}, g.depth.data());
 }
 
-// A sea-state (or IC) file in the screenshot layout of numerics.md §9.1: dims x_name, y_name, time (unlimited);
+// A sea-state (or IC) file in the screenshot layout of docs/scheme.md §9.1: dims x_name, y_name, time (unlimited);
 // vars x, y, time (double) and a float data variable (time, y, x). values: [record][j*nx + i].
 inline void write_sea_state(const std::string& path, const std::vector<double>& x, const std::vector<double>& y,
                             const std::vector<double>& t, const std::string& var,

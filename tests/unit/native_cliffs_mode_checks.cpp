@@ -1,4 +1,4 @@
-// The checks native mode brought to `scarp cliffs` too (numerics.md §15: clear errors where the original is
+// The checks native mode brought to `scarp cliffs` too (docs/scheme.md §15: clear errors where the original is
 // silent): a Courant number above 1 on a wet node at the start, and fill values in the depth. Each gives one
 // error line naming the file and the field, exit status 1, and no output but the log (as every Cliffs-mode error).
 #include "../regression/native_support.hpp"

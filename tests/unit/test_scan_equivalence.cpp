@@ -1,5 +1,5 @@
 // test_scan_equivalence.cpp — the per-node (data-parallel) kernels of scarp give BITWISE the same results as the
-// sequential Cliffs scan of numerics.md §7 (tests/reference/cliffs_scan.hpp), numerics.md §14.
+// sequential Cliffs scan of docs/scheme.md §7 (tests/reference/cliffs_scan.hpp), docs/scheme.md §14.
 //
 // Coverage (§14: misreadings are only caught by fuzzed and exhaustive lines):
 //   * exhaustive short lines: every pattern of a 10-type node palette (make_palette) for n = 3..6, x- and y-sweeps,
@@ -71,7 +71,7 @@ size_t first_diff(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 // Compares the fields of two states bitwise. `with_max`: also hmax and velmax. Returns "" if equal, else a report
-// of the first differing node (node index k, grid position (i, j), 1-based as in numerics.md), every field.
+// of the first differing node (node index k, grid position (i, j), 1-based as in docs/scheme.md), every field.
 std::string compare_states(const State& want, const State& got, int nx, bool with_max = true) {
   struct F {
     const char* name;
@@ -1142,7 +1142,7 @@ TEST(ScanEquivalence, SimsCoverEveryBranch) {
     if (!run_sim(s, "openmp", nullptr, &cnt, true).ok) return;
   std::printf("[all sims] reference branches: %s\n", cnt.str().c_str());
   // a wet node with u exactly 0 next to floodable land, F == ground exactly and exactly critical flow do not
-  // arise in these simulations (as in case F of numerics.md §13.2); the line tests cover them
+  // arise in these simulations (as in case F of docs/scheme.md §13.2); the line tests cover them
   expect_all_branches(cnt, "simulations", {"flood_right_u0", "flood_left_u0", "flood_F_eq_ground", "sonic_tie"});
 }
 

@@ -1,4 +1,4 @@
-// `scarp boundary-from-sea` (Cliffs' ComputeBoundaryInput, numerics.md §11.2) on a synthetic sea-state record:
+// `scarp boundary-from-sea` (Cliffs' ComputeBoundaryInput, docs/scheme.md §11.2) on a synthetic sea-state record:
 // the boundary files have the §5.1 layout and names, start at the first record whose |h| strictly exceeds the
 // threshold around the target (missing values do not count), hold the bilinear interpolation of h, u and v at the
 // target's boundary nodes (exact for linear fields, to float32 precision of the source), are read by scarp

@@ -1,4 +1,4 @@
-// `scarp smooth-depth` (Cliffs' depth_ssl, numerics.md §11.1): on a grid with a smooth background, a planted
+// `scarp smooth-depth` (Cliffs' depth_ssl, docs/scheme.md §11.1): on a grid with a smooth background, a planted
 // shoal spike, a spike on the boundary, a spike in a corner and a planted coastal jump, exactly the nodes §11.1
 // names change, to the values it gives, and every other node keeps its bits; the file keeps its dimensions,
 // attributes and types; bad options and inputs give one clear error line and no output.
