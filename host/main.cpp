@@ -1,7 +1,9 @@
-// main.cpp — the scarp command line. Each subcommand is registered by its module:
-//   scarp cliffs [--backend B] [--quiet] OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes...]
-//   scarp demo [--data DIR] [--out DIR]
-//   scarp info
+// main.cpp — the scarp command line. Each mode registers its own subcommands (host/cli.hpp):
+//   scarp cliffs [--backend B] [--device D] [--quiet] [--profile] [--dump-dir DIR [--dump-steps A:B]]
+//                OUT/PREFIX SRCDIR/ BPREFIX APREFIX PARAMDIR/PARAMS [notes...]    (here; host/cliffs)
+//   scarp run [...] CASE.toml, scarp convert-cliffs [...]                          (host/native/commands.cpp)
+//   scarp smooth-depth [...], scarp boundary-from-sea [...]                        (host/tools/commands.cpp)
+//   scarp demo [--data DIR] [--out DIR], scarp dump-diff DIR_A DIR_B, scarp info   (here)
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -11,21 +13,13 @@
 #include <fmt/format.h>
 
 #include "../backends/backend.hpp"
+#include "../backends/runtime.hpp"
 #include "cli.hpp"
-#include "cliffs_run.hpp"
-#include "demo.hpp"
-#include "error.hpp"
-#include "pass_dump.hpp"
+#include "cliffs/cliffs_run.hpp"
+#include "tools/demo.hpp"
+#include "../backends/error.hpp"
+#include "core/pass_dump.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-#ifdef SCARP_HAVE_OPENCL
-#include "../backends/opencl/opencl_backend.hpp"
-#endif
-#ifdef SCARP_HAVE_KOKKOS
-#include "../backends/kokkos/kokkos_backend.hpp"
-#endif
 
 namespace scarp {
 
@@ -38,6 +32,11 @@ void add_common_options(CLI::App* sub, CommonOptions& common) {
   sub->add_flag("--profile", common.profile, "print a per-phase timer table (front, update, shore, edge, max, nesting, I/O)");
 }
 
+void add_dump_options(CLI::App* sub, CommonOptions& common) {
+  sub->add_option("--dump-dir", common.dump_dir, "write every field after every pass to this directory (slow)");
+  sub->add_option("--dump-steps", common.dump_steps, "with --dump-dir: only time steps FIRST:LAST (1-based)");
+}
+
 namespace {
 
 int print_info() {
@@ -48,17 +47,7 @@ int print_info() {
   std::string list;
   for (auto& b : available_backends()) list += (list.empty() ? "" : ", ") + b;
   fmt::print("backends: {} (default: openmp)\n", list);
-#ifdef _OPENMP
-  fmt::print("  openmp: {} threads available (OMP_NUM_THREADS sets it)\n", omp_get_max_threads());
-#endif
-#ifdef SCARP_HAVE_KOKKOS
-  fmt::print("  kokkos: {}\n", KokkosRuntime::initialized() ? KokkosRuntime::description() : "not initialised");
-#endif
-#ifdef SCARP_HAVE_OPENCL
-  auto devices = opencl_device_list();
-  fmt::print("  opencl: {} device(s){}\n", devices.size(), devices.empty() ? " (no platform found)" : "");
-  for (auto& d : devices) fmt::print("    {}\n", d);
-#endif
+  for (const std::string& line : BackendRuntime::description_lines()) fmt::print("  {}\n", line);
   return 0;
 }
 
@@ -74,21 +63,12 @@ int main(int argc, char** argv) {
   CommonOptions common;
   if (const char* env = std::getenv("SCARP_BACKEND")) common.backend = env;
   if (const char* env = std::getenv("SCARP_OPENCL_DEVICE")) common.backend_options.opencl_device = env;
-#ifdef SCARP_HAVE_KOKKOS
-  // Once per process, for the whole run. Kokkos sees only its own --kokkos-* options (it would print its
-  // banner on scarp's --help), and scarp's parser does not see them.
-  std::vector<char*> kokkos_args = {argv[0]}, scarp_args = {argv[0]};
-  for (int k = 1; k < argc; ++k)
-    (std::string(argv[k]).rfind("--kokkos-", 0) == 0 ? kokkos_args : scarp_args).push_back(argv[k]);
-  int kokkos_argc = static_cast<int>(kokkos_args.size());
-  KokkosRuntime kokkos(kokkos_argc, kokkos_args.data());
-#endif
+  BackendRuntime runtime(argc, argv);  // once per process, for the whole run; takes the --kokkos-* options
 
   std::vector<std::string> cliffs_args;
   auto* cliffs = app.add_subcommand("cliffs", "Run a case with Cliffs' own arguments, parameter file and file layout");
   add_common_options(cliffs, common);
-  cliffs->add_option("--dump-dir", common.dump_dir, "write every field after every pass to this directory (slow)");
-  cliffs->add_option("--dump-steps", common.dump_steps, "with --dump-dir: only time steps FIRST:LAST (1-based)");
+  add_dump_options(cliffs, common);
   cliffs->add_option("args", cliffs_args, "OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]")
       ->required();
   cliffs->positionals_at_end();
@@ -134,11 +114,7 @@ int main(int argc, char** argv) {
   reg.add(app.add_subcommand("info", "Print version, backends and build options"), [] { return print_info(); });
 
   try {
-#ifdef SCARP_HAVE_KOKKOS
-    app.parse(static_cast<int>(scarp_args.size()), scarp_args.data());
-#else
     app.parse(argc, argv);
-#endif
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

@@ -1,5 +1,5 @@
 // native_run.hpp — `scarp run CASE.toml`: a TOML case (docs/case-file.md), the numerics of `scarp cliffs`
-// (numerics.md §15), CF-1.8 NetCDF-4 outputs, a progress line, a mass balance and a summary.
+// (docs/scheme.md §15), CF-1.8 NetCDF-4 outputs, a progress line, a mass balance and a summary.
 #pragma once
 
 #include <string>
@@ -14,6 +14,8 @@ struct RunOptions {
   std::string out_dir;             // --out; "" = the case's output.directory, else "<case stem>-output"
   std::string backend = "openmp";
   BackendOptions backend_options;
+  std::string dump_dir;            // --dump-dir: every field after every pass (pass_dump.hpp); per grid in a nest
+  std::string dump_steps;          // --dump-steps FIRST:LAST: only these time steps are dumped ("" = all)
   bool quiet = false;              // no progress line
   bool profile = false;            // per-phase timer table (front, update, shore, edge, max, nesting, I/O)
 };

@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "error.hpp"
+#include "../../backends/error.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,6 +22,15 @@ PassDumper::PassDumper(const std::string& dir, int nx, int ny, long first_step, 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error(dir + ": cannot create the dump directory: " + ec.message());
+}
+
+std::unique_ptr<PassDumper> attach_pass_dumper(Backend& backend, const std::string& dir, const std::string& steps,
+                                               int nx, int ny) {
+  if (dir.empty()) return nullptr;
+  const auto [first, last] = steps.empty() ? std::pair<long, long>{1, -1} : parse_dump_steps(steps);
+  auto dumper = std::make_unique<PassDumper>(dir, nx, ny, first, last);
+  backend.set_pass_observer(dumper.get());
+  return dumper;
 }
 
 void PassDumper::pass(Direction dir, const char* pass, const PassFields& f) {

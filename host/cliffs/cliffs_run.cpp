@@ -1,0 +1,294 @@
+// cliffs_run.cpp — `scarp cliffs`: Cliffs' command line, parameter file, inputs and outputs (docs/scheme.md §6), run
+// by the engine (nesting.hpp) as a tree of one grid whose children are fed through Cliffs' feed files.
+#include "cliffs_run.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "../core/start_up.hpp"
+#include "cliffs_inputs.hpp"
+#include "cliffs_outputs.hpp"
+#include "cliffs_params.hpp"
+#include "../../backends/error.hpp"
+#include "../core/grid.hpp"
+#include "../core/nest_tree.hpp"
+#include "../core/pass_dump.hpp"
+#include "../core/profile.hpp"
+#include "../core/progress.hpp"
+#include "../core/solver.hpp"
+
+namespace scarp {
+
+namespace {
+
+// Cliffs' positional arguments: OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...].
+struct CliffsArgs {
+  std::string outdir, out;  // out = OUTDIR/CASETITLE, the prefix of every output
+  std::string srcdir, bprefix, aprefix, param_file, notes;
+};
+
+CliffsArgs parse_args(const std::vector<std::string>& a) {
+  if (a.size() < 5)
+    throw Error("usage: scarp cliffs OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMFILE [notes...]");
+  CliffsArgs r;
+  const auto [outdir, casetitle] = split_at_last_slash(a[0]);
+  if (casetitle.empty()) throw Error("argument 1 '" + a[0] + "': the case title after the last '/' is empty");
+  r.outdir = outdir;
+  r.out = outdir + casetitle;
+  r.srcdir = a[1];
+  r.bprefix = a[2];
+  r.aprefix = a[3];
+  r.param_file = a[4];
+  for (size_t k = 5; k < a.size(); ++k) r.notes += (k > 5 ? " " : "") + a[k];
+  if (r.bprefix == "0" && r.aprefix == "0") throw Error("no input of any kind (BPREFIX and APREFIX are both 0)");
+  return r;
+}
+
+// Everything a Cliffs run reads, checked before any output exists.
+struct CliffsInputs {
+  CliffsParams P;
+  Grid grid;                                  // walls applied, and the bottom deformation
+  std::vector<ChildFeed> children;            // the nested grids fed through files
+  std::shared_ptr<BoundaryInput> boundary;    // null: no boundary input
+  std::optional<InitialConditions> ic;
+  double t0 = 0;                              // model time at the start, s
+  State initial;                              // §4.2
+};
+
+CliffsInputs read_inputs(const CliffsArgs& a) {
+  CliffsInputs in;
+  CliffsParams& P = in.P;
+  P = read_cliffs_params(a.param_file);
+  in.grid = read_cliffs_grid(P.indir + P.master_grid, P.spherical());
+  Grid& grid = in.grid;
+  {
+    NcFile grid_file(grid.path, NcFile::Mode::read);
+    reject_fill_values_in_depth(grid, grid_file.var_name(2), declared_fill_values(grid_file, 2));
+  }
+  if (!P.children.empty() && (grid.nx < 3 || grid.ny < 3))
+    throw Error(P.file + ": nested grids need a 2-D master grid (nesting in 1-D is not permitted)");
+  for (auto [I, J] : P.gauges)
+    if (I < 1 || I > grid.nx || J < 1 || J > grid.ny)
+      throw Error(P.file + ": gauge (" + std::to_string(I) + ", " + std::to_string(J) + ") is outside the grid (1.." +
+                  std::to_string(grid.nx) + ", 1.." + std::to_string(grid.ny) + ")");
+  for (const auto& line : P.children) {
+    std::vector<double> xc, yc;
+    read_cliffs_lattice(P.indir + line, xc, yc);
+    const std::string name = cliffs_child_name(line);
+    const std::string problem = nesting_problem(name, xc, yc, grid.spherical, grid);
+    if (!problem.empty()) throw Error(P.file + ": " + problem);
+    in.children.emplace_back(name, xc, yc, grid, P.cuke, P.ground);
+  }
+  if (P.itopo == 0) apply_walls(grid, P.dwall);  // §3.3: before the initial conditions
+
+  if (a.bprefix != "0") in.boundary = std::make_shared<BoundaryInput>(a.srcdir + a.bprefix, P.master_stem(), grid, P.cuke);
+  if (a.aprefix != "0") {
+    in.ic = read_initial_conditions(a.srcdir + a.aprefix, in.boundary ? std::optional<double>(in.boundary->start_time())
+                                                                      : std::nullopt);
+    if (!in.ic && !in.boundary)
+      throw Error(a.srcdir + a.aprefix + "_{h,u,v}.nc: no initial-condition file found and no boundary input");
+  }
+  in.t0 = in.boundary ? in.boundary->start_time() : (in.ic ? in.ic->ts.front() : 0.0);
+  in.initial = initial_state(grid, in.ic ? cliffs_initial_fields(*in.ic, P.quake == 1) : InitialFields{}, P.ground);
+  return in;
+}
+
+// The tree of one grid (the master grid; its children are fed through files, added with the outputs).
+std::unique_ptr<NestTree> make_tree(const CliffsInputs& in, const CliffsRunOptions& opt) {
+  std::vector<NestTree::GridSetup> setups(1);
+  NestTree::GridSetup& s = setups[0];
+  s.name = in.P.master_stem();
+  s.grid = in.grid;
+  s.dt = in.P.dt;
+  s.ground = in.P.ground;
+  s.crough = in.P.crough;
+  s.cuke = in.P.cuke;
+  s.backend = opt.backend;
+  s.backend_options = opt.backend_options;
+  const State initial = in.initial;
+  s.initial_state = [initial](double) { return initial; };
+  s.file_input = in.boundary;
+  return std::make_unique<NestTree>(std::move(setups), in.t0);
+}
+
+// The log's account of the inputs.
+void log_inputs(std::ostream& log, const CliffsArgs& a, const CliffsInputs& in, Solver& solver) {
+  const CliffsParams& P = in.P;
+  log << "scarp " << SCARP_VERSION << " (Cliffs mode), started " << local_time_text() << "\n" << a.notes << "\n";
+  log << "backend " << solver.backend().name() << ", threads " << omp_get_max_threads() << "\n";
+  log << fmt::format("parameters {}: {} grid {}, {} nested; cuke {} ground {} crough {} itopo {} dwall {} dt {} "
+                     "steps {} quake {} freeze-flag {} seaout {} lonsub {} latsub {} bndout {} maxout {} gauges {}\n",
+                     P.file, P.spherical() ? "spherical" : "Cartesian", P.master_grid, P.children.size(), P.cuke,
+                     P.ground, P.crough, P.itopo, P.dwall, P.dt, P.steps_total, P.quake, P.freeze_flag, P.seaout,
+                     P.lonsub, P.latsub, P.bndout, P.maxout, P.gauges.size());
+  log << fmt::format("grid {} x {}\n", in.grid.nx, in.grid.ny);
+  auto [s1lo, s1hi] = value_range(solver.geometry().s1);
+  auto [s2lo, s2hi] = value_range(solver.geometry().s2);
+  log << fmt::format("x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m\n", s1lo, s1hi, s2lo, s2hi);
+  if (const BoundaryInput* bnd = in.boundary.get()) {
+    for (auto& f : bnd->files()) log << "boundary input " << f << "\n";
+    log << fmt::format("boundary threshold exceeded at record {} of {}, t0 = {}\n", bnd->start_record() + 1,
+                       bnd->records(), bnd->start_time());
+  }
+  if (a.aprefix == "0") return;
+  const std::optional<InitialConditions>& ic = in.ic;
+  for (const char* c : {"_h.nc", "_u.nc", "_v.nc"}) {
+    std::string p = a.srcdir + a.aprefix + c;
+    bool found = ic && ((ic->h && ic->h->path == p) || (ic->u && ic->u->path == p) || (ic->v && ic->v->path == p));
+    log << "initial condition " << p << (found ? "" : " not found") << "\n";
+  }
+  if (!ic) return;
+  log << fmt::format("IC record {} at time {} applied at {}\n", ic->record + 1, ic->ts[static_cast<size_t>(ic->record)],
+                     in.t0);
+  log << fmt::format("Max initial u/v/q {:.16E} {} {:.16E}\n", ic->max_u, ic->max_v, ic->max_h);
+  log << fmt::format("Min initial u/v/q {:.16E} {} {:.16E}\n", ic->min_u, ic->min_v, ic->min_h);
+}
+
+// Cliffs' outputs as a sink of the engine: screenshots, gauges and max wave on their step cadences, the log.
+class CliffsSink final : public NestTree::GridSink {
+ public:
+  CliffsSink(const std::string& out, const CliffsParams& P, NestTree& tree, std::ostream& log,
+             std::vector<std::string>& created)
+      : P_(P), tree_(tree), log_(log), maxwave_(out, tree.grid(0)) {
+    created.push_back(maxwave_.file());
+    if (P.seaout <= P.steps_total) {
+      shots_ = std::make_unique<CliffsScreenshotWriter>(out, tree.grid(0), P.lonsub, P.latsub);
+      for (auto& f : shots_->files()) created.push_back(f);
+    }
+    if (!P.gauges.empty()) {
+      gauges_ = std::make_unique<CliffsGaugeWriter>(out, tree.grid(0), P.gauges);
+      created.push_back(gauges_->file());
+    }
+  }
+  void stepped(int, long step, double t) override {
+    const auto io_start = std::chrono::steady_clock::now();
+    const State& s = tree_.solver(0).state();
+    const double celmin = tree_.solver(0).celmin();
+    if (step == 0) volume_start = water_volume(tree_.grid(0), s, celmin);
+    if (shots_ && step % P_.seaout == 0) {
+      shots_->write(t, s, celmin);
+      log_ << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots_->records(), t,
+                          shots_->last_max_elevation());
+    }
+    if (gauges_ && step % P_.gout == 0) gauges_->write(t, s, celmin);
+    if (step > 0 && step % P_.maxout == 0) maxwave_.write(s, s.dep, celmin);
+    io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io_start).count();
+  }
+  void input_ended(int, long step) override { log_ << "bndr feed ended at step " << step << "\n"; }
+  void finish() {
+    const State& s = tree_.solver(0).state();
+    maxwave_.write(s, s.dep, tree_.solver(0).celmin());
+  }
+  double volume_start = 0;  // m^3 (m^2 on a grid of one row)
+  double io_seconds = 0;    // wall time in the outputs, s
+
+ private:
+  const CliffsParams& P_;
+  NestTree& tree_;
+  std::ostream& log_;
+  CliffsMaxwaveWriter maxwave_;
+  std::unique_ptr<CliffsScreenshotWriter> shots_;
+  std::unique_ptr<CliffsGaugeWriter> gauges_;
+};
+
+// The children's feed files (§10.3), fed by the engine every bndout steps once the wave has arrived.
+std::vector<std::unique_ptr<CliffsFeedWriter>> add_feed_files(const std::string& out, CliffsInputs& in, NestTree& tree,
+                                                        std::ostream& log, std::vector<std::string>& created) {
+  std::vector<std::unique_ptr<CliffsFeedWriter>> feeds;
+  for (size_t c = 0; c < in.children.size(); ++c) {
+    feeds.push_back(std::make_unique<CliffsFeedWriter>(out, in.children[c]));
+    for (auto& f : feeds.back()->files()) created.push_back(f);
+    CliffsFeedWriter* writer = feeds.back().get();
+    auto reached = std::make_shared<bool>(false);
+    tree.add_file_feed(0, std::move(in.children[c]), in.P.bndout,
+                       [writer, reached, c, &log](double t, const std::vector<double>& w, const std::vector<double>& e,
+                                                  const std::vector<double>& s, const std::vector<double>& n) {
+                         if (!*reached) log << fmt::format("reached child grid {} at t = {} s\n", c + 1, t);
+                         *reached = true;
+                         writer->write(t, w, e, s, n);
+                       });
+  }
+  return feeds;
+}
+
+// The time loop and the end of the log; fills the summary.
+void run_loop(const CliffsRunOptions& opt, const CliffsParams& P, NestTree& tree, CliffsSink& sink, std::ostream& log,
+              CliffsRunSummary& summary) {
+  PhaseProfile profile;
+  if (opt.profile) tree.solver(0).backend().set_pass_timer(&profile.passes);
+  const Grid& grid = tree.grid(0);
+  Progress progress(opt.quiet, P.steps_total, tree.start_time(0), P.dt);
+  NestTree::Loop loop;
+  loop.steps = P.steps_total;
+  loop.stop_when_input_ends = P.freeze_flag == 0;
+  loop.after_root_step = [&](long istep) { progress.update(istep, tree.time(0), static_cast<double>(grid.size())); };
+  const auto t_begin = std::chrono::steady_clock::now();
+  tree.run(loop);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_begin).count();
+  sink.finish();
+  progress.finish();
+  Solver& solver = tree.solver(0);
+  summary.steps = solver.steps();
+  summary.t_end = tree.time(0);
+  summary.wall_seconds = wall;
+  summary.node_steps_per_second = wall > 0 ? static_cast<double>(grid.size()) * summary.steps / wall : 0;
+  summary.volume_start = sink.volume_start;
+  summary.volume_end = water_volume(grid, solver.state(), solver.celmin());
+  log << fmt::format("end at t = {} s after {} steps; {:.3f} s in the time loop, {:.4g} node-steps/s\n", summary.t_end,
+                     summary.steps, wall, summary.node_steps_per_second);
+  log << fmt::format("water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", summary.volume_start,
+                     summary.volume_end, relative_change(summary.volume_start, summary.volume_end));
+  if (opt.profile) {
+    profile.nesting = tree.feed_seconds();
+    profile.io = sink.io_seconds;
+    const std::string table = profile.table(wall);
+    log << "profile (passes run one at a time over the grid while profiling):\n" << table;
+    if (!opt.quiet) fmt::print("profile of the time loop (passes run one at a time over the grid):\n{}", table);
+  }
+  log << "finished " << local_time_text() << "\n";
+}
+
+}  // namespace
+
+CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
+  const CliffsArgs a = parse_args(opt.args);
+  // Inputs first: every check that can fail does so before an output file exists.
+  CliffsInputs in = read_inputs(a);
+  std::unique_ptr<NestTree> tree = make_tree(in, opt);
+  Solver& solver = tree->solver(0);
+  const std::unique_ptr<PassDumper> dumper =
+      attach_pass_dumper(solver.backend(), opt.dump_dir, opt.dump_steps, in.grid.nx, in.grid.ny);
+  require_courant_at_most_one(max_courant_number(in.grid, solver.geometry(), in.initial, solver.celmin()), in.grid,
+                              in.P.dt, in.P.file + ": 'time step'");
+
+  // Outputs. On any failure from here on, every file created is removed.
+  std::vector<std::string> created;
+  CliffsRunSummary summary;
+  std::ofstream log(a.out + "_log.txt");
+  if (!log) throw Error(a.out + "_log.txt: cannot create the log (does the directory '" + a.outdir + "' exist?)");
+  std::printf("*%s_log.txt*\n", a.out.c_str());
+  created.push_back(a.out + "_log.txt");
+  try {
+    log_inputs(log, a, in, solver);
+    const auto feeds = add_feed_files(a.out, in, *tree, log, created);
+    CliffsSink sink(a.out, in.P, *tree, log, created);
+    tree->add_sink(&sink);
+    run_loop(opt, in.P, *tree, sink, log, summary);
+  } catch (const std::exception& e) {
+    log << "error: " << e.what() << "\n";
+    log.close();
+    for (size_t k = 1; k < created.size(); ++k) std::remove(created[k].c_str());  // keep the log with the error
+    throw;
+  }
+  summary.outputs = created;
+  return summary;
+}
+
+}  // namespace scarp
