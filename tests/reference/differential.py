@@ -544,6 +544,7 @@ def main():
     ap.add_argument("--scarp", required=True, help="the scarp program")
     ap.add_argument("--cases", type=int, default=200)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--first", type=int, default=0, help="index of the first case (to split a long run)")
     ap.add_argument("--only", type=int, help="run only this case index (its directory is kept)")
     ap.add_argument("--tools", action="store_true", help="also compare the companion tools")
     ap.add_argument("--backend", default="openmp", help="scarp's backend: openmp, kokkos or opencl")
@@ -557,7 +558,7 @@ def main():
                      "(scripts/setup builds it from ../shared/anchors/cliffs)")
     work = a.work or tempfile.mkdtemp(prefix="scarp-differential-")
     os.makedirs(work, exist_ok=True)
-    indices = [a.only] if a.only is not None else range(a.cases)
+    indices = [a.only] if a.only is not None else range(a.first, a.first + a.cases)
     t0 = time.time()
     failed, rejected, runs = [], 0, 0
     for k in indices:
@@ -587,8 +588,8 @@ def main():
             sys.stdout.flush()
         elif not (a.keep or a.only is not None):
             shutil.rmtree(case.dir)
-        if len(indices) >= 1000 and (k + 1) % 500 == 0:
-            print(f"  {k + 1} cases, {len(failed)} failing, {time.time() - t0:.0f} s", flush=True)
+        if len(indices) >= 1000 and (k + 1 - a.first) % 500 == 0:
+            print(f"  {k + 1 - a.first} cases, {len(failed)} failing, {time.time() - t0:.0f} s", flush=True)
     n = len(indices)
     print(f"differential: {n} cases ({runs} runs, {rejected} rejected by both), seed {a.seed}, backend {a.backend}, "
           f"{time.time() - t0:.0f} s{', tools compared' if a.tools else ''}")
