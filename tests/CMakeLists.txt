@@ -87,7 +87,8 @@ if(EXISTS "${SCARP_CLIFFS_REFERENCE}/cliffs")
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/differential.py
                    --cliffs ${SCARP_CLIFFS_REFERENCE} --scarp $<TARGET_FILE:scarp>
                    --cases ${SCARP_DIFFERENTIAL_CASES} --seed 1 --tools --work ${CMAKE_BINARY_DIR}/differential)
-  set_tests_properties(reference_differential_cliffs PROPERTIES LABELS reference TIMEOUT 1800)
+  # one thread per program: the cases are small, and two OpenMP teams per case oversubscribe the cores (spinning)
+  set_tests_properties(reference_differential_cliffs PROPERTIES LABELS reference TIMEOUT 1800 ENVIRONMENT OMP_NUM_THREADS=1)
 else()
   message(WARNING "scarp: no original Cliffs in ${SCARP_CLIFFS_REFERENCE} (scripts/setup builds it): "
                   "the differential tests (label reference) are left out")
