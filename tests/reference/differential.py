@@ -9,7 +9,9 @@ maxwave file; and, on 2-D grids, often a nested child that runs from the feed fi
 time step that may not divide the parent's. Each case runs twice, with the original program and with
 `scarp cliffs`, each in its own directory, and every NetCDF file either run writes (screenshots, maxwave,
 gauges, feed files) must be identical: same variables, shapes, types and bits. A case the original rejects
-must be rejected by scarp too.
+must be rejected by scarp too. Two kinds of input scarp refuses by design where the original runs on are not
+compared (and are counted): a Courant number above 1 at the start, and a boundary feed holding NaN (from a
+parent that became unstable).
 
 With --tools the same generator also drives the companion tools: the original depth_ssl against
 `scarp smooth-depth`, and the original cmpboundary (ComputeBoundaryInput) against `scarp boundary-from-sea`,
@@ -461,11 +463,13 @@ def run_case(case, cliffs_dir, scarp, backend):
                 problems.append(f"run {title}: the original rejects the case, scarp runs it")
             break                                     # the later stages need this one's outputs
         if rc_s != 0:
-            if "non-finite" in out_s and stage_input_not_finite(dirs["ref"], bprefix):
-                case.notes.append(f"{title}: input not finite (the parent blew up): refused by scarp by design")
+            by_design = ("non-finite" in out_s and stage_input_not_finite(dirs["ref"], bprefix)) or \
+                "gives Courant number" in out_s   # scarp refuses an unstable start (docs: errors), Cliffs runs
+            if by_design:
+                case.notes.append(f"{title}: {out_s.strip()[-120:]}: refused by scarp by design")
                 for f in output_files(dirs["ref"]):
                     if f.startswith(title + "_"):
-                        os.remove(os.path.join(dirs["ref"], f))   # the original's run from NaN input is not compared
+                        os.remove(os.path.join(dirs["ref"], f))   # the original's run of it is not compared
                 break
             problems.append(f"run {title}: scarp fails ({rc_s}): {out_s.strip()[-300:]}")
             break
@@ -575,7 +579,7 @@ def main():
             if note.startswith("child"):
                 STATS["cases with a nested child"] += 1
             if note.endswith("by design"):
-                STATS["stages refused by scarp by design (non-finite feed)"] += 1
+                STATS["stages refused by scarp by design (non-finite feed, Courant > 1 at the start)"] += 1
         if any(original_finished(dirs["ref"], t) for t, *_ in case.runs):
             STATS["cases with land flooded"] += flooded(dirs["ref"])
         if not any(original_finished(dirs["ref"], t) for t, *_ in case.runs):
