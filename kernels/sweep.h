@@ -127,6 +127,30 @@ SCARP_FN scarp_pqvd scarp_neighbour_at(SCARP_GLOBAL const scarp_real* fc, SCARP_
   return w;
 }
 
+/* An interior node as the update sees it (scratch index o, state index i; neighbours at o -/+ so, i -/+ st,
+ * with flag bits fl, fr): its post-front state and invariants, and its two neighbours (mirrors where dry). */
+typedef struct {
+  scarp_real cj, uj, vj, dj; /* celerity, velocity along and across the sweep, depth */
+  scarp_real pj, qj;         /* its invariants P, Q */
+  scarp_pqvd left, right;    /* the neighbours */
+} scarp_stencil;
+
+SCARP_FN scarp_stencil scarp_stencil_at(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
+                                        SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const scarp_real* dep,
+                                        scarp_index fl, scarp_index fr, scarp_index o, scarp_index so,
+                                        scarp_index i, scarp_index st) {
+  scarp_stencil n;
+  n.cj = fc[o];
+  n.uj = fu[o];
+  n.vj = fv[o];
+  n.dj = dep[i];
+  n.pj = scarp_invariant_p(n.uj, n.cj);
+  n.qj = scarp_invariant_q(n.uj, n.cj);
+  n.left = scarp_neighbour_at(fc, fu, fv, dep, fl, o - so, i - st, n.pj, n.qj, n.vj, n.dj);
+  n.right = scarp_neighbour_at(fc, fu, fv, dep, fr, o + so, i + st, n.pj, n.qj, n.vj, n.dj);
+  return n;
+}
+
 /* The VTCS-2 update of an interior node (scratch index o, state index i; neighbours at o -/+ so, i -/+ st, with
  * flag bits fl, fr) as if it were wet after the front: its new celerity, velocity along and across the sweep.
  * fm, fp: spacing to the left and right neighbour; s: its curvature factor; frictionless:
@@ -136,19 +160,14 @@ SCARP_FN scarp_cuv scarp_updated_at(int frictionless, int two_cell_possible, SCA
                                     SCARP_GLOBAL const scarp_real* dep, scarp_index fl, scarp_index fr,
                                     scarp_index o, scarp_index so, scarp_index i, scarp_index st, scarp_real fm,
                                     scarp_real fp, scarp_real s, scarp_sweep_params sp) {
-  scarp_real cj = fc[o], uj = fu[o], vj = fv[o];
-  scarp_real dj = dep[i];
-  scarp_real pj = scarp_invariant_p(uj, cj);
-  scarp_real qj = scarp_invariant_q(uj, cj);
-  scarp_pqvd left = scarp_neighbour_at(fc, fu, fv, dep, fl, o - so, i - st, pj, qj, vj, dj);
-  scarp_pqvd right = scarp_neighbour_at(fc, fu, fv, dep, fr, o + so, i + st, pj, qj, vj, dj);
-  scarp_pq_update r = scarp_interior_update_sel(frictionless, two_cell_possible, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s,
-                                                sp.dt, sp.crough, sp.ground);
-  scarp_cuv n;
-  n.c = scarp_celerity_from_pq(r.pp, r.qq); /* no positivity clip (§7.6) */
-  n.u = scarp_velocity_from_pq(r.pp, r.qq);
-  n.v = r.vv;
-  return n;
+  scarp_stencil n = scarp_stencil_at(fc, fu, fv, dep, fl, fr, o, so, i, st);
+  scarp_pq_update r = scarp_interior_update_sel(frictionless, two_cell_possible, n.pj, n.qj, n.uj, n.vj, n.cj, n.dj,
+                                                n.left, n.right, fm, fp, s, sp.dt, sp.crough, sp.ground);
+  scarp_cuv out;
+  out.c = scarp_celerity_from_pq(r.pp, r.qq); /* no positivity clip (§7.6) */
+  out.u = scarp_velocity_from_pq(r.pp, r.qq);
+  out.v = r.vv;
+  return out;
 }
 
 /* Whether either flux term of the interior node (addressed as in scarp_updated_at) would take the two-cell
@@ -158,14 +177,10 @@ SCARP_FN int scarp_two_cell_at(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL c
                                SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const scarp_real* dep,
                                scarp_index fl, scarp_index fr, scarp_index o, scarp_index so, scarp_index i,
                                scarp_index st, scarp_real ground) {
-  scarp_real cj = fc[o], uj = fu[o], vj = fv[o];
-  scarp_real dj = dep[i];
-  scarp_real pj = scarp_invariant_p(uj, cj);
-  scarp_real qj = scarp_invariant_q(uj, cj);
-  scarp_pqvd left = scarp_neighbour_at(fc, fu, fv, dep, fl, o - so, i - st, pj, qj, vj, dj);
-  scarp_pqvd right = scarp_neighbour_at(fc, fu, fv, dep, fr, o + so, i + st, pj, qj, vj, dj);
-  int deep = scarp_deep(dj, left.d, right.d, ground);
-  return scarp_two_cell(left.p, left.q, right.p, right.q, deep) | scarp_two_cell(left.q, left.p, right.q, right.p, deep);
+  scarp_stencil n = scarp_stencil_at(fc, fu, fv, dep, fl, fr, o, so, i, st);
+  int deep = scarp_deep(n.dj, n.left.d, n.right.d, ground);
+  return scarp_two_cell(n.left.p, n.left.q, n.right.p, n.right.q, deep) |
+         scarp_two_cell(n.left.q, n.left.p, n.right.q, n.right.p, deep);
 }
 
 /* Pass 2 on an interior node (1 <= k <= n-2; flag bits fj, its neighbours' fl, fr) without a branch: the update
