@@ -41,9 +41,9 @@ struct SweepGeometry {
   std::vector<double> s2;      // y spacing, m: s2[j] = distance row j -> j+1; j<ny-1 (empty if ny<=2)
   std::vector<double> zeta;    // curvature factor of the y-sweep per row j, 1/m; ny values (empty if ny<=2)
   double dt = 0;               // time step, s
-  double ground = 0;           // h_min, minimal flow depth, m (> 0)
-  double crough = 0;           // friction coefficient n^2
-  double celmin() const { return std::sqrt(SCARP_G * ground); }  // celerity of h_min: dry at or below it, m/s
+  double min_flow_depth_m = 0;  // h_min, minimal flow depth, m (> 0)
+  double manning_n_squared = 0; // friction coefficient n^2
+  double celmin() const { return std::sqrt(SCARP_G * min_flow_depth_m); }  // celerity of h_min: dry at or below it, m/s
   bool xrun() const { return nx > 2; }
   bool yrun() const { return ny > 2; }
   // Lines of each sweep (docs/scheme.md §3.1): x-sweep rows and y-sweep columns, 0-based.
@@ -160,8 +160,10 @@ class Backend {
 
 // Options of backend construction.
 struct BackendOptions {
-  // "" = first device with fp64 (in the float build: the first device); "P:D" indices; or a part of its name
-  std::string opencl_device;
+  // The device a device backend runs on (`--device`): "" = its default; for OpenCL the first device with fp64
+  // (float build: the first device), "P:D" indices or a part of the device's name. The host backends (openmp,
+  // kokkos Serial) have one device and refuse any other choice.
+  std::string device;
 };
 
 // Backends compiled into this binary, reference first.

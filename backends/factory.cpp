@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "backend.hpp"
+#include "backend_shared.hpp"
 #include "error.hpp"
 #include "openmp/openmp_backend.hpp"
 #ifdef SCARP_HAVE_OPENCL
@@ -38,6 +39,29 @@ void arrival_to_host(const scarp_real* arrival, size_t n, std::vector<double>& o
   for (size_t k = 0; k < n; ++k) out[k] = arrival[k] == SCARP_NOT_ARRIVED ? NAN : static_cast<double>(arrival[k]);
 }
 
+scarp_sweep_params sweep_params(const SweepGeometry& g) {
+  scarp_sweep_params sp;
+  sp.dt = static_cast<scarp_real>(g.dt);
+  sp.celmin = static_cast<scarp_real>(g.celmin());
+  sp.min_flow_depth_m = static_cast<scarp_real>(g.min_flow_depth_m);
+  sp.manning_n_squared = static_cast<scarp_real>(g.manning_n_squared);
+  return sp;
+}
+
+void stage_forcing(const SweepForcing& forcing, size_t lines, scarp_real* low, scarp_real* high) {
+  for (size_t k = 0; k < 3 * lines; ++k) {
+    low[k] = static_cast<scarp_real>(forcing.low[k]);
+    high[k] = static_cast<scarp_real>(forcing.high[k]);
+  }
+}
+
+void report_pass(PassObserver& observer, const SweepGeometry& g, Direction dir, const char* pass,
+                 const PassCopies& c) {
+  const auto wet = line_flags_by_index(g, dir, c.line_wet_swept.data());
+  observer.pass(dir, pass, PassFields{c.cel, c.xvel, c.yvel, c.hmax, c.velmax, c.front_c, c.front_u, c.front_v,
+                                      c.front_flags, wet});
+}
+
 std::vector<unsigned char> line_flags_by_index(const SweepGeometry& g, Direction dir, const unsigned char* swept) {
   const SweepLines L = sweep_lines(g, dir);
   std::vector<unsigned char> wet(static_cast<size_t>(std::max(g.nx, g.ny)), 0);
@@ -58,14 +82,17 @@ std::vector<std::string> available_backends() {
 
 std::unique_ptr<Backend> make_backend(const std::string& name, const SweepGeometry& geometry,
                                       const BackendOptions& options) {
+#ifdef SCARP_HAVE_OPENCL
+  if (name == "opencl") return std::make_unique<OpenCLBackend>(geometry, options.device);
+#endif
+  const bool host_backend = name == "openmp" || name == "kokkos";
+  if (host_backend && !options.device.empty())
+    throw Error(name + " backend: runs on the host CPU; a device choice ('" + options.device +
+                "') is for the opencl backend");
   if (name == "openmp") return std::make_unique<OpenMPBackend>(geometry);
 #ifdef SCARP_HAVE_KOKKOS
   if (name == "kokkos") return std::make_unique<KokkosBackend>(geometry);
 #endif
-#ifdef SCARP_HAVE_OPENCL
-  if (name == "opencl") return std::make_unique<OpenCLBackend>(geometry, options.opencl_device);
-#endif
-  (void)options;
   std::string choices;
   for (auto& b : available_backends()) choices += (choices.empty() ? "" : ", ") + b;
   throw Error("unknown backend '" + name + "' (this build has: " + choices + ")");

@@ -26,8 +26,8 @@ namespace scarp {
 void add_common_options(CLI::App* sub, CommonOptions& common) {
   sub->add_option("--backend", common.backend, "compute backend: openmp, kokkos or opencl (or SCARP_BACKEND)")
       ->capture_default_str();
-  sub->add_option("--device", common.backend_options.opencl_device,
-                  "OpenCL device: P:D indices or part of its name (or SCARP_OPENCL_DEVICE); see `scarp info`");
+  sub->add_option("--device", common.backend_options.device,
+                  "device of the opencl backend: P:D indices or part of its name (or SCARP_OPENCL_DEVICE); see `scarp info`");
   sub->add_flag("--quiet", common.quiet, "no progress line");
   sub->add_flag("--profile", common.profile, "print a per-phase timer table (front, update, shore, edge, max, nesting, I/O)");
 }
@@ -62,7 +62,6 @@ int main(int argc, char** argv) {
   CommandRegistry reg;
   CommonOptions common;
   if (const char* env = std::getenv("SCARP_BACKEND")) common.backend = env;
-  if (const char* env = std::getenv("SCARP_OPENCL_DEVICE")) common.backend_options.opencl_device = env;
   BackendRuntime runtime(argc, argv);  // once per process, for the whole run; takes the --kokkos-* options
 
   std::vector<std::string> cliffs_args;
@@ -118,6 +117,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // SCARP_OPENCL_DEVICE is the OpenCL device when --device does not name one (the other backends ignore it).
+  const char* opencl_env = std::getenv("SCARP_OPENCL_DEVICE");
+  if (opencl_env && common.backend == "opencl" && common.backend_options.device.empty())
+    common.backend_options.device = opencl_env;
   try {
     for (auto& [sub, action] : reg.actions)
       if (*sub) return action();

@@ -1,4 +1,4 @@
-/* edge.h — open-boundary update of the two end nodes of a sweep line (numerics.md §7.8, §14.6).
+/* edge.h — open-boundary update of the two end nodes of a sweep line (docs/scheme.md §7.8, §14.6).
  *
  * The outgoing invariant is advanced with a first-order one-sided difference; the incoming one is set from
  * the boundary forcing (u_along, u_transverse, eta): P_in = u_along + 2 sqrt(g (d + eta)). With no forcing
@@ -23,7 +23,7 @@ typedef struct {
 } scarp_cuv;
 
 /* Left end (node 0, neighbour node 1). Inputs are post-front values; call only when both nodes are wet
- * after the front pass and F = eta + d0 > ground (scarp_edge_depth). */
+ * after the front pass and F = eta + d0 > min_flow_depth_m (the test in scarp_edge_node, sweep.h). */
 SCARP_FN scarp_cuv scarp_edge_left(scarp_real c0, scarp_real u0, scarp_real v0, scarp_real d0, scarp_real s0,
                                    scarp_real c1, scarp_real u1, scarp_real v1, scarp_real d1, scarp_real ds0,
                                    scarp_forcing b, scarp_real F, scarp_real dt) {

@@ -1,4 +1,4 @@
-/* front.h — the wet/dry front rules of one sweep, per node (numerics.md §7.2 in the per-node form of §14.2).
+/* front.h — the wet/dry front rules of one sweep, per node (docs/scheme.md §7.2 in the per-node form of §14.2).
  *
  * A node is "land" (dry) in a sweep when its celerity c <= celmin = sqrt(g h_min). A dry node floods when a
  * wet neighbour's water surface, continued horizontally, would stand more than h_min above its ground and
@@ -34,7 +34,7 @@ typedef struct {
 /* The front decision of node k of a line of n nodes (0-based k), from the pre-sweep values of the node and
  * its neighbours (the *_l values are ignored when k == 0, the *_r values when k == n-1).
  * Flood-from-left (FR) has priority over flood-from-right (FL). */
-SCARP_FN scarp_front_state scarp_front_rule(int k, int n, scarp_real celmin, scarp_real ground,
+SCARP_FN scarp_front_state scarp_front_rule(int k, int n, scarp_real celmin, scarp_real min_flow_depth_m,
                                             scarp_real c_l, scarp_real u_l, scarp_real v_l, scarp_real d_l,
                                             scarp_real c, scarp_real u, scarp_real v, scarp_real d,
                                             scarp_real c_r, scarp_real u_r, scarp_real v_r, scarp_real d_r) {
@@ -46,9 +46,9 @@ SCARP_FN scarp_front_state scarp_front_rule(int k, int n, scarp_real celmin, sca
   s.flags = land ? (SCARP_FLAG_LAND) : (SCARP_FLAG_WET);
   if (land) {
     int flood_from_left = (k >= 1) && !scarp_is_land(c_l, celmin) &&
-                          (scarp_flood_depth(c_l, d_l, d) > ground) && (u_l >= SCARP_C(0.0));
+                          (scarp_flood_depth(c_l, d_l, d) > min_flow_depth_m) && (u_l >= SCARP_C(0.0));
     int flood_from_right = !flood_from_left && (k <= n - 2) && !scarp_is_land(c_r, celmin) &&
-                           (scarp_flood_depth(c_r, d_r, d) > ground) && (u_r <= SCARP_C(0.0));
+                           (scarp_flood_depth(c_r, d_r, d) > min_flow_depth_m) && (u_r <= SCARP_C(0.0));
     if (flood_from_left) {
       s.c = celmin;
       s.u = u_l;

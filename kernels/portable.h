@@ -51,7 +51,7 @@ typedef double scarp_real;
  * gets exactly the values (and bits) of the bare literals. */
 #define SCARP_C(x) ((scarp_real)(x))
 
-/* Constants of numerics.md §1.2. Cliffs declares them double but initialises them from single-precision
+/* Constants of docs/scheme.md §1.2. Cliffs declares them double but initialises them from single-precision
  * literals, so their values are the float32 roundings; the casts below reproduce that exactly. */
 #define SCARP_G ((scarp_real)9.8f)              /* gravity, m/s^2 (= 9.80000019073486328) */
 #define SCARP_PI ((scarp_real)3.1415926536f)    /* pi as Cliffs has it (= 3.14159274101257324) */

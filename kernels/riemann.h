@@ -1,9 +1,9 @@
 /* riemann.h — pure per-node functions of the Cliffs VTCS-2 scheme on Riemann invariants
- * (numerics.md §1.3, §7.5, §7.6). No memory access: scalars in, scalars out.
+ * (docs/scheme.md §1.3, §7.5, §7.6). No memory access: scalars in, scalars out.
  *
  * Along one sweep line, with c = sqrt(g h) the celerity and u the velocity along the line:
  *   P = u + 2c,  Q = u - 2c,   and back  c = (P - Q)/4,  u = (P + Q)/2.
- * Every formula is evaluated exactly as numerics.md parenthesises it (bitwise reproducibility).
+ * Every formula is evaluated exactly as docs/scheme.md parenthesises it (bitwise reproducibility).
  */
 #ifndef SCARP_RIEMANN_H
 #define SCARP_RIEMANN_H
@@ -41,26 +41,26 @@ SCARP_FN scarp_pqvd scarp_mirror(scarp_real p, scarp_real q, scarp_real v, scarp
   return g;
 }
 
-/* "Almost Manning" friction of Cliffs (§7.5): g n^2 u |U| / h^(3/2), with crough = n^2 and H = c^2/g. */
-SCARP_FN scarp_real scarp_friction(scarp_real crough, scarp_real uj, scarp_real vj, scarp_real H) {
-  return (((SCARP_G * crough) * uj) * sqrt((uj * uj + vj * vj) / H)) / H;
+/* "Almost Manning" friction of Cliffs (§7.5): g n^2 u |U| / h^(3/2), with manning_n_squared = n^2 and H = c^2/g. */
+SCARP_FN scarp_real scarp_friction(scarp_real manning_n_squared, scarp_real uj, scarp_real vj, scarp_real H) {
+  return (((SCARP_G * manning_n_squared) * uj) * sqrt((uj * uj + vj * vj) / H)) / H;
 }
 
-/* Whether there is no friction (crough = +0): the friction term is then a zero with the sign of uj. */
-SCARP_FN int scarp_frictionless(scarp_real crough) { return crough == SCARP_C(0.0) && !signbit(crough); }
+/* Whether there is no friction (manning_n_squared = +0): the friction term is then a zero with the sign of uj. */
+SCARP_FN int scarp_frictionless(scarp_real manning_n_squared) { return manning_n_squared == SCARP_C(0.0) && !signbit(manning_n_squared); }
 
-/* The friction term of a node with celerity cj; `frictionless` = scarp_frictionless(crough). Without friction
+/* The friction term of a node with celerity cj; `frictionless` = scarp_frictionless(manning_n_squared). Without friction
  * the formula's value is a zero with the sign of uj, bit for bit, whenever it is finite (H >= h_min > 0): that
  * zero is returned without evaluating the square root and the three divisions. (A caller that knows
  * `frictionless` at compile time gets a loop without the select, which vectorises.) */
-SCARP_FN scarp_real scarp_friction_sel(int frictionless, scarp_real crough, scarp_real uj, scarp_real vj,
+SCARP_FN scarp_real scarp_friction_sel(int frictionless, scarp_real manning_n_squared, scarp_real uj, scarp_real vj,
                                        scarp_real cj) {
-  return frictionless ? copysign(SCARP_C(0.0), uj) : scarp_friction(crough, uj, vj, (cj * cj) / SCARP_G);
+  return frictionless ? copysign(SCARP_C(0.0), uj) : scarp_friction(manning_n_squared, uj, vj, (cj * cj) / SCARP_G);
 }
 
 /* The friction term of a node with celerity cj (scarp_friction_sel with the test made here). */
-SCARP_FN scarp_real scarp_friction_of(scarp_real crough, scarp_real uj, scarp_real vj, scarp_real cj) {
-  return scarp_friction_sel(scarp_frictionless(crough), crough, uj, vj, cj);
+SCARP_FN scarp_real scarp_friction_of(scarp_real manning_n_squared, scarp_real uj, scarp_real vj, scarp_real cj) {
+  return scarp_friction_sel(scarp_frictionless(manning_n_squared), manning_n_squared, uj, vj, cj);
 }
 
 /* Whether the flux term of invariant w (the other one o) at a node takes the two-cell (sonic) branch: the
@@ -72,9 +72,9 @@ SCARP_FN int scarp_two_cell(scarp_real w1, scarp_real o1, scarp_real w2, scarp_r
   return (e1 < SCARP_C(0.0)) && (e2 > SCARP_C(0.0)) && deep;
 }
 
-/* The depth condition of the two-cell branch: node and both neighbours deeper than ground. */
-SCARP_FN int scarp_deep(scarp_real dj, scarp_real dl, scarp_real dr, scarp_real ground) {
-  return (dj > ground) && (dl > ground) && (dr > ground);
+/* The depth condition of the two-cell branch: node and both neighbours deeper than min_flow_depth_m. */
+SCARP_FN int scarp_deep(scarp_real dj, scarp_real dl, scarp_real dr, scarp_real min_flow_depth_m) {
+  return (dj > min_flow_depth_m) && (dl > min_flow_depth_m) && (dr > min_flow_depth_m);
 }
 
 /* One invariant's flux term A of §7.5. `w` is the invariant being updated (P or Q) and `o` the other one,
@@ -101,22 +101,22 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
  *   left, right            : neighbours (their own values, or the node's mirror where they are dry)
  *   fm, fp                 : spacing to the left and right neighbour, m
  *   s                      : curvature factor of the node (zeta; 0 in the x-sweep), 1/m
- *   dt, crough, ground     : time step (s), friction coefficient n^2, minimal flow depth (m)
- *   frictionless           : scarp_frictionless(crough)
+ *   dt, manning_n_squared, min_flow_depth_m     : time step (s), friction coefficient n^2, minimal flow depth (m)
+ *   frictionless           : scarp_frictionless(manning_n_squared)
  *   two_cell_possible      : 0 only where neither flux term takes the two-cell branch (else 1) */
 SCARP_FN scarp_pq_update scarp_interior_update_sel(int frictionless, int two_cell_possible, scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
                                                scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
                                                scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
-                                               scarp_real crough, scarp_real ground) {
+                                               scarp_real manning_n_squared, scarp_real min_flow_depth_m) {
   scarp_pq_update r;
-  scarp_real Ffr = scarp_friction_sel(frictionless, crough, uj, vj, cj);
+  scarp_real Ffr = scarp_friction_sel(frictionless, manning_n_squared, uj, vj, cj);
   scarp_real S = ((pj - qj) * (pj + qj)) * s;
   scarp_real tau = dt / (fm + fp);
   scarp_real Dp = SCARP_G * (right.d - dj);
   scarp_real Dm = SCARP_G * (dj - left.d);
   /* two_cell_possible = 0: the caller knows that neither flux term takes the two-cell branch (scarp_two_cell
    * false for both), so that branch is not evaluated (a vectorised loop then skips its roots and divisions) */
-  int deep = two_cell_possible && scarp_deep(dj, left.d, right.d, ground);
+  int deep = two_cell_possible && scarp_deep(dj, left.d, right.d, min_flow_depth_m);
   scarp_real A;
   scarp_real B;
 
@@ -135,9 +135,9 @@ SCARP_FN scarp_pq_update scarp_interior_update_sel(int frictionless, int two_cel
 SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
                                                scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
                                                scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
-                                               scarp_real crough, scarp_real ground) {
-  return scarp_interior_update_sel(scarp_frictionless(crough), 1, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, dt,
-                                   crough, ground);
+                                               scarp_real manning_n_squared, scarp_real min_flow_depth_m) {
+  return scarp_interior_update_sel(scarp_frictionless(manning_n_squared), 1, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, dt,
+                                   manning_n_squared, min_flow_depth_m);
 }
 
 #endif /* SCARP_RIEMANN_H */

@@ -1,4 +1,4 @@
-/* shore.h — the water-surface-angle limiter on nodes flooded in this sweep (numerics.md §7.7, §14.5).
+/* shore.h — the water-surface-angle limiter on nodes flooded in this sweep (docs/scheme.md §7.7, §14.5).
  *
  * A newly flooded node may hold at most half its wet neighbour's flow depth (c <= c_j / sqrt2), and its
  * velocity may not exceed the neighbour's in the direction of the advance. */

@@ -1,4 +1,4 @@
-/* sweep.h — per-node bodies of one Cliffs 1-D sweep (numerics.md §14), shared by every backend.
+/* sweep.h — per-node bodies of one Cliffs 1-D sweep (docs/scheme.md §14), shared by every backend.
  *
  * A sweep runs on every line of the grid (rows in the x-sweep, columns in the y-sweep) as five passes; all
  * nodes of one pass are independent, so a backend may run a pass node by node in any order:
@@ -37,8 +37,8 @@ typedef struct {
 typedef struct {
   scarp_real dt;     /* time step, s */
   scarp_real celmin; /* sqrt(g h_min): celerity at and below which a node is dry, m/s */
-  scarp_real ground; /* h_min, minimal flow depth, m (> 0) */
-  scarp_real crough; /* friction coefficient n^2 (Cliffs' "Manning n^2"), s^2/m^(2/3) */
+  scarp_real min_flow_depth_m; /* h_min, minimal flow depth, m (> 0) */
+  scarp_real manning_n_squared; /* friction coefficient n^2 (Cliffs' "Manning n^2"), s^2/m^(2/3) */
 } scarp_sweep_params;
 
 SCARP_FN scarp_index scarp_at(scarp_index base, scarp_index stride, int k) { return base + (scarp_index)k * stride; }
@@ -88,7 +88,7 @@ SCARP_FN scarp_front_state scarp_front_at(SCARP_GLOBAL const scarp_real* cel, SC
                                           SCARP_GLOBAL const scarp_real* ut, SCARP_GLOBAL const scarp_real* dep,
                                           scarp_index i, scarp_index il, scarp_index ir, int k, int n,
                                           scarp_sweep_params sp) {
-  return scarp_front_rule(k, n, sp.celmin, sp.ground, cel[il], un[il], ut[il], dep[il], cel[i], un[i], ut[i], dep[i],
+  return scarp_front_rule(k, n, sp.celmin, sp.min_flow_depth_m, cel[il], un[il], ut[il], dep[il], cel[i], un[i], ut[i], dep[i],
                           cel[ir], un[ir], ut[ir], dep[ir]);
 }
 
@@ -154,7 +154,7 @@ SCARP_FN scarp_stencil scarp_stencil_at(SCARP_GLOBAL const scarp_real* fc, SCARP
 /* The VTCS-2 update of an interior node (scratch index o, state index i; neighbours at o -/+ so, i -/+ st, with
  * flag bits fl, fr) as if it were wet after the front: its new celerity, velocity along and across the sweep.
  * fm, fp: spacing to the left and right neighbour; s: its curvature factor; frictionless:
- * scarp_frictionless(sp.crough). */
+ * scarp_frictionless(sp.manning_n_squared). */
 SCARP_FN scarp_cuv scarp_updated_at(int frictionless, int two_cell_possible, SCARP_GLOBAL const scarp_real* fc,
                                     SCARP_GLOBAL const scarp_real* fu, SCARP_GLOBAL const scarp_real* fv,
                                     SCARP_GLOBAL const scarp_real* dep, scarp_index fl, scarp_index fr,
@@ -162,7 +162,7 @@ SCARP_FN scarp_cuv scarp_updated_at(int frictionless, int two_cell_possible, SCA
                                     scarp_real fp, scarp_real s, scarp_sweep_params sp) {
   scarp_stencil n = scarp_stencil_at(fc, fu, fv, dep, fl, fr, o, so, i, st);
   scarp_pq_update r = scarp_interior_update_sel(frictionless, two_cell_possible, n.pj, n.qj, n.uj, n.vj, n.cj, n.dj,
-                                                n.left, n.right, fm, fp, s, sp.dt, sp.crough, sp.ground);
+                                                n.left, n.right, fm, fp, s, sp.dt, sp.manning_n_squared, sp.min_flow_depth_m);
   scarp_cuv out;
   out.c = scarp_celerity_from_pq(r.pp, r.qq); /* no positivity clip (§7.6) */
   out.u = scarp_velocity_from_pq(r.pp, r.qq);
@@ -176,9 +176,9 @@ SCARP_FN scarp_cuv scarp_updated_at(int frictionless, int two_cell_possible, SCA
 SCARP_FN int scarp_two_cell_at(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL const scarp_real* fu,
                                SCARP_GLOBAL const scarp_real* fv, SCARP_GLOBAL const scarp_real* dep,
                                scarp_index fl, scarp_index fr, scarp_index o, scarp_index so, scarp_index i,
-                               scarp_index st, scarp_real ground) {
+                               scarp_index st, scarp_real min_flow_depth_m) {
   scarp_stencil n = scarp_stencil_at(fc, fu, fv, dep, fl, fr, o, so, i, st);
-  int deep = scarp_deep(n.dj, n.left.d, n.right.d, ground);
+  int deep = scarp_deep(n.dj, n.left.d, n.right.d, min_flow_depth_m);
   return scarp_two_cell(n.left.p, n.left.q, n.right.p, n.right.q, deep) |
          scarp_two_cell(n.left.q, n.left.p, n.right.q, n.right.p, deep);
 }
@@ -211,7 +211,7 @@ SCARP_FN void scarp_update_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL 
   scarp_index o = scarp_at(L.sbase, L.sstride, k);
   scarp_index i = scarp_at(L.base, L.stride, k);
   if (k >= 1 && k <= L.n - 2 && (flg[o] & SCARP_FLAG_WET)) {
-    scarp_cuv r = scarp_updated_at(scarp_frictionless(sp.crough), 1, fc, fu, fv, dep, flg[o - L.sstride],
+    scarp_cuv r = scarp_updated_at(scarp_frictionless(sp.manning_n_squared), 1, fc, fu, fv, dep, flg[o - L.sstride],
                                    flg[o + L.sstride], o, L.sstride, i, L.stride,
                                    ds[scarp_at(L.dsbase, L.dsstride, k - 1)], ds[scarp_at(L.dsbase, L.dsstride, k)],
                                    curv[scarp_at(L.cvbase, L.cvstride, k)], sp);
@@ -268,7 +268,7 @@ SCARP_FN void scarp_edge_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL co
   scarp_cuv r;
   if (!((flg[o] & SCARP_FLAG_WET) && (flg[on] & SCARP_FLAG_WET))) return;
   F = left ? (b.eta + dep[i]) : (dep[i] + b.eta);
-  if (!(F > sp.ground)) return;
+  if (!(F > sp.min_flow_depth_m)) return;
   spacing = ds[scarp_at(L.dsbase, L.dsstride, left ? 0 : L.n - 2)];
   if (left) {
     r = scarp_edge_left(fc[o], fu[o], fv[o], dep[i], curv[scarp_at(L.cvbase, L.cvstride, k)], fc[on], fu[on],
@@ -295,7 +295,7 @@ SCARP_FN void scarp_max_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL co
 
 /* First arrival (the maxima file of native mode, docs/case-file.md [output.maxima]): arrival[i] is the model
  * time t (s) of the first check at which node i was wet (cel > celmin) with |eta| > threshold (m), eta the
- * water level cel*cel/g - dep (on land: ground + flow depth); SCARP_NOT_ARRIVED (portable.h) until then. */
+ * water level cel*cel/g - dep (on land: ground elevation + flow depth); SCARP_NOT_ARRIVED (portable.h) until then. */
 SCARP_FN void scarp_arrival_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL const scarp_real* dep,
                                  SCARP_GLOBAL scarp_real* arrival, scarp_real celmin, scarp_real threshold,
                                  scarp_real t, scarp_index i) {

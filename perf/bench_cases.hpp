@@ -33,7 +33,7 @@ inline scarp::Grid synthetic_grid(int n, bool beach) {
   return g;
 }
 
-inline scarp::State hump_state(const scarp::Grid& g, double ground) {
+inline scarp::State hump_state(const scarp::Grid& g, double min_flow_depth_m) {
   std::vector<double> eta(g.size(), 0.0), zero(g.size(), 0.0);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
@@ -41,7 +41,7 @@ inline scarp::State hump_state(const scarp::Grid& g, double ground) {
       const size_t k = g.at(i, j);
       if (g.dep[k] > 0) eta[k] = 1.0 * std::exp(-(di * di + dj * dj));
     }
-  return scarp::make_state(g, eta, zero, zero, ground);
+  return scarp::make_state(g, eta, zero, zero, min_flow_depth_m);
 }
 
 }  // namespace scarp_perf

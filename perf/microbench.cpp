@@ -88,10 +88,10 @@ struct LineData {
     L.dsstride = 1;
     L.cvbase = 0;
     L.cvstride = 1;
-    const double ground = 0.01, spacing = 10.0, dmax = 50.0;
-    sp.ground = static_cast<scarp_real>(ground);
-    sp.celmin = static_cast<scarp_real>(std::sqrt(9.8 * ground));
-    sp.crough = static_cast<scarp_real>(0.000625);
+    const double min_flow_depth_m = 0.01, spacing = 10.0, dmax = 50.0;
+    sp.min_flow_depth_m = static_cast<scarp_real>(min_flow_depth_m);
+    sp.celmin = static_cast<scarp_real>(std::sqrt(9.8 * min_flow_depth_m));
+    sp.manning_n_squared = static_cast<scarp_real>(0.000625);
     sp.dt = static_cast<scarp_real>(0.5 * spacing / std::sqrt(9.8 * (dmax + 2)));
     low = {0, 0, 0};
     high = {static_cast<scarp_real>(0.1), 0, static_cast<scarp_real>(0.2)};
@@ -250,14 +250,14 @@ void BM_line_sweep(benchmark::State& state) {
 
 void BM_grid_sweep(benchmark::State& state, std::string backend, scarp::Direction dir) {
   const int n = static_cast<int>(state.range(0));
-  const double ground = 0.01;
+  const double min_flow_depth_m = 0.01;
   const scarp::Grid g = scarp_perf::synthetic_grid(n, /*beach=*/true);
   const double dt = 0.5 * 10.0 / std::sqrt(9.8 * (50.0 + 2));
-  const scarp::SweepGeometry geo = scarp::make_geometry(g, dt, ground, 0.000625);
+  const scarp::SweepGeometry geo = scarp::make_geometry(g, dt, min_flow_depth_m, 0.000625);
   std::unique_ptr<scarp::Backend> b;
   try {
     b = scarp::make_backend(backend, geo);
-    b->upload(scarp_perf::hump_state(g, ground));
+    b->upload(scarp_perf::hump_state(g, min_flow_depth_m));
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;

@@ -78,10 +78,10 @@ int main(int argc, char** argv) {
              "median Mns/s", "max Mns/s", "GB/s");
   for (const auto& gname : split(grids)) {
     scarp::Grid g;
-    double ground = 0.01, dt;
+    double min_flow_depth_m = 0.01, dt;
     if (gname.rfind("file:", 0) == 0) {
       g = scarp::read_cliffs_grid(gname.substr(5), true);
-      ground = 0.5;
+      min_flow_depth_m = 0.5;
     } else {
       const bool beach = gname.rfind("beach", 0) == 0;
       g = scarp_perf::synthetic_grid(std::stoi(gname.substr(beach ? 5 : 3)), beach);
@@ -89,15 +89,15 @@ int main(int argc, char** argv) {
     // dt for Courant ~0.5 on the deepest node
     double dmax = 1, dmin_space = 1e30;
     for (double d : g.dep) dmax = std::max(dmax, d);
-    auto geo0 = scarp::make_geometry(g, 1.0, ground, 0.0);
+    auto geo0 = scarp::make_geometry(g, 1.0, min_flow_depth_m, 0.0);
     for (double s : geo0.s1) dmin_space = std::min(dmin_space, s);
     for (double s : geo0.s2) dmin_space = std::min(dmin_space, s);
     dt = 0.5 * dmin_space / std::sqrt(9.8 * (dmax + 2));
-    const scarp::State start = scarp_perf::hump_state(g, ground);
+    const scarp::State start = scarp_perf::hump_state(g, min_flow_depth_m);
     for (const auto& bname : split(backends)) {
       scarp::BackendOptions bo;
-      bo.opencl_device = device;
-      scarp::Solver solver(g, dt, ground, 0.0, bname, bo);
+      bo.device = device;
+      scarp::Solver solver(g, dt, min_flow_depth_m, 0.0, bname, bo);
       std::vector<double> rates;
       for (int r = 0; r <= reps; ++r) {
         solver.set_state(start);

@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "../error.hpp"
-#include "../../kernels/sweep.h"
+#include "../backend_shared.hpp"
 
 namespace scarp {
 
@@ -128,20 +128,18 @@ void KokkosBackend::download(State& s) {
 namespace {
 void report(KokkosBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, Direction dir, const char* pass) {
   const size_t n = static_cast<size_t>(g.nx) * g.ny, longest = static_cast<size_t>(std::max(g.nx, g.ny));
-  std::vector<double> cel, xv, yv, hm, vm, c, u, v;
-  std::vector<unsigned char> flags, raw;
-  to_host(cel, m.cel, n);
-  to_host(xv, m.xvel, n);
-  to_host(yv, m.yvel, n);
-  to_host(hm, m.hmax, n);
-  to_host(vm, m.velmax, n);
-  to_host(c, m.fc, n);
-  to_host(u, m.fu, n);
-  to_host(v, m.fv, n);
-  to_host(flags, m.flg, n);
-  to_host(raw, m.line_wet, longest);
-  const auto wet = line_flags_by_index(g, dir, raw.data());
-  obs->pass(dir, pass, PassFields{cel, xv, yv, hm, vm, c, u, v, flags, wet});
+  PassCopies c;
+  to_host(c.cel, m.cel, n);
+  to_host(c.xvel, m.xvel, n);
+  to_host(c.yvel, m.yvel, n);
+  to_host(c.hmax, m.hmax, n);
+  to_host(c.velmax, m.velmax, n);
+  to_host(c.front_c, m.fc, n);
+  to_host(c.front_u, m.fu, n);
+  to_host(c.front_v, m.fv, n);
+  to_host(c.front_flags, m.flg, n);
+  to_host(c.line_wet_swept, m.line_wet, longest);
+  report_pass(*obs, g, dir, pass, c);
 }
 }  // namespace
 
@@ -154,21 +152,14 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
   const int first = lines.first, nlines = lines.count;
   const scarp_index line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
   const int n = lines.n;
-  scarp_sweep_params sp;
-  sp.dt = static_cast<scarp_real>(geo_.dt);
-  sp.ground = static_cast<scarp_real>(geo_.ground);
-  sp.celmin = static_cast<scarp_real>(geo_.celmin());
-  sp.crough = static_cast<scarp_real>(geo_.crough);
+  const scarp_sweep_params sp = sweep_params(geo_);
   const bool has_forcing = forcing.low && forcing.high;
   if (has_forcing) {
     const size_t lines = static_cast<size_t>(along_x ? ny : nx);
     const auto range = std::make_pair(size_t(0), 3 * lines);
 #if defined(SCARP_REAL_FLOAT)
     // round into the preallocated host staging, then copy (no allocation per sweep)
-    for (size_t k = 0; k < 3 * lines; ++k) {
-      m.force_low_h(k) = static_cast<scarp_real>(forcing.low[k]);
-      m.force_high_h(k) = static_cast<scarp_real>(forcing.high[k]);
-    }
+    stage_forcing(forcing, lines, m.force_low_h.data(), m.force_high_h.data());
     Kokkos::deep_copy(Kokkos::subview(m.force_low, range), Kokkos::subview(m.force_low_h, range));
     Kokkos::deep_copy(Kokkos::subview(m.force_high, range), Kokkos::subview(m.force_high_h, range));
 #else
@@ -189,14 +180,10 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
   unsigned char *flg = m.flg.data(), *wet = m.line_wet.data();
   const scarp_real *flow = m.force_low.data(), *fhigh = m.force_high.data();
   const long total = static_cast<long>(nlines) * n;
-  auto clock_start = std::chrono::steady_clock::now();
+  PassClock clock(timer_);
   auto finished = [&](int pass) {  // after a pass: its time (with a timer) and its fields (with an observer)
     Kokkos::fence();
-    if (timer_) {
-      const auto now = std::chrono::steady_clock::now();
-      timer_->seconds[pass] += std::chrono::duration<double>(now - clock_start).count();
-      clock_start = now;
-    }
+    clock.lap(pass);
     if (observer_ && pass != PassTimes::line_flag) report(m, geo_, observer_, dir, PassTimes::names[pass]);
   };
 

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "../backend_shared.hpp"
 #include "../error.hpp"
 
 extern const char* const scarp_opencl_sweep_source;  // kernels/cl/sweep.cl, flattened at build time
@@ -333,22 +334,20 @@ namespace {
 // Host copies of everything, for a pass observer.
 void report(OpenCLBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, Direction dir, const char* pass) {
   const size_t n = static_cast<size_t>(g.nx) * g.ny, longest = static_cast<size_t>(std::max(g.nx, g.ny));
-  std::vector<double> cel, xv, yv, hm, vm, c, u, v;
-  std::vector<unsigned char> flags(n);
-  m.read_real(m.cel, cel, n);
-  m.read_real(m.xvel, xv, n);
-  m.read_real(m.yvel, yv, n);
-  m.read_real(m.hmax, hm, n);
-  m.read_real(m.velmax, vm, n);
-  m.read_real(m.fc, c, n);
-  m.read_real(m.fu, u, n);
-  m.read_real(m.fv, v, n);
-  m.read(m.flg, flags.data(), n);
-  // line_wet holds lines from the first swept one; shift it to line indices
-  std::vector<unsigned char> raw(longest);
-  m.read(m.line_wet, raw.data(), longest);
-  const auto wet = line_flags_by_index(g, dir, raw.data());
-  obs->pass(dir, pass, PassFields{cel, xv, yv, hm, vm, c, u, v, flags, wet});
+  PassCopies c;
+  m.read_real(m.cel, c.cel, n);
+  m.read_real(m.xvel, c.xvel, n);
+  m.read_real(m.yvel, c.yvel, n);
+  m.read_real(m.hmax, c.hmax, n);
+  m.read_real(m.velmax, c.velmax, n);
+  m.read_real(m.fc, c.front_c, n);
+  m.read_real(m.fu, c.front_u, n);
+  m.read_real(m.fv, c.front_v, n);
+  c.front_flags.resize(n);
+  m.read(m.flg, c.front_flags.data(), n);
+  c.line_wet_swept.resize(longest);
+  m.read(m.line_wet, c.line_wet_swept.data(), longest);
+  report_pass(*obs, g, dir, pass, c);
 }
 }  // namespace
 
@@ -361,18 +360,16 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
   const int first = lines.first, nlines = lines.count;
   const cl_long line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
   const int n = lines.n;
-  const scarp_real dt = static_cast<scarp_real>(geo_.dt), ground = static_cast<scarp_real>(geo_.ground),
-                   celmin = static_cast<scarp_real>(geo_.celmin()), crough = static_cast<scarp_real>(geo_.crough);
+  const scarp_sweep_params sp = sweep_params(geo_);
+  const scarp_real dt = sp.dt, celmin = sp.celmin, min_flow_depth_m = sp.min_flow_depth_m,
+                   manning_n_squared = sp.manning_n_squared;
   cl_mem un = along_x ? m.xvel : m.yvel, ut = along_x ? m.yvel : m.xvel;
   cl_mem ds = along_x ? m.s1 : m.s2, curv = along_x ? m.zeros : m.zeta;
   const int has_forcing = (forcing.low && forcing.high) ? 1 : 0;
   if (has_forcing) {
     const size_t lines = static_cast<size_t>(along_x ? ny : nx);
 #if defined(SCARP_REAL_FLOAT)
-    for (size_t k = 0; k < 3 * lines; ++k) {
-      m.force_low_h[k] = static_cast<scarp_real>(forcing.low[k]);
-      m.force_high_h[k] = static_cast<scarp_real>(forcing.high[k]);
-    }
+    stage_forcing(forcing, lines, m.force_low_h.data(), m.force_high_h.data());
     m.write(m.force_low, m.force_low_h.data(), 3 * lines * sizeof(scarp_real));
     m.write(m.force_high, m.force_high_h.data(), 3 * lines * sizeof(scarp_real));
 #else
@@ -381,14 +378,10 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
 #endif
   }
   const int along = along_x ? 0 : 1;
-  auto clock_start = std::chrono::steady_clock::now();
+  PassClock clock(timer_);
   auto finished = [&](int pass) {  // after a pass: its time (with a timer) and its fields (with an observer)
-    if (timer_) {
-      check(clFinish(m.queue), std::string("clFinish after ") + PassTimes::names[pass]);
-      const auto now = std::chrono::steady_clock::now();
-      timer_->seconds[pass] += std::chrono::duration<double>(now - clock_start).count();
-      clock_start = now;
-    }
+    if (timer_) check(clFinish(m.queue), std::string("clFinish after ") + PassTimes::names[pass]);
+    clock.lap(pass);
     if (observer_ && pass != PassTimes::line_flag) report(m, geo_, observer_, dir, PassTimes::names[pass]);
   };
 
@@ -396,19 +389,19 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
   launch(m.queue, m.k_flag, "scarp_cl_line_flag", static_cast<size_t>(nlines));
   finished(PassTimes::line_flag);
   set_args(m.k_front, "scarp_cl_front", m.cel, un, ut, m.dep, m.fc, m.fu, m.fv, m.flg, m.line_wet, first, nlines,
-           line_step, stride, ds_line_step, n, dt, celmin, ground, crough);
+           line_step, stride, ds_line_step, n, dt, celmin, min_flow_depth_m, manning_n_squared);
   launch(m.queue, m.k_front, "scarp_cl_front", static_cast<size_t>(nlines), static_cast<size_t>(n));
   finished(PassTimes::front);
   set_args(m.k_update, "scarp_cl_update", m.fc, m.fu, m.fv, m.flg, m.dep, ds, curv, m.cel, un, ut, m.line_wet, first,
-           nlines, line_step, stride, ds_line_step, n, dt, celmin, ground, crough);
+           nlines, line_step, stride, ds_line_step, n, dt, celmin, min_flow_depth_m, manning_n_squared);
   launch(m.queue, m.k_update, "scarp_cl_update", static_cast<size_t>(nlines), static_cast<size_t>(n));
   finished(PassTimes::update);
   set_args(m.k_shore, "scarp_cl_shore", m.flg, m.cel, un, m.line_wet, first, nlines, line_step, stride, ds_line_step, n);
   launch(m.queue, m.k_shore, "scarp_cl_shore", static_cast<size_t>(nlines), static_cast<size_t>(n));
   finished(PassTimes::shore);
   set_args(m.k_edge, "scarp_cl_edge", m.fc, m.fu, m.fv, m.flg, m.dep, ds, curv, m.cel, un, ut, m.line_wet, m.force_low,
-           m.force_high, has_forcing, along, first, nlines, line_step, stride, ds_line_step, n, dt, celmin, ground,
-           crough);
+           m.force_high, has_forcing, along, first, nlines, line_step, stride, ds_line_step, n, dt, celmin, min_flow_depth_m,
+           manning_n_squared);
   launch(m.queue, m.k_edge, "scarp_cl_edge", static_cast<size_t>(nlines), 2);
   check(clFinish(m.queue), "clFinish after the sweep");
   finished(PassTimes::edge);

@@ -21,6 +21,7 @@
 extern "C" {
 #include "../../kernels/sweep.h"
 }
+#include "../backend_shared.hpp"
 
 namespace scarp {
 
@@ -156,10 +157,7 @@ SweepSetup make_setup(Direction dir, const SweepGeometry& g, StateT& s, const Re
   S.first = S.along_x ? g.first_row() : g.first_column();
   S.last = S.along_x ? g.last_row() : g.last_column();
   S.lines = S.along_x ? g.ny : g.nx;
-  S.sp.dt = static_cast<scarp_real>(g.dt);
-  S.sp.ground = static_cast<scarp_real>(g.ground);
-  S.sp.celmin = static_cast<scarp_real>(g.celmin());
-  S.sp.crough = static_cast<scarp_real>(g.crough);
+  S.sp = sweep_params(g);
   S.cel = s.cel.data();
   S.un = S.along_x ? s.xvel.data() : s.yvel.data();
   S.ut = S.along_x ? s.yvel.data() : s.xvel.data();
@@ -185,7 +183,7 @@ namespace {
 // the lanes run along the row, in the y-sweep (`count` adjacent columns, all wet) across the columns, node by
 // node. The interior nodes go through the branch-free per-node forms of kernels/sweep.h (scarp_front_at,
 // scarp_update_interior_at: the same operations on the same values as scarp_front_node / scarp_update_node, so
-// the same bits); the end nodes through the per-node functions. kNoFriction: crough is +0 (its shortcut then
+// the same bits); the end nodes through the per-node functions. kNoFriction: manning_n_squared is +0 (its shortcut then
 // folds away at compile time). x-sweep rows whose spacing is one value (uniform_row) pass it as a scalar, so the
 // spacing-only subexpressions (tau = dt/(fm+fp)) are computed once per row.
 __attribute__((always_inline)) inline void store_front(scarp_real* fc, scarp_real* fu, scarp_real* fv, scarp_index* wf,
@@ -256,7 +254,7 @@ __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S
     // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test)
     int two_cell = 0;
 #pragma omp simd reduction(| : two_cell)
-    for (int k = 1; k < n - 1; ++k) two_cell |= scarp_two_cell_at(fc, fu, fv, dep, wf[k - 1], wf[k + 1], k, 1, k, 1, sp.ground);
+    for (int k = 1; k < n - 1; ++k) two_cell |= scarp_two_cell_at(fc, fu, fv, dep, wf[k - 1], wf[k + 1], k, 1, k, 1, sp.min_flow_depth_m);
     if (uniform_row) {
       if (two_cell)
         update_x<kNoFriction, true, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
@@ -308,7 +306,7 @@ __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S
     int two_cell = 0;
 #pragma omp simd reduction(| : two_cell)
     for (int w = 0; w < count; ++w)
-      two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.ground);
+      two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.min_flow_depth_m);
     if (two_cell)
       update_y<kNoFriction, true>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
     else
@@ -379,7 +377,7 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
   const int n = L[0].n;
   if (nwet == count) {
     const bool uniform = S.along_x && uniform_row_[static_cast<size_t>(line0)];
-    front_update(scarp_frictionless(sp.crough), S, L, count, geo_.nx, uniform, fc, fu, fv, flg, b.wide_flags.data());
+    front_update(scarp_frictionless(sp.manning_n_squared), S, L, count, geo_.nx, uniform, fc, fu, fv, flg, b.wide_flags.data());
   } else {
     for (int k = 0; k < n; ++k)
       for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);
@@ -476,13 +474,9 @@ void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcin
   unsigned char* flg = grid_scratch_.flags.data();
   unsigned char* wet = line_wet_.data();
   const bool parallel = !observer_ && static_cast<long>(geo_.nx) * geo_.ny >= kMinNodesForThreads;
-  auto clock_start = std::chrono::steady_clock::now();
+  PassClock clock(timer_);
   auto done = [&](int pass) {
-    if (timer_) {
-      const auto now = std::chrono::steady_clock::now();
-      timer_->seconds[pass] += std::chrono::duration<double>(now - clock_start).count();
-      clock_start = now;
-    }
+    clock.lap(pass);
     if (observer_ && pass != PassTimes::line_flag) report(dir, PassTimes::names[pass]);
   };
   // Runs body(line, L) for every line (wet ones only unless all_lines), in parallel when allowed.

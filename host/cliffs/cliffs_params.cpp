@@ -114,12 +114,12 @@ CliffsParams read_cliffs_params(const std::string& path) {
   if (nests < 0 || nests > 99)
     throw Error(r.where() + ": 'number of nested grids' must be 0..99, found " + std::to_string(nests));
   for (long k = 0; k < nests; ++k) p.children.push_back(r.whole("nested grid file " + std::to_string(k + 1)));
-  p.cuke = r.real("still-sea threshold");
-  p.ground = r.real("minimal flow depth");
-  if (!(p.ground > 0))
-    throw Error(r.where() + ": 'minimal flow depth' (h_min) must be > 0, found " + std::to_string(p.ground));
-  p.crough = r.real("friction coefficient");
-  if (p.crough < 0) throw Error(r.where() + ": 'friction coefficient' must be >= 0");
+  p.still_sea_threshold_m = r.real("still-sea threshold");
+  p.min_flow_depth_m = r.real("minimal flow depth");
+  if (!(p.min_flow_depth_m > 0))
+    throw Error(r.where() + ": 'minimal flow depth' (h_min) must be > 0, found " + std::to_string(p.min_flow_depth_m));
+  p.manning_n_squared = r.real("friction coefficient");
+  if (p.manning_n_squared < 0) throw Error(r.where() + ": 'friction coefficient' must be >= 0");
   p.itopo = static_cast<int>(r.integer("topo flag"));
   p.dwall = r.real("wall depth");
   p.dt = r.real("time step");
@@ -144,6 +144,12 @@ CliffsParams read_cliffs_params(const std::string& path) {
     }
   }
   return p;
+}
+
+std::pair<std::string, std::string> split_at_last_slash(const std::string& s) {
+  const size_t k = s.find_last_of('/');
+  if (k == std::string::npos) return {"", s};
+  return {s.substr(0, k + 1), s.substr(k + 1)};
 }
 
 }  // namespace scarp

@@ -13,9 +13,9 @@ struct CliffsParams {
   int coord_flag = 1;                // 1 = Cartesian metres, anything else = spherical degrees
   std::string master_grid;           // master grid file name as written (relative to indir)
   std::vector<std::string> children; // nested grid file names as written (relative to indir)
-  double cuke = 0;                   // still-sea threshold, m
-  double ground = 0;                 // h_min, minimal flow depth, m
-  double crough = 0;                 // friction coefficient (n^2)
+  double still_sea_threshold_m = 0;  // Cliffs' cuke: still-sea threshold, m
+  double min_flow_depth_m = 0;       // Cliffs' ground: h_min, minimal flow depth, m
+  double manning_n_squared = 0;      // Cliffs' crough: friction coefficient n^2
   int itopo = 1;                     // 0 = vertical walls at depth dwall, otherwise inundation
   double dwall = 0;                  // wall depth, m (used when itopo == 0)
   double dt = 0;                     // time step, s
@@ -36,5 +36,8 @@ CliffsParams read_cliffs_params(const std::string& path);
 
 // Name of a nested grid as Cliffs forms it: the line up to the first ".nc", directory part kept (§2.2).
 std::string cliffs_child_name(const std::string& line);
+
+// Cliffs' split of an argument at its last '/': (directory including the '/', or "", and the rest).
+std::pair<std::string, std::string> split_at_last_slash(const std::string& s);
 
 }  // namespace scarp

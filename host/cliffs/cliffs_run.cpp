@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "../core/run_log.hpp"
 #include "../core/start_up.hpp"
 #include "cliffs_inputs.hpp"
 #include "cliffs_outputs.hpp"
@@ -84,11 +85,11 @@ CliffsInputs read_inputs(const CliffsArgs& a) {
     const std::string name = cliffs_child_name(line);
     const std::string problem = nesting_problem(name, xc, yc, grid.spherical, grid);
     if (!problem.empty()) throw Error(P.file + ": " + problem);
-    in.children.emplace_back(name, xc, yc, grid, P.cuke, P.ground);
+    in.children.emplace_back(name, xc, yc, grid, P.still_sea_threshold_m, P.min_flow_depth_m);
   }
   if (P.itopo == 0) apply_walls(grid, P.dwall);  // §3.3: before the initial conditions
 
-  if (a.bprefix != "0") in.boundary = std::make_shared<BoundaryInput>(a.srcdir + a.bprefix, P.master_stem(), grid, P.cuke);
+  if (a.bprefix != "0") in.boundary = std::make_shared<BoundaryInput>(a.srcdir + a.bprefix, P.master_stem(), grid, P.still_sea_threshold_m);
   if (a.aprefix != "0") {
     in.ic = read_initial_conditions(a.srcdir + a.aprefix, in.boundary ? std::optional<double>(in.boundary->start_time())
                                                                       : std::nullopt);
@@ -96,7 +97,7 @@ CliffsInputs read_inputs(const CliffsArgs& a) {
       throw Error(a.srcdir + a.aprefix + "_{h,u,v}.nc: no initial-condition file found and no boundary input");
   }
   in.t0 = in.boundary ? in.boundary->start_time() : (in.ic ? in.ic->ts.front() : 0.0);
-  in.initial = initial_state(grid, in.ic ? cliffs_initial_fields(*in.ic, P.quake == 1) : InitialFields{}, P.ground);
+  in.initial = initial_state(grid, in.ic ? cliffs_initial_fields(*in.ic, P.quake == 1) : InitialFields{}, P.min_flow_depth_m);
   return in;
 }
 
@@ -107,9 +108,9 @@ std::unique_ptr<NestTree> make_tree(const CliffsInputs& in, const CliffsRunOptio
   s.name = in.P.master_stem();
   s.grid = in.grid;
   s.dt = in.P.dt;
-  s.ground = in.P.ground;
-  s.crough = in.P.crough;
-  s.cuke = in.P.cuke;
+  s.min_flow_depth_m = in.P.min_flow_depth_m;
+  s.manning_n_squared = in.P.manning_n_squared;
+  s.still_sea_threshold_m = in.P.still_sea_threshold_m;
   s.backend = opt.backend;
   s.backend_options = opt.backend_options;
   const State initial = in.initial;
@@ -123,10 +124,10 @@ void log_inputs(std::ostream& log, const CliffsArgs& a, const CliffsInputs& in, 
   const CliffsParams& P = in.P;
   log << "scarp " << SCARP_VERSION << " (Cliffs mode), started " << local_time_text() << "\n" << a.notes << "\n";
   log << "backend " << solver.backend().name() << ", threads " << omp_get_max_threads() << "\n";
-  log << fmt::format("parameters {}: {} grid {}, {} nested; cuke {} ground {} crough {} itopo {} dwall {} dt {} "
+  log << fmt::format("parameters {}: {} grid {}, {} nested; still-sea threshold {} m, h_min {} m, n^2 {} itopo {} dwall {} dt {} "
                      "steps {} quake {} freeze-flag {} seaout {} lonsub {} latsub {} bndout {} maxout {} gauges {}\n",
-                     P.file, P.spherical() ? "spherical" : "Cartesian", P.master_grid, P.children.size(), P.cuke,
-                     P.ground, P.crough, P.itopo, P.dwall, P.dt, P.steps_total, P.quake, P.freeze_flag, P.seaout,
+                     P.file, P.spherical() ? "spherical" : "Cartesian", P.master_grid, P.children.size(), P.still_sea_threshold_m,
+                     P.min_flow_depth_m, P.manning_n_squared, P.itopo, P.dwall, P.dt, P.steps_total, P.quake, P.freeze_flag, P.seaout,
                      P.lonsub, P.latsub, P.bndout, P.maxout, P.gauges.size());
   log << fmt::format("grid {} x {}\n", in.grid.nx, in.grid.ny);
   auto [s1lo, s1hi] = value_range(solver.geometry().s1);

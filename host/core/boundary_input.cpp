@@ -39,12 +39,12 @@ BoundarySide read_side(const std::string& path, int expected_points) {
 
 }  // namespace
 
-BoundaryInput::BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double cuke)
+BoundaryInput::BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double still_sea_threshold_m)
     : BoundaryInput({base + "_" + stem + "_west.nc", base + "_" + stem + "_east.nc", base + "_" + stem + "_south.nc",
                      base + "_" + stem + "_north.nc"},
-                    grid, cuke, base + "_" + stem + "_*.nc") {}
+                    grid, still_sea_threshold_m, base + "_" + stem + "_*.nc") {}
 
-BoundaryInput::BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double cuke,
+BoundaryInput::BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double still_sea_threshold_m,
                              const std::string& label) {
   const bool xrun = grid.nx > 2, yrun = grid.ny > 2;
   auto load = [&](int side, int points) {
@@ -73,9 +73,9 @@ BoundaryInput::BoundaryInput(const std::array<std::string, 4>& side_files, const
   // Start record: the first one whose max |eta| over all active sides reaches the still-sea threshold.
   int start = -1;
   for (int k = 0; k < records_ && start < 0; ++k)
-    if (max_abs_eta(k) >= cuke) start = k;
+    if (max_abs_eta(k) >= still_sea_threshold_m) start = k;
   if (start < 0 || start == records_ - 1)
-    throw Error(label + ": boundary signal below the still-sea threshold " + std::to_string(cuke) +
+    throw Error(label + ": boundary signal below the still-sea threshold " + std::to_string(still_sea_threshold_m) +
                 (start < 0 ? " in every record" : " until the last record"));
   start_record_ = start;
   start_time_ = time_[static_cast<size_t>(start)];
@@ -91,7 +91,7 @@ double BoundaryInput::max_abs_eta(int rec) const {
   return m;
 }
 
-BoundaryInput::BoundaryInput(const Grid& grid, double cuke) : cuke_(cuke), streaming_(true) {
+BoundaryInput::BoundaryInput(const Grid& grid, double still_sea_threshold_m) : still_sea_threshold_m_(still_sea_threshold_m), streaming_(true) {
   auto side = [](int points) {
     BoundarySide s;
     s.points = points;
@@ -127,7 +127,7 @@ void BoundaryInput::append(double t, const std::vector<double>& west, const std:
   ++records_;
   if (!found_start_) {
     // Records below the still-sea threshold before the start are never used: keep none of them.
-    if (max_abs_eta(records_ - 1) >= cuke_) {
+    if (max_abs_eta(records_ - 1) >= still_sea_threshold_m_) {
       found_start_ = true;
       start_record_ = irec_ = records_ - 1;
       start_time_ = t;

@@ -26,16 +26,16 @@ struct BoundarySide {
 class BoundaryInput {
  public:
   // Reads base_<stem>_{west,east,south,north}.nc for the active sweeps and finds the start record with the
-  // still-sea threshold cuke. Throws Error on a missing file, a layout mismatch or a signal below threshold.
-  BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double cuke);
+  // still-sea threshold (m). Throws Error on a missing file, a layout mismatch or a signal below threshold.
+  BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double still_sea_threshold_m);
   // The same from the files named one by one, in the order west, east, south, north: west/east are read if
   // the grid has an x-sweep, south/north if it has a y-sweep (the others are not looked at). `label` names the
   // set in the below-threshold error.
-  BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double cuke, const std::string& label);
+  BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double still_sea_threshold_m, const std::string& label);
 
   // In-memory input fed record by record: a nested grid's boundary from its parent in the same run
   // (docs/scheme.md §15). The start record is found as the records arrive; records older than needed are dropped.
-  BoundaryInput(const Grid& grid, double cuke);
+  BoundaryInput(const Grid& grid, double still_sea_threshold_m);
   // Appends the record of time t (after every record so far); sides as ChildFeed::sides gives them:
   // west/east [j*3 + c] for every row j, south/north [i*3 + c] for every column i; c = (u east, v north, eta).
   void append(double t, const std::vector<double>& west, const std::vector<double>& east,
@@ -67,7 +67,7 @@ class BoundaryInput {
   int irec_ = 0;  // 0-based current upper record
   bool active_ = true;
   double start_time_ = 0;      // time of the start record, s
-  double cuke_ = 0;            // still-sea threshold of the start record, m (in-memory input)
+  double still_sea_threshold_m_ = 0;            // still-sea threshold of the start record, m (in-memory input)
   bool streaming_ = false;     // in-memory input
   bool found_start_ = false;   // in-memory input: a record reached the threshold
   double max_abs_eta(int rec) const;  // over all active sides

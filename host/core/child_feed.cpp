@@ -29,8 +29,8 @@ FeedInterpolation::FeedInterpolation(const std::vector<double>& x, const std::ve
 }
 
 ChildFeed::ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc,
-                     const Grid& parent, double cuke, double hmin)
-    : name_(name), parent_nx_(parent.nx), cuke_(cuke), hmin_(hmin), interp_(parent.x, parent.y, xc, yc) {}
+                     const Grid& parent, double still_sea_threshold_m, double min_flow_depth_m)
+    : name_(name), parent_nx_(parent.nx), still_sea_threshold_m_(still_sea_threshold_m), min_flow_depth_m_(min_flow_depth_m), interp_(parent.x, parent.y, xc, yc) {}
 
 bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
   if (arrived_) return true;
@@ -38,9 +38,9 @@ bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
   for (int k = interp_.k_first(); k <= interp_.k_last() && !arrived_; ++k) {
     for (int i = interp_.i_first(); i <= interp_.i_last(); ++i) {
       const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
-      if (!(dep[n] > hmin_)) continue;
+      if (!(dep[n] > min_flow_depth_m_)) continue;
       const double c = s.cel[n];
-      if (std::fabs(surface_elevation(c, dep[n])) > tenth * cuke_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > cuke_) {
+      if (std::fabs(surface_elevation(c, dep[n])) > tenth * still_sea_threshold_m_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > still_sea_threshold_m_) {
         arrived_ = true;
         break;
       }
@@ -51,7 +51,7 @@ bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
 
 void ChildFeed::value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const {
   const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
-  if (dep[n] > hmin_) {
+  if (dep[n] > min_flow_depth_m_) {
     const double c = s.cel[n];
     out[0] = w * s.xvel[n];
     out[1] = w * s.yvel[n];

@@ -89,7 +89,7 @@ class ChildFeed {
  public:
   // The child's lattice xc, yc must lie inside the parent's (nesting_problem, nesting.hpp, checks it).
   ChildFeed(const std::string& name, const std::vector<double>& xc, const std::vector<double>& yc, const Grid& parent,
-            double cuke, double hmin);
+            double still_sea_threshold_m, double min_flow_depth_m);
   const std::string& name() const { return name_; }
   bool arrived() const { return arrived_; }
   // Runs the arrival test if not yet arrived; returns true when the child gets a record now.
@@ -104,7 +104,7 @@ class ChildFeed {
   void value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const;
   std::string name_;
   int parent_nx_;  // the parent's nodes along x
-  double cuke_, hmin_;
+  double still_sea_threshold_m_, min_flow_depth_m_;
   FeedInterpolation interp_;
   bool arrived_ = false;
 };

@@ -86,13 +86,13 @@ void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::v
   read_lattice_by_id(f, x, y, nx, ny);
 }
 
-SweepGeometry make_geometry(const Grid& g, double dt, double ground, double crough) {
+SweepGeometry make_geometry(const Grid& g, double dt, double min_flow_depth_m, double manning_n_squared) {
   SweepGeometry s;
   s.nx = g.nx;
   s.ny = g.ny;
   s.dt = dt;
-  s.ground = ground;
-  s.crough = crough;
+  s.min_flow_depth_m = min_flow_depth_m;
+  s.manning_n_squared = manning_n_squared;
   const double pi = SCARP_PI, R = SCARP_EARTH_R;
   const double beta = (pi * R) / 180.0;
   if (g.nx > 2) {

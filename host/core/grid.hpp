@@ -31,7 +31,7 @@ Grid read_cliffs_grid(const std::string& path, bool spherical);
 void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::vector<double>& y);
 
 // The metric arrays of §3.2 (s1, s2, zeta) for the sweeps, with the run parameters.
-SweepGeometry make_geometry(const Grid& grid, double dt, double ground, double crough);
+SweepGeometry make_geometry(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared);
 
 // Area represented by node (i,j), m^2 (half-spacing box, with cos(lat) in spherical grids); for mass balance.
 std::vector<double> node_areas(const Grid& grid);

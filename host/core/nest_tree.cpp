@@ -46,9 +46,9 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
       if (!problem.empty()) throw Error("nest tree: " + problem);
       // The arrival test uses the parent's threshold and h_min, as a Cliffs parent run writing the child's feed
       // files does.
-      n.input = std::make_shared<BoundaryInput>(s.grid, s.cuke);
+      n.input = std::make_shared<BoundaryInput>(s.grid, s.still_sea_threshold_m);
       Feed f;
-      f.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, p.setup.cuke, p.setup.ground);
+      f.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, p.setup.still_sea_threshold_m, p.setup.min_flow_depth_m);
       f.child = static_cast<int>(g);
       BoundaryInput* input = n.input.get();
       f.record = [input](double t, const std::vector<double>& w, const std::vector<double>& e,
@@ -57,7 +57,7 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
     } else {
       n.input = s.file_input;
     }
-    n.solver = std::make_unique<Solver>(s.grid, s.dt, s.ground, s.crough, s.backend, s.backend_options);
+    n.solver = std::make_unique<Solver>(s.grid, s.dt, s.min_flow_depth_m, s.manning_n_squared, s.backend, s.backend_options);
     n.west.assign(3 * static_cast<size_t>(s.grid.ny), 0.0);
     n.east = n.west;
     n.south.assign(3 * static_cast<size_t>(s.grid.nx), 0.0);

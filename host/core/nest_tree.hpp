@@ -41,11 +41,11 @@ class NestTree {
     Grid grid;                        // coordinates and (final) depth
     int parent = -1;                  // index of the parent grid in the list, -1 for the root
     double dt = 0;                    // time step, s (> 0; a child's need not divide its parent's)
-    double ground = 0;                // h_min, m
-    double crough = 0;                // n^2
-    // Still-sea threshold, m: the start of this grid's boundary input, and (as Cliffs' parent `cuke`) the arrival
+    double min_flow_depth_m = 0;                // h_min, m
+    double manning_n_squared = 0;                // n^2
+    // Still-sea threshold, m: the start of this grid's boundary input, and (as Cliffs' parent `still_sea_threshold_m`) the arrival
     // test of its children's feeds.
-    double cuke = 0;
+    double still_sea_threshold_m = 0;
     std::string backend = "openmp";
     BackendOptions backend_options;
     // The initial state (dep included) at start time t: the root's at the run start, a child's when it starts.

@@ -8,11 +8,11 @@
 
 namespace scarp {
 
-Solver::Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend,
+Solver::Solver(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend,
                const BackendOptions& options)
-    : grid_(grid), geo_(make_geometry(grid, dt, ground, crough)), celmin_(geo_.celmin()),
+    : grid_(grid), geo_(make_geometry(grid, dt, min_flow_depth_m, manning_n_squared)), celmin_(geo_.celmin()),
       backend_(make_backend(backend, geo_, options)) {
-  if (!(ground > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(ground) + ")");
+  if (!(min_flow_depth_m > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(min_flow_depth_m) + ")");
   if (!(dt > 0)) throw Error("time step must be > 0 (got " + std::to_string(dt) + ")");
 }
 
@@ -38,15 +38,15 @@ void Solver::step(const SweepForcing& fx, const SweepForcing& fy) {
   ++steps_;
 }
 
-double celerity_of_depth(double depth, double ground) { return depth > ground ? std::sqrt(SCARP_G * depth) : 0.0; }
+double celerity_of_depth(double depth, double min_flow_depth_m) { return depth > min_flow_depth_m ? std::sqrt(SCARP_G * depth) : 0.0; }
 
 State make_state(const Grid& grid, const std::vector<double>& eta, const std::vector<double>& u,
-                 const std::vector<double>& v, double ground) {
+                 const std::vector<double>& v, double min_flow_depth_m) {
   State s;
   s.resize(grid.size());
   s.dep = grid.dep;
   for (size_t k = 0; k < grid.size(); ++k) {
-    s.cel[k] = celerity_of_depth(grid.dep[k] + eta[k], ground);
+    s.cel[k] = celerity_of_depth(grid.dep[k] + eta[k], min_flow_depth_m);
     s.xvel[k] = u[k];
     s.yvel[k] = v[k];
   }

@@ -12,8 +12,8 @@ namespace scarp {
 
 class Solver {
  public:
-  // dt: time step (s); ground: h_min (m, > 0); crough: friction coefficient n^2.
-  Solver(const Grid& grid, double dt, double ground, double crough, const std::string& backend = "openmp",
+  // dt: time step (s); min_flow_depth_m: h_min (m, > 0); manning_n_squared: friction coefficient n^2.
+  Solver(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend = "openmp",
          const BackendOptions& options = {});
 
   const Grid& grid() const { return grid_; }
@@ -40,13 +40,13 @@ class Solver {
   long steps_ = 0;
 };
 
-// The celerity of flow depth `depth` with the h_min rule of §4.2: sqrt(g depth) if depth > ground, else 0.
-double celerity_of_depth(double depth, double ground);
+// The celerity of flow depth `depth` with the h_min rule of §4.2: sqrt(g depth) if depth > min_flow_depth_m, else 0.
+double celerity_of_depth(double depth, double min_flow_depth_m);
 
 // A state from surface elevation eta (m) and velocities (m/s) on the grid's depth, all nx*ny arrays (§4.2
 // step 5). hmax = velmax = 0.
 State make_state(const Grid& grid, const std::vector<double>& eta, const std::vector<double>& u,
-                 const std::vector<double>& v, double ground);
+                 const std::vector<double>& v, double min_flow_depth_m);
 
 // Surface elevation eta = c*c/g - dep over still-water depth dep at celerity c (docs/scheme.md §1.3), meaningful
 // where wet; at the running maximum of c it is the maximum elevation (§8). The one copy of the formula in host/.

@@ -1,18 +1,10 @@
-// case_setup.hpp — (header-only) the start-up and time-step pieces that both run modes share, so that `scarp cliffs` (Cliffs'
-// files) and `scarp run` (a TOML case) compute the same numbers from the same inputs (docs/scheme.md §15):
-//   walls (§3.3), checks of the depth and of the time step, and the initial state (§4.2). The time loop is the
-//   engine's (nesting.hpp).
+// start_up.hpp — the start-up pieces both run modes share, so that `scarp cliffs` (Cliffs' files) and `scarp run`
+// (a TOML case) compute the same numbers from the same inputs (docs/scheme.md §15): walls (§3.3), checks of the
+// depth and of the time step, and the initial state (§4.2). The time loop is the engine's (nest_tree.hpp).
 #pragma once
 
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <ctime>
 #include <string>
-#include <utility>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "../../backends/backend.hpp"
 #include "interpolation.hpp"
@@ -22,14 +14,6 @@
 #include "solver.hpp"
 
 namespace scarp {
-
-// ---- Run bookkeeping ----------------------------------------------------------------------------------
-// The local date and time "YYYY-MM-DD hh:mm:ss" (logs, history attributes).
-std::string local_time_text();
-// Cliffs' split of an argument at its last '/': (directory including the '/', or "", and the rest).
-std::pair<std::string, std::string> split_at_last_slash(const std::string& s);
-// (min, max) of the values, (0, 0) if there are none (spacing and depth ranges of the logs).
-std::pair<double, double> value_range(const std::vector<double>& values);
 
 // ---- Start-up -----------------------------------------------------------------------------------------
 // §3.3 (Cliffs' itopo = 0): every node with dep <= wall_depth becomes dep = -999 m, land that never floods.
@@ -62,8 +46,8 @@ struct InitialFields {
 InitialFields cliffs_initial_fields(const InitialConditions& ic, bool bottom_deformation);
 
 // §4.2 in its order: cel = dep; xvel += I[u]; yvel += I[v]; then dep += I[-eta0] (bottom deformation, changes
-// grid.dep) or cel += I[eta0]; cel = celerity(cel). hmax = velmax = 0. `ground` is h_min, m.
-State initial_state(Grid& grid, const InitialFields& fields, double ground);
+// grid.dep) or cel += I[eta0]; cel = celerity(cel). hmax = velmax = 0. `min_flow_depth_m` is h_min, m.
+State initial_state(Grid& grid, const InitialFields& fields, double min_flow_depth_m);
 
 // The largest Courant number (|u| + c) dt / dx over the wet nodes (c > celmin) and the sweep directions of the
 // grid, with dx the shorter of the node's two spacings in that direction.
@@ -77,120 +61,5 @@ CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geometry
 // Throws Error("<where_dt> <dt> s gives Courant number ... > 1 at wet node (i, j) ...") when the number is > 1.
 // `where_dt` names the time-step field, e.g. "params.txt: 'time step'".
 void require_courant_at_most_one(const CourantNumber& courant, const Grid& grid, double dt, const std::string& where_dt);
-
-// ---- Definitions (header-only: both modes include this file) ---------------------------------------------
-
-inline std::string local_time_text() {
-  std::time_t t = std::time(nullptr);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&t));
-  return buf;
-}
-
-inline std::pair<std::string, std::string> split_at_last_slash(const std::string& s) {
-  const size_t k = s.find_last_of('/');
-  if (k == std::string::npos) return {"", s};
-  return {s.substr(0, k + 1), s.substr(k + 1)};
-}
-
-inline std::pair<double, double> value_range(const std::vector<double>& values) {
-  if (values.empty()) return {0, 0};
-  const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-  return {*lo, *hi};
-}
-
-inline void apply_walls(Grid& grid, double wall_depth) {
-  for (double& d : grid.dep)
-    if (d <= wall_depth) d = -999.0;
-}
-
-inline std::vector<double> declared_fill_values(const NcFile& file, int varid) {
-  std::vector<double> fills;
-  for (const char* att : {"_FillValue", "missing_value"})
-    for (double v : file.att_numbers(varid, att)) fills.push_back(v);
-  return fills;
-}
-
-inline void reject_fill_values_in_depth(const Grid& grid, const std::string& variable, const std::vector<double>& fills) {
-  constexpr double kFillMagnitude = 1e30;  // no real depth or height comes near this
-  for (size_t k = 0; k < grid.dep.size(); ++k) {
-    const double d = grid.dep[k];
-    const bool declared = std::find(fills.begin(), fills.end(), d) != fills.end() ||
-                          std::find(fills.begin(), fills.end(), -d) != fills.end();  // depth may be negated
-    if (declared || std::fabs(d) >= kFillMagnitude)
-      throw Error(fmt::format("{}: depth variable '{}' has a fill value ({:g}) at node ({}, {}): every node needs a "
-                              "depth",
-                              grid.path, variable, d, k % static_cast<size_t>(grid.nx) + 1,
-                              k / static_cast<size_t>(grid.nx) + 1));
-  }
-}
-
-inline InitialFields cliffs_initial_fields(const InitialConditions& ic, bool bottom_deformation) {
-  InitialFields f;
-  if (ic.h) f.eta = {&ic, &ic.h->values};
-  if (ic.u) f.u = {&ic, &ic.u->values};
-  if (ic.v) f.v = {&ic, &ic.v->values};
-  f.bottom_deformation = bottom_deformation;
-  return f;
-}
-
-inline State initial_state(Grid& grid, const InitialFields& f, double ground) {
-  State s;
-  s.resize(grid.size());
-  s.cel = grid.dep;
-  if (f.u.present()) add_interpolated(*f.u.lattice, *f.u.values, grid, s.xvel);
-  if (f.v.present()) add_interpolated(*f.v.lattice, *f.v.values, grid, s.yvel);
-  if (f.eta.present()) {
-    if (f.bottom_deformation)
-      add_interpolated(*f.eta.lattice, *f.eta.values, grid, grid.dep, -1.0);  // dep + I[-eta0]
-    else
-      add_interpolated(*f.eta.lattice, *f.eta.values, grid, s.cel);  // cel + I[eta0]
-  }
-  for (double& c : s.cel) c = celerity_of_depth(c, ground);
-  s.dep = grid.dep;
-  return s;
-}
-
-inline CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geo, const State& s, double celmin) {
-  CourantNumber worst;
-  // Shorter spacing on either side of index k of a line of n nodes; spacing(m) = distance from node m to m+1.
-  auto shortest = [](int k, int n, auto spacing) {
-    double dx = INFINITY;
-    if (k > 0) dx = std::min(dx, spacing(k - 1));
-    if (k < n - 1) dx = std::min(dx, spacing(k));
-    return dx;
-  };
-  for (int j = 0; j < grid.ny; ++j) {
-    for (int i = 0; i < grid.nx; ++i) {
-      const size_t k = grid.at(i, j);
-      if (!(s.cel[k] > celmin)) continue;
-      double courant = 0;
-      if (geo.xrun()) {
-        const double dx = shortest(i, grid.nx, [&](int m) { return geo.s1[static_cast<size_t>(j) * (grid.nx - 1) + m]; });
-        courant = std::max(courant, (std::fabs(s.xvel[k]) + s.cel[k]) * geo.dt / dx);
-      }
-      if (geo.yrun()) {
-        const double dy = shortest(j, grid.ny, [&](int m) { return geo.s2[static_cast<size_t>(m)]; });
-        courant = std::max(courant, (std::fabs(s.yvel[k]) + s.cel[k]) * geo.dt / dy);
-      }
-      if (courant > worst.value) {
-        worst.value = courant;
-        worst.i = i;
-        worst.j = j;
-        worst.stable_dt = geo.dt / courant;
-      }
-    }
-  }
-  return worst;
-}
-
-inline void require_courant_at_most_one(const CourantNumber& c, const Grid& grid, double dt, const std::string& where_dt) {
-  if (!(c.value > 1.0)) return;
-  const size_t k = grid.at(c.i, c.j);
-  throw Error(fmt::format("{} {:g} s gives Courant number {:.3g} > 1 at wet node ({}, {}) (x = {:g}, y = {:g}, depth "
-                          "{:g} m) of {}: the scheme is unstable there; use a time step <= {:.3g} s",
-                          where_dt, dt, c.value, c.i + 1, c.j + 1, grid.x[static_cast<size_t>(c.i)],
-                          grid.y[static_cast<size_t>(c.j)], grid.dep[k], grid.path, c.stable_dt));
-}
 
 }  // namespace scarp

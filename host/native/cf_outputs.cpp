@@ -23,7 +23,7 @@ NcFile create_cf_file(const std::string& path, const CfContext& cf, const std::s
                                      " (the Cliffs tsunami model: VTCS-2 on Riemann invariants, moving shoreline)");
   f.put_att(NC_GLOBAL, "history", cf.history);
   f.put_att(NC_GLOBAL, "scarp_case_file", cf.case_file);
-  f.put_att(NC_GLOBAL, "references", "E. Tolkova (2014), Cliffs; scarp numerics.md");
+  f.put_att(NC_GLOBAL, "references", "E. Tolkova (2014), Cliffs; scarp docs/scheme.md");
   f.put_att(NC_GLOBAL, "comment", "NaN (the _FillValue) marks dry nodes, or nodes never wet in the maxima");
   return f;
 }

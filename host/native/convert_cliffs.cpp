@@ -77,12 +77,8 @@ struct ConvertedGrid {
 
 fs::path same_file_key(const std::string& path) { return fs::weakly_canonical(fs::absolute(path)); }
 
-// The nest of a Cliffs run: the root's parameter file and those of its nested grids (any order, any depth), each
-// nested grid attached to the parameter file whose list of enclosed grids names its grid file. Errors: a nested
-// grid's file that no parameter file lists, or that two list; a listed grid without a parameter file; two grids
-// of one name; a nested grid whose deformation flag differs from the root's (a case has one [initial]).
-std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector<std::string>& child_files) {
-  std::vector<ConvertedGrid> grids{{root, root.master_stem(), -1, ""}};
+// The --child parameter files as grids without a parent yet; a file given twice, or the root's, is an error.
+std::vector<ConvertedGrid> read_children(const CliffsParams& root, const std::vector<std::string>& child_files) {
   std::vector<ConvertedGrid> pending;
   for (const auto& f : child_files) {
     CliffsParams c = read_cliffs_params(f);
@@ -93,14 +89,20 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
       throw Error(f + ": given with --child, but it is the root's parameter file (the last argument)");
     pending.push_back({c, c.master_stem(), -1, ""});
   }
-  // Which parameter file lists which grid file: (listing grid's index in `all`, the listed file).
-  auto listed_by = [](const CliffsParams& p) {
-    std::vector<fs::path> files;
-    for (const auto& line : p.children) files.push_back(same_file_key(p.indir + line));
-    return files;
-  };
-  std::vector<CliffsParams> all{root};
-  for (const auto& g : pending) all.push_back(g.params);
+  return pending;
+}
+
+// The grid files a parameter file lists as its nested grids.
+std::vector<fs::path> listed_by(const CliffsParams& p) {
+  std::vector<fs::path> files;
+  for (const auto& line : p.children) files.push_back(same_file_key(p.indir + line));
+  return files;
+}
+
+// Sets pending[k].parent to the index in `all` (0 = the root, k + 1 = pending[k]) of the one parameter file that
+// lists pending[k]'s grid; checks that every listed grid has its parameter file.
+void link_parents(const std::vector<CliffsParams>& all, std::vector<ConvertedGrid>& pending) {
+  const CliffsParams& root = all[0];
   for (size_t k = 0; k < pending.size(); ++k) {
     const CliffsParams& c = pending[k].params;
     const fs::path mine = same_file_key(c.indir + c.master_grid);
@@ -122,7 +124,7 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
       throw Error(c.file + ": deformation flag " + std::to_string(c.quake) + " differs from the root's (" +
                   std::to_string(root.quake) + " in " + root.file +
                   "): the case applies one [initial] deformation to every grid");
-    pending[k].parent = parent;  // an index into `all` for now
+    pending[k].parent = parent;
   }
   for (size_t q = 0; q < all.size(); ++q)
     for (size_t l = 0; l < all[q].children.size(); ++l) {
@@ -134,8 +136,12 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
         throw Error(all[q].file + ": nested grid " + all[q].children[l] +
                     " has no parameter file: give it with --child PARAMFILE (a case computes every grid it lists)");
     }
-  // Tree order: the root, then every grid after its parent. `all` index 0 is the root, k + 1 is pending[k].
-  std::vector<int> position(all.size(), -1);
+}
+
+// Tree order: the root, then every grid after its parent (parents as indices into the result); grid names unique.
+std::vector<ConvertedGrid> tree_order(const CliffsParams& root, const std::vector<ConvertedGrid>& pending) {
+  std::vector<ConvertedGrid> grids{{root, root.master_stem(), -1, ""}};
+  std::vector<int> position(pending.size() + 1, -1);  // index in `grids` of all[q] (0 = root, k + 1 = pending[k])
   position[0] = 0;
   for (bool progress = true; progress;) {
     progress = false;
@@ -156,6 +162,19 @@ std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector
       if (grids[a].name == grids[b].name)
         throw Error(grids[b].params.file + ": grid name \"" + grids[b].name + "\" (its file's stem) is also the name of " +
                     grids[a].params.file + "'s grid");
+  return grids;
+}
+
+// The nest of a Cliffs run: the root's parameter file and those of its nested grids (any order, any depth), each
+// nested grid attached to the parameter file whose list of enclosed grids names its grid file. Errors: a nested
+// grid's file that no parameter file lists, or that two list; a listed grid without a parameter file; two grids
+// of one name; a nested grid whose deformation flag differs from the root's (a case has one [initial]).
+std::vector<ConvertedGrid> read_nest(const CliffsParams& root, const std::vector<std::string>& child_files) {
+  std::vector<ConvertedGrid> pending = read_children(root, child_files);
+  std::vector<CliffsParams> all{root};
+  for (const auto& g : pending) all.push_back(g.params);
+  link_parents(all, pending);
+  std::vector<ConvertedGrid> grids = tree_order(root, pending);
   // What a nested grid's table says differs from Cliffs' run. Its time step is Cliffs' own: as in Cliffs, it need
   // not divide its parent's (docs/scheme.md §15).
   for (size_t k = 1; k < grids.size(); ++k) {
@@ -190,9 +209,9 @@ std::string grid_table(const ConvertedGrid& g, const std::vector<ConvertedGrid>&
   if (f.nvars() > 3) t += "zeta_variable = " + quoted(f.var_name(f.nvars() - 1)) + "\n";
   if (P.itopo == 0) t += fmt::format("walls_at_depth_m = {}\n", P.dwall);
   if (g.parent >= 0) {
-    if (P.ground != root.ground) t += fmt::format("min_flow_depth_m = {}\n", P.ground);
-    if (P.crough != root.crough) t += fmt::format("manning_n_squared = {}\n", P.crough);
-    if (P.cuke != root.cuke) t += fmt::format("still_sea_threshold_m = {}\n", P.cuke);
+    if (P.min_flow_depth_m != root.min_flow_depth_m) t += fmt::format("min_flow_depth_m = {}\n", P.min_flow_depth_m);
+    if (P.manning_n_squared != root.manning_n_squared) t += fmt::format("manning_n_squared = {}\n", P.manning_n_squared);
+    if (P.still_sea_threshold_m != root.still_sea_threshold_m) t += fmt::format("still_sea_threshold_m = {}\n", P.still_sea_threshold_m);
   }
   return t + "\n";
 }
@@ -241,8 +260,8 @@ std::string head_text(const std::vector<std::string>& a, const ConvertArgs& r, c
   t += "# Every key is described in docs/case-file.md; paths are relative to this file.\n";
   t += "title = " + quoted(r.notes.empty() ? r.casetitle : r.casetitle + ": " + r.notes) + "\n\n";
   t += fmt::format("[run]\nsteps = {}\n\n", P.steps_total);
-  t += fmt::format("[physics]\nmin_flow_depth_m = {}\nmanning_n_squared = {}\nstill_sea_threshold_m = {}\n\n", P.ground,
-                   P.crough, P.cuke);
+  t += fmt::format("[physics]\nmin_flow_depth_m = {}\nmanning_n_squared = {}\nstill_sea_threshold_m = {}\n\n", P.min_flow_depth_m,
+                   P.manning_n_squared, P.still_sea_threshold_m);
   return t;
 }
 

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "../../kernels/portable.h"
+#include "../core/run_log.hpp"
 #include "../core/start_up.hpp"
 #include "../core/pass_dump.hpp"
 #include "../core/nest_tree.hpp"
@@ -298,9 +299,9 @@ std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
     s.grid = g.grid;
     s.parent = spec.parent_index;
     s.dt = spec.time_step_s;
-    s.ground = spec.physics.min_flow_depth_m;
-    s.crough = spec.physics.manning_n_squared;
-    s.cuke = spec.physics.still_sea_threshold_m;
+    s.min_flow_depth_m = spec.physics.min_flow_depth_m;
+    s.manning_n_squared = spec.physics.manning_n_squared;
+    s.still_sea_threshold_m = spec.physics.still_sea_threshold_m;
     s.backend = opt.backend;
     s.backend_options = opt.backend_options;
     s.initial_state = [&g](double) { return std::move(g.initial); };

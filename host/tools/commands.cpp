@@ -7,7 +7,7 @@
 
 #include "../cli.hpp"
 #include "sea_boundary.hpp"
-#include "smooth_depth.hpp"
+#include "smooth_depth_tool.hpp"
 
 namespace scarp {
 

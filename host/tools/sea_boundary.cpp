@@ -99,7 +99,8 @@ std::string sea_companion_file(const std::string& h_file, char component) {
   return name;
 }
 
-SeaBoundaryResult run_boundary_from_sea(const SeaBoundaryOptions& o) {
+// The options' own checks: units, threshold, and an output directory that exists.
+void check_options(const SeaBoundaryOptions& o) {
   if (o.units != "m" && o.units != "cm")
     throw Error("boundary-from-sea: --units must be m or cm, not '" + o.units + "'");
   if (!(o.threshold >= 0) || !std::isfinite(o.threshold))
@@ -111,6 +112,36 @@ SeaBoundaryResult run_boundary_from_sea(const SeaBoundaryOptions& o) {
   std::error_code ec;
   if (!outdir.empty() && !fs::is_directory(outdir, ec))
     throw Error("boundary-from-sea: output directory '" + outdir + "' does not exist");
+}
+
+// The source block (i0, ni) x (k0, nk) of h.xs x h.ys that the interpolation onto the target's sides reads.
+struct SourceBlock {
+  int i0, ni, k0, nk;
+};
+
+// The first record whose block has max |h| > threshold (strict, in the data set's units); an error if none, or if
+// fewer than 2 records are left from it.
+int first_record_above(const SeaStateFile& h, const SourceBlock& b, double threshold) {
+  const int nt = static_cast<int>(h.ts.size());
+  int first = -1;
+  for (int r = 0; r < nt && first < 0; ++r)
+    for (float a : h.block(r, b.i0, b.ni, b.k0, b.nk))
+      if (std::fabs(static_cast<double>(a)) > threshold) {
+        first = r;
+        break;
+      }
+  if (first < 0)
+    throw Error(fmt::format("{}: |h| never exceeds the threshold {} around the target grid (records 1..{})", h.file.path(),
+                            threshold, nt));
+  if (nt - first < 2)
+    throw Error(fmt::format("{}: |h| first exceeds the threshold {} at the last record ({}); a boundary input needs "
+                            "at least 2 records",
+                            h.file.path(), threshold, nt));
+  return first;
+}
+
+SeaBoundaryResult run_boundary_from_sea(const SeaBoundaryOptions& o) {
+  check_options(o);
 
   // Inputs: the target lattice (by ID) and the three sea-state files on one lattice.
   std::vector<double> xc, yc;
@@ -135,22 +166,7 @@ SeaBoundaryResult run_boundary_from_sea(const SeaBoundaryOptions& o) {
   const int i0 = interp.i_first(), ni = interp.i_last() - i0 + 1;
   const int k0 = interp.k_first(), nk = interp.k_last() - k0 + 1;
   const int nt = static_cast<int>(h.ts.size());
-
-  // First record whose block has max |h| > threshold (strict), in the data set's units.
-  int first = -1;
-  for (int r = 0; r < nt && first < 0; ++r)
-    for (float a : h.block(r, i0, ni, k0, nk))
-      if (std::fabs(static_cast<double>(a)) > o.threshold) {
-        first = r;
-        break;
-      }
-  if (first < 0)
-    throw Error(fmt::format("{}: |h| never exceeds the threshold {} around the target grid (records 1..{})", o.h_file,
-                            o.threshold, nt));
-  if (nt - first < 2)
-    throw Error(fmt::format("{}: |h| first exceeds the threshold {} at the last record ({}); a boundary input needs "
-                            "at least 2 records",
-                            o.h_file, o.threshold, nt));
+  const int first = first_record_above(h, SourceBlock{i0, ni, k0, nk}, o.threshold);
   result.first_record = first;
   result.records = nt - first;
 

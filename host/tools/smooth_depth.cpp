@@ -1,168 +1,97 @@
-// smooth_depth.cpp — the depth_ssl file tool: read, smooth, write a copy with only the depth changed.
+// smooth_depth.cpp — depth_ssl's open-water and coastline passes (docs/scheme.md §11.1).
 #include "smooth_depth.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <system_error>
-#include <vector>
-
-#include <fmt/format.h>
-
-#include "../../backends/error.hpp"
-#include "../core/grid.hpp"
-#include "../core/netcdf.hpp"
+#include <cstddef>
 
 namespace scarp {
 
-namespace fs = std::filesystem;
-
 namespace {
 
-constexpr int kDepthVar = 2;  // variable 3 (C id 2) of a Cliffs grid is the depth
+// One grid line: nodes start, start + stride, ..., (length nodes) of the depth array.
+struct Line {
+  double* depth;  // first node of the line
+  size_t stride;  // distance between consecutive nodes of the line, in array elements
+  int length;     // nodes in the line
+  double& operator[](int k) const { return depth[static_cast<size_t>(k) * stride]; }
+};
 
-// The input's depth by ID, checked as scarp cliffs checks a master grid (host/grid.cpp): (y, x), float or double,
-// finite. Index j*nx + i, m.
-std::vector<double> read_depth(const NcFile& f, int nx) {
-  if (f.nvars() < 3) throw Error(f.path() + ": no depth variable (variable 3)");
-  auto dims = f.var_dims(kDepthVar);
-  if (dims.size() != 2 || dims[0] != 1 || dims[1] != 0)
-    throw Error(f.path() + ": depth variable '" + f.var_name(kDepthVar) + "' must be stored as (" + f.dim_name(1) +
-                ", " + f.dim_name(0) + ")");
-  const nc_type t = f.var_type(kDepthVar);
-  if (t != NC_FLOAT && t != NC_DOUBLE)
-    throw Error(f.path() + ": variable 3 ('" + f.var_name(kDepthVar) + "', depth) must be float or double");
-  std::vector<double> depth = f.read_double(kDepthVar);  // float values widen exactly
-  for (size_t k = 0; k < depth.size(); ++k)
-    if (!std::isfinite(depth[k]))
-      throw Error(f.path() + ": depth variable '" + f.var_name(kDepthVar) + "' has a non-finite value at node (" +
-                  std::to_string(k % static_cast<size_t>(nx) + 1) + ", " + std::to_string(k / static_cast<size_t>(nx) + 1) +
-                  ")");
-  return depth;
-}
+// Scratch arrays of one line, reused from line to line.
+struct LineScratch {
+  std::vector<double> q;   // sqrt(depth) on wet nodes, m^(1/2); 0 on land (never used there)
+  std::vector<char> wet;   // 1 where depth >= depmin
+  void fit(int length) {
+    q.resize(static_cast<size_t>(length));
+    wet.resize(static_cast<size_t>(length));
+  }
+};
 
-std::vector<size_t> var_shape(const NcFile& f, int var) {
-  std::vector<size_t> shape;
-  for (int d : f.var_dims(var)) shape.push_back(f.dim_len(d));
-  return shape;
-}
-
-// Writes `out` as a copy of `in` (dimensions, global and variable attributes, every variable with its type and
-// values) except for the depth variable, whose values are `depth` (converted to its type by netCDF: rounded to
-// nearest when float).
-void write_copy(const NcFile& in, NcFile& out, const std::vector<double>& depth) {
-  int nunlim = 0;
-  in.check(nc_inq_unlimdims(in.id(), &nunlim, nullptr), "cannot read the unlimited dimensions");
-  std::vector<int> unlimited(static_cast<size_t>(nunlim));
-  if (nunlim > 0) in.check(nc_inq_unlimdims(in.id(), &nunlim, unlimited.data()), "cannot read the unlimited dimensions");
-
-  auto copy_atts = [&](int in_var, int out_var) {
-    int natts = 0;
-    in.check(nc_inq_varnatts(in.id(), in_var, &natts), "cannot count attributes");
-    for (int a = 0; a < natts; ++a) {
-      char name[NC_MAX_NAME + 1] = {0};
-      in.check(nc_inq_attname(in.id(), in_var, a, name), "cannot read an attribute name");
-      out.check(nc_copy_att(in.id(), in_var, name, out.id(), out_var), std::string("cannot copy attribute '") + name + "'");
+// Open water, one line (§11.1 step 1). Returns the number of nodes whose value changed.
+long open_water_line(const Line& line, double alpha, double depmin, LineScratch& s) {
+  s.fit(line.length);
+  for (int k = 0; k < line.length; ++k) {
+    s.wet[k] = !(line[k] < depmin);
+    s.q[k] = s.wet[k] ? std::sqrt(line[k]) : 0.0;
+  }
+  long adjusted = 0;
+  for (int k = 1; k + 1 < line.length; ++k) {
+    if (!(s.wet[k - 1] && s.wet[k] && s.wet[k + 1])) continue;
+    if (s.q[k + 1] / s.q[k] > alpha || s.q[k - 1] / s.q[k] > alpha) {
+      s.q[k] = (s.q[k - 1] + s.q[k + 1]) / 2.0;  // uses the updated q[k-1] (Gauss-Seidel)
+      const double smoothed = s.q[k] * s.q[k];
+      adjusted += smoothed != line[k];  // a re-adjustment to the same value is not a change
+      line[k] = smoothed;
     }
-  };
-  for (int d = 0; d < in.ndims(); ++d) {
-    bool is_unlimited = false;
-    for (int u : unlimited) is_unlimited = is_unlimited || u == d;
-    out.def_dim(in.dim_name(d), is_unlimited ? 0 : in.dim_len(d));
   }
-  copy_atts(NC_GLOBAL, NC_GLOBAL);
-  for (int v = 0; v < in.nvars(); ++v) {
-    const nc_type t = in.var_type(v);
-    if (t == NC_STRING || t >= NC_FIRSTUSERTYPEID)
-      throw Error(in.path() + ": variable '" + in.var_name(v) + "' has a string or user-defined type, which cannot be copied");
-    out.def_var(in.var_name(v), t, in.var_dims(v));
-    copy_atts(v, v);
-  }
-  out.enddef();
-  for (int v = 0; v < in.nvars(); ++v) {
-    const std::vector<size_t> shape = var_shape(in, v), start(shape.size(), 0);
-    if (v == kDepthVar) {
-      out.write_double(v, start, shape, depth.data());
-      continue;
+  return adjusted;
+}
+
+// Coastline, one line (§11.1 step 2). Returns the number of nodes whose value changed.
+long coastline_line(const Line& line, double alpha_squared, double depmin, LineScratch& s) {
+  s.fit(line.length);
+  for (int k = 0; k < line.length; ++k) s.wet[k] = !(line[k] < depmin);  // fixed for the whole line
+  long adjusted = 0;
+  for (int k = 1; k + 1 < line.length; ++k) {
+    if (!s.wet[k] || s.wet[k - 1] == s.wet[k + 1]) continue;  // needs exactly one dry neighbour
+    const double D = s.wet[k - 1] ? line[k - 1] : line[k + 1];  // depth of the wet neighbour (current value)
+    if (D / line[k] > alpha_squared) {
+      const double limited = D / alpha_squared;
+      adjusted += limited != line[k];  // D/(D/alpha^2) can exceed alpha^2 by rounding: not a change
+      line[k] = limited;
     }
-    size_t bytes = 0;
-    in.check(nc_inq_type(in.id(), in.var_type(v), nullptr, &bytes), "cannot read the size of a type");
-    for (size_t n : shape) bytes *= n;
-    if (bytes == 0) continue;
-    std::vector<unsigned char> raw(bytes);  // the values in the variable's own type, bit for bit
-    in.check(nc_get_vara(in.id(), v, start.data(), shape.data(), raw.data()), "cannot read variable '" + in.var_name(v) + "'");
-    out.check(nc_put_vara(out.id(), v, start.data(), shape.data(), raw.data()), "cannot write variable '" + in.var_name(v) + "'");
   }
-}
-
-bool is_netcdf4(const NcFile& f) {
-  int format = 0;
-  f.check(nc_inq_format(f.id(), &format), "cannot read the file format");
-  return format == NC_FORMAT_NETCDF4 || format == NC_FORMAT_NETCDF4_CLASSIC;
-}
-
-// <stem>_ssl.nc, stem = the file name without its directory and a trailing ".nc".
-std::string default_output_name(const std::string& input) {
-  std::string base = fs::path(input).filename().string();
-  if (base.size() > 3 && base.compare(base.size() - 3, 3, ".nc") == 0) base.resize(base.size() - 3);
-  return base + "_ssl.nc";
+  return adjusted;
 }
 
 }  // namespace
 
-SmoothDepthResult run_smooth_depth(const SmoothDepthOptions& o) {
-  const SmoothingOptions& s = o.smoothing;
-  if (!(s.ratio >= kSmoothingRatioMin && s.ratio <= kSmoothingRatioMax))
-    throw Error(fmt::format("smooth-depth: --ratio {} is outside the range [{}, {}] that depth_ssl allows", s.ratio,
-                            kSmoothingRatioMin, kSmoothingRatioMax));
-  if (!(s.min_depth > 0) || !std::isfinite(s.min_depth))
-    throw Error(fmt::format("smooth-depth: --min-depth {} must be a positive depth in metres", s.min_depth));
-  std::error_code ec;
-  if (!fs::is_directory(o.outdir, ec))
-    throw Error("smooth-depth: output directory '" + o.outdir + "' does not exist");
-  const std::string name = o.name.empty() ? default_output_name(o.input) : o.name;
-  const std::string output = (fs::path(o.outdir) / name).string();
-
-  // Input, checked like a scarp cliffs master grid.
-  std::vector<double> x, y;
-  read_cliffs_lattice(o.input, x, y);
-  NcFile in(o.input, NcFile::Mode::read);
-  const int nx = static_cast<int>(x.size()), ny = static_cast<int>(y.size());
-  const std::vector<double> original = read_depth(in, nx);
-  if (fs::exists(output, ec) && fs::equivalent(output, o.input, ec))
-    throw Error("smooth-depth: the output " + output + " would overwrite the input; choose another --name or OUTDIR");
-
-  if (!o.quiet)
-    fmt::print("smooth-depth: {} ({} x {} nodes), alpha {}, depmin {} m\n", o.input, nx, ny, s.ratio, s.min_depth);
-  SmoothDepthResult result;
-  result.output = output;
-  std::vector<double> depth = original;
-  result.report = smooth_depth(depth, nx, ny, s, [&](SmoothingStage stage, const SmoothingPass& p) {
-    if (o.quiet) return;
-    fmt::print("  {} pass {:2d}: {} adjustments ({} along columns, {} along rows)\n",
-               stage == SmoothingStage::open_water ? "open water" : "coastline ", p.number, p.adjustments(),
-               p.column_adjustments, p.row_adjustments);
-    std::fflush(stdout);
-  });
-  for (size_t k = 0; k < depth.size(); ++k) result.nodes_changed += depth[k] != original[k];
-  auto warn = [&](const char* stage, const std::vector<SmoothingPass>& passes) {
-    std::fprintf(stderr, "scarp: warning: %s smoothing did not converge in %d passes (the last one made %ld adjustments)\n",
-                 stage, s.max_passes, passes.back().adjustments());
+SmoothingReport smooth_depth(std::vector<double>& depth, int nx, int ny, const SmoothingOptions& o,
+                             const std::function<void(SmoothingStage, const SmoothingPass&)>& on_pass) {
+  const double alpha_squared = o.ratio * o.ratio;
+  LineScratch scratch;
+  // One pass of a stage: every column (stride nx, ny nodes), then every row (stride 1, nx nodes).
+  auto pass = [&](int number, auto&& line_rule) {
+    SmoothingPass p;
+    p.number = number;
+    for (int i = 0; i < nx; ++i)
+      p.column_adjustments += line_rule(Line{depth.data() + i, static_cast<size_t>(nx), ny});
+    for (int j = 0; j < ny; ++j)
+      p.row_adjustments += line_rule(Line{depth.data() + static_cast<size_t>(j) * nx, 1, nx});
+    return p;
   };
-  if (!result.report.open_water_converged()) warn("open-water", result.report.open_water);
-  if (!result.report.coastline_converged()) warn("coastline", result.report.coastline);
-
-  // Output: a copy of the input with the new depth; removed again if anything fails.
-  try {
-    NcFile out(output, is_netcdf4(in) ? NcFile::Mode::create_netcdf4 : NcFile::Mode::create_classic);
-    write_copy(in, out, depth);
-    out.close();
-  } catch (...) {
-    std::remove(output.c_str());
-    throw;
-  }
-  if (!o.quiet) fmt::print("smooth-depth: {} nodes changed, wrote {}\n", result.nodes_changed, output);
-  return result;
+  auto stage = [&](SmoothingStage which, std::vector<SmoothingPass>& passes, auto&& line_rule) {
+    for (int n = 1; n <= o.max_passes; ++n) {
+      passes.push_back(pass(n, line_rule));
+      if (on_pass) on_pass(which, passes.back());
+      if (passes.back().adjustments() == 0) break;
+    }
+  };
+  SmoothingReport report;
+  stage(SmoothingStage::open_water, report.open_water,
+        [&](const Line& line) { return open_water_line(line, o.ratio, o.min_depth, scratch); });
+  stage(SmoothingStage::coastline, report.coastline,
+        [&](const Line& line) { return coastline_line(line, alpha_squared, o.min_depth, scratch); });
+  return report;
 }
 
 }  // namespace scarp

@@ -16,10 +16,10 @@ __kernel void scarp_cl_line_flag(__global const scarp_real* cel, __global uchar*
 __kernel void scarp_cl_front(__global const scarp_real* cel, __global const scarp_real* un, __global const scarp_real* ut,
                              __global const scarp_real* dep, __global scarp_real* fc, __global scarp_real* fu,
                              __global scarp_real* fv, __global uchar* flg, __global const uchar* line_wet,
-                             SCARP_CL_LINE_ARGS, scarp_real dt, scarp_real celmin, scarp_real ground, scarp_real crough) {
+                             SCARP_CL_LINE_ARGS, scarp_real dt, scarp_real celmin, scarp_real min_flow_depth_m, scarp_real manning_n_squared) {
   int l = (int)get_global_id(0), k = (int)get_global_id(1);
   if (l >= nlines || k >= n || !line_wet[l]) return;
-  scarp_sweep_params sp = {dt, celmin, ground, crough};
+  scarp_sweep_params sp = {dt, celmin, min_flow_depth_m, manning_n_squared};
   scarp_line L = scarp_grid_line(first_line + l, line_step, stride, ds_line_step, n);
   scarp_front_node(cel, un, ut, dep, fc, fu, fv, flg, L, sp, k);
 }
@@ -28,10 +28,10 @@ __kernel void scarp_cl_update(__global const scarp_real* fc, __global const scar
                               __global const uchar* flg, __global const scarp_real* dep, __global const scarp_real* ds,
                               __global const scarp_real* curv, __global scarp_real* cel, __global scarp_real* un,
                               __global scarp_real* ut, __global const uchar* line_wet, SCARP_CL_LINE_ARGS,
-                              scarp_real dt, scarp_real celmin, scarp_real ground, scarp_real crough) {
+                              scarp_real dt, scarp_real celmin, scarp_real min_flow_depth_m, scarp_real manning_n_squared) {
   int l = (int)get_global_id(0), k = (int)get_global_id(1);
   if (l >= nlines || k >= n || !line_wet[l]) return;
-  scarp_sweep_params sp = {dt, celmin, ground, crough};
+  scarp_sweep_params sp = {dt, celmin, min_flow_depth_m, manning_n_squared};
   scarp_line L = scarp_grid_line(first_line + l, line_step, stride, ds_line_step, n);
   scarp_update_node(fc, fu, fv, flg, dep, ds, curv, cel, un, ut, L, sp, k);
 }
@@ -50,10 +50,10 @@ __kernel void scarp_cl_edge(__global const scarp_real* fc, __global const scarp_
                             __global const scarp_real* curv, __global scarp_real* cel, __global scarp_real* un,
                             __global scarp_real* ut, __global const uchar* line_wet, __global const scarp_real* force_low,
                             __global const scarp_real* force_high, int has_forcing, int along, SCARP_CL_LINE_ARGS,
-                            scarp_real dt, scarp_real celmin, scarp_real ground, scarp_real crough) {
+                            scarp_real dt, scarp_real celmin, scarp_real min_flow_depth_m, scarp_real manning_n_squared) {
   int l = (int)get_global_id(0), end = (int)get_global_id(1);
   if (l >= nlines || end > 1 || !line_wet[l]) return;
-  scarp_sweep_params sp = {dt, celmin, ground, crough};
+  scarp_sweep_params sp = {dt, celmin, min_flow_depth_m, manning_n_squared};
   int line = first_line + l;
   scarp_line L = scarp_grid_line(line, line_step, stride, ds_line_step, n);
   scarp_forcing b = {SCARP_C(0.0), SCARP_C(0.0), SCARP_C(0.0)};

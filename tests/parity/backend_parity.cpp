@@ -91,11 +91,11 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
   // Runs `steps` steps on the reference and the candidate from the same state and compares after every step
   // (the states every 10 steps; the first-arrival times, checked at every step, at the end, also against the
   // host's rule).
-  void compare_runs(const Grid& g, const State& start, double dt, double ground, double crough, int steps,
+  void compare_runs(const Grid& g, const State& start, double dt, double min_flow_depth_m, double manning_n_squared, int steps,
                     const std::vector<double>* west = nullptr, const std::vector<double>* east = nullptr,
                     const std::vector<double>* south = nullptr, const std::vector<double>* north = nullptr,
                     bool expect_wet_dry_change = true) {
-    auto geo = scarp::make_geometry(g, dt, ground, crough);
+    auto geo = scarp::make_geometry(g, dt, min_flow_depth_m, manning_n_squared);
     auto ref = scarp::make_backend("openmp", geo);
     auto cand = candidate(geo);
     if (!cand) return;
@@ -149,10 +149,10 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
 
 TEST_P(BackendParity, EveryPassOnRandomPhysicalStates) {
   const Grid g = scarp_test::island_basin(37, 29);
-  const double ground = 0.01;
-  auto geo = scarp::make_geometry(g, 0.2, ground, 0.000625);
+  const double min_flow_depth_m = 0.01;
+  auto geo = scarp::make_geometry(g, 0.2, min_flow_depth_m, 0.000625);
   for (unsigned seed = 1; seed <= 4; ++seed) {
-    const State s = scarp_test::random_state(g, ground, seed);
+    const State s = scarp_test::random_state(g, min_flow_depth_m, seed);
     auto ref = scarp::make_backend("openmp", geo);
     auto cand = candidate(geo);
     if (!cand) return;

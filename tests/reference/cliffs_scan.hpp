@@ -35,7 +35,7 @@ inline constexpr double kSqrt2 = static_cast<double>(1.41421356f);
   X(flood_left_u0)                                                                                  \
   X(flood_left_at_2)   /* L = 1: flooded node 1 is a real left neighbour */                         \
   X(flood_right_at_n)                                                                               \
-  X(flood_F_eq_ground) /* a flood-depth test with F == ground exactly (so no flood) */              \
+  X(flood_F_eq_ground) /* a flood-depth test with F == min_flow_depth_m exactly (so no flood) */              \
   X(glue)              /* L[K] < R[K-1]: merged */                                                  \
   X(shared_ghost)      /* L[K] == R[K-1]: kept apart */                                             \
   X(segments)                                                                                       \
@@ -52,7 +52,7 @@ inline constexpr double kSqrt2 = static_cast<double>(1.41421356f);
   X(edge_right)                                                                                     \
   X(edge_left_outflow)                                                                              \
   X(edge_right_outflow)                                                                             \
-  X(edge_F_eq_ground)  /* an edge depth test with F == ground exactly (so no update) */
+  X(edge_F_eq_ground)  /* an edge depth test with F == min_flow_depth_m exactly (so no update) */
 
 struct ScanCounters {
 #define SCARP_X_DECLARE(f) long f = 0;
@@ -104,11 +104,11 @@ struct ScanInfo {
 //   B1, B2    forcing 3-vectors (u_east, v_north, eta) at the low and high end; a = index (0-based) of the
 //             along-sweep component (0 in the x-sweep, 1 in the y-sweep); the transverse one is 1 - a.
 inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, const double* d0, const double* delta0,
-                                  const double* s0, double dt, double ground, double crough, const double B1[3],
+                                  const double* s0, double dt, double min_flow_depth_m, double manning_n_squared, const double B1[3],
                                   const double B2[3], int a, ScanWork& w) {
   if (n < 3) throw std::invalid_argument("cliffs_sweep_line: n must be >= 3");
   const double g = kG;
-  const double celmin = std::sqrt(g * ground);
+  const double celmin = std::sqrt(g * min_flow_depth_m);
   const int at = 1 - a;  // transverse component (3 - iu in 1-based terms)
   ScanCounters dummy;
   ScanCounters& cnt = w.counters ? *w.counters : dummy;
@@ -157,8 +157,8 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
     if (inwater) {
       if (land[i]) {
         const double F = ((c[i - 1] * c[i - 1]) / g - d[i - 1]) + d[i];
-        if (F == ground && !land[i - 1] && u[i - 1] >= 0) ++cnt.flood_F_eq_ground;
-        if (F > ground && !land[i - 1] && u[i - 1] >= 0) {  // flood right
+        if (F == min_flow_depth_m && !land[i - 1] && u[i - 1] >= 0) ++cnt.flood_F_eq_ground;
+        if (F > min_flow_depth_m && !land[i - 1] && u[i - 1] >= 0) {  // flood right
           ++cnt.flood_right;
           if (u[i - 1] == 0) ++cnt.flood_right_u0;
           if (i == n) ++cnt.flood_right_at_n;
@@ -175,8 +175,8 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
       inwater = true;
       K = K + 1;
       const double F = ((c[i] * c[i]) / g - d[i]) + d[i - 1];
-      if (F == ground && u[i] <= 0) ++cnt.flood_F_eq_ground;
-      if (F > ground && u[i] <= 0) {  // flood left
+      if (F == min_flow_depth_m && u[i] <= 0) ++cnt.flood_F_eq_ground;
+      if (F > min_flow_depth_m && u[i] <= 0) {  // flood left
         ++cnt.flood_left;
         if (u[i] == 0) ++cnt.flood_left_u0;
         if (i == 2) ++cnt.flood_left_at_2;
@@ -294,7 +294,7 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
       const double uj = u[i];
       const double vj = v[i];
       const double H = (c[i] * c[i]) / g;
-      const double Ffr = (((g * crough) * uj) * std::sqrt((uj * uj + vj * vj) / H)) / H;
+      const double Ffr = (((g * manning_n_squared) * uj) * std::sqrt((uj * uj + vj * vj) / H)) / H;
       const double pj = P[i];
       const double qj = Q[i];
       const double S = ((pj - qj) * (pj + qj)) * s[i];
@@ -304,7 +304,7 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
       const double dj = d[i];
       const double Dp = g * (d2 - dj);
       const double Dm = g * (dj - d1);
-      const bool deep = (dj > ground) && (d1 > ground) && (d2 > ground);
+      const bool deep = (dj > min_flow_depth_m) && (d1 > min_flow_depth_m) && (d2 > min_flow_depth_m);
 
       {  // P equation
         const double ej = 3 * pj + qj;
@@ -372,8 +372,8 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
   // ---- §7.8 open-boundary edges (pre-step P, Q of §7.3; u, v after §7.2 step 6)
   {
     const double F = B1[2] + d[1];
-    if (!newland[1] && !newland[2] && F == ground) ++cnt.edge_F_eq_ground;
-    if (!newland[1] && !newland[2] && F > ground) {
+    if (!newland[1] && !newland[2] && F == min_flow_depth_m) ++cnt.edge_F_eq_ground;
+    if (!newland[1] && !newland[2] && F > min_flow_depth_m) {
       ++cnt.edge_left;
       if (u[1] < 0) ++cnt.edge_left_outflow;
       const double pj = P[1], qj = Q[1], p2 = P[2], q2 = Q[2];
@@ -391,8 +391,8 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
   }
   {
     const double F = d[n] + B2[2];
-    if (!newland[n - 1] && !newland[n] && F == ground) ++cnt.edge_F_eq_ground;
-    if (!newland[n - 1] && !newland[n] && F > ground) {
+    if (!newland[n - 1] && !newland[n] && F == min_flow_depth_m) ++cnt.edge_F_eq_ground;
+    if (!newland[n - 1] && !newland[n] && F > min_flow_depth_m) {
       ++cnt.edge_right;
       if (u[n] > 0) ++cnt.edge_right_outflow;
       const double pj = P[n], qj = Q[n], p1 = P[n - 1], q1 = Q[n - 1];
@@ -420,10 +420,10 @@ inline ScanInfo cliffs_sweep_line(int n, double* c0, double* u0, double* v0, con
 }
 
 inline ScanInfo cliffs_sweep_line(int n, double* c, double* u, double* v, const double* d, const double* delta,
-                                  const double* s, double dt, double ground, double crough, const double B1[3],
+                                  const double* s, double dt, double min_flow_depth_m, double manning_n_squared, const double B1[3],
                                   const double B2[3], int a) {
   ScanWork w;
-  return cliffs_sweep_line(n, c, u, v, d, delta, s, dt, ground, crough, B1, B2, a, w);
+  return cliffs_sweep_line(n, c, u, v, d, delta, s, dt, min_flow_depth_m, manning_n_squared, B1, B2, a, w);
 }
 
 // One sweep of every line of a grid in direction `dir` (§6.2 steps 3/4, §7.1 gathering, §3.1 lines):
@@ -466,7 +466,7 @@ inline void reference_sweep(const SweepGeometry& geo, State& st, Direction dir, 
     const double* B1 = forcing.low ? forcing.low + 3 * static_cast<size_t>(r) : zero3;
     const double* B2 = forcing.high ? forcing.high + 3 * static_cast<size_t>(r) : zero3;
     const ScanInfo info = cliffs_sweep_line(n, c.data(), u.data(), v.data(), d.data(), delta.data(), s.data(), geo.dt,
-                                            geo.ground, geo.crough, B1, B2, a, w);
+                                            geo.min_flow_depth_m, geo.manning_n_squared, B1, B2, a, w);
     if (!info.written) continue;
     for (int k = 0; k < n; ++k) {
       const size_t q = idx(k);

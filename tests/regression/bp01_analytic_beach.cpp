@@ -33,10 +33,10 @@ struct Bp1Result {
   int runup_node = -1;
 };
 
-Bp1Result run_bp1(double ground) {
+Bp1Result run_bp1(double min_flow_depth_m) {
   const scarp::Grid g = slope_grid();
   const Solitary w = solitary(0.019);
-  Run1D run(g, kDt, ground, 0.0, solitary_state(g, w, ground));
+  Run1D run(g, kDt, min_flow_depth_m, 0.0, solitary_state(g, w, min_flow_depth_m));
 
   // Profiles: 5 lines of header, then x/d and 8 columns t/tau = 35..70.
   auto prof = read_table(data_path("bp01_analytic_beach/canonical_profiles.txt"), 5);
@@ -78,8 +78,8 @@ Bp1Result run_bp1(double ground) {
   return r;
 }
 
-void report(const Bp1Result& r, double ground) {
-  std::cout << "BP1 H/d = 0.019, h_min = " << ground << " m, dt = " << kDt << " s\n";
+void report(const Bp1Result& r, double min_flow_depth_m) {
+  std::cout << "BP1 H/d = 0.019, h_min = " << min_flow_depth_m << " m, dt = " << kDt << " s\n";
   for (int c = 0; c < 8; ++c)
     std::cout << "  profile t/tau = " << 35 + 5 * c << ": " << describe(r.profiles[static_cast<size_t>(c)]) << "\n";
   std::cout << "  gauge x/d = 0.25: " << describe(r.ts025) << "\n";
@@ -98,9 +98,9 @@ void report(const Bp1Result& r, double ground) {
 // Acceptance (README / METRICS §6): 5% for every NRMSD, every |MAX| and the run-up.
 TEST(Bp1AnalyticBeach, ProfilesGaugesRunup_H0190) {
   Stopwatch sw;
-  const double ground = 0.002;  // Cliffs' BP1 set-up (2 mm); the example parameter file's 3 mm is reported below
-  Bp1Result r = run_bp1(ground);
-  report(r, ground);
+  const double min_flow_depth_m = 0.002;  // Cliffs' BP1 set-up (2 mm); the example parameter file's 3 mm is reported below
+  Bp1Result r = run_bp1(min_flow_depth_m);
+  report(r, min_flow_depth_m);
   for (int c = 0; c < 8; ++c) {
     const Errors& e = r.profiles[static_cast<size_t>(c)];
     SCOPED_TRACE("profile t/tau = " + std::to_string(35 + 5 * c));
@@ -131,9 +131,9 @@ TEST(Bp1AnalyticBeach, ProfilesGaugesRunup_H0190) {
 
 // The same with the example parameter file's h_min = 3 mm: reported, same acceptance.
 TEST(Bp1AnalyticBeach, ProfilesGaugesRunup_H0190_hmin3mm) {
-  const double ground = 0.003;
-  Bp1Result r = run_bp1(ground);
-  report(r, ground);
+  const double min_flow_depth_m = 0.003;
+  Bp1Result r = run_bp1(min_flow_depth_m);
+  report(r, min_flow_depth_m);
   for (int c = 0; c < 8; ++c) {
     const Errors& e = r.profiles[static_cast<size_t>(c)];
     SCOPED_TRACE("profile t/tau = " + std::to_string(35 + 5 * c));
@@ -152,16 +152,16 @@ TEST(Bp1AnalyticBeach, ProfilesGaugesRunup_H0190_hmin3mm) {
 TEST(Bp1AnalyticBeach, CliffsExampleRunup_H0185) {
   SCARP_SKIP_IN_FLOAT_BUILD("asserts the original program's exact runup");
   const scarp::Grid g = slope_grid();
-  const double ground = 0.003;
-  scarp::State s0 = cliffs_ic_state(g, data_path("bp01_analytic_beach/cliffs_inputs/solitary.0185"), ground);
+  const double min_flow_depth_m = 0.003;
+  scarp::State s0 = cliffs_ic_state(g, data_path("bp01_analytic_beach/cliffs_inputs/solitary.0185"), min_flow_depth_m);
   int wet0 = 0;
   double max0 = -1;
   for (int i = 0; i < g.nx; ++i)
-    if (s0.cel[static_cast<size_t>(i)] > std::sqrt(SCARP_G * ground)) {
+    if (s0.cel[static_cast<size_t>(i)] > std::sqrt(SCARP_G * min_flow_depth_m)) {
       ++wet0;
       max0 = std::max(max0, scarp::elevation(s0, static_cast<size_t>(i)));
     }
-  Run1D run(g, kDt, ground, 0.0, s0);
+  Run1D run(g, kDt, min_flow_depth_m, 0.0, s0);
   run.run_until(2000 * kDt - 1e-6);
   ASSERT_EQ(run.solver().steps(), 2000);
   auto ru = runup_maxe(g, run.solver().state(), run.solver().celmin());

@@ -1,7 +1,7 @@
 // BP4 (NTHMP): solitary wave on a simple 1:19.85 beach against the Caltech laboratory data (Synolakis 1987).
 // data/bp04_lab_beach/README.md, data/METRICS.md. d = 1 m, T = sqrt(d/g) with g = 9.8.
 //
-// Set-up as Cliffs' BP4 run: grid slpbeach1D.nc, dt = 0.03 s, h_min = 2 mm, Manning n = 0.015 (crough = n^2).
+// Set-up as Cliffs' BP4 run: grid slpbeach1D.nc, dt = 0.03 s, h_min = 2 mm, Manning n = 0.015 (manning_n_squared = n^2).
 // Time origin: t = 0 is the initial condition with the crest at xs = x0 + L (README). The files agree with that
 // origin: at t/T = 30 the measured crest is at x/d ~ 9, which is where a long wave started at 38.3 d reaches
 // after 18.5 T on the flat and 11.5 T up the slope (c = sqrt(x/x0) there, so x = (sqrt(x0) - t/(2 sqrt(x0)))^2

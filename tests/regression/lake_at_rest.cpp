@@ -25,10 +25,10 @@ struct RestResult {
   long changed = 0;       // nodes whose (cel, xvel, yvel) differ bitwise from the initial state at the end
 };
 
-RestResult run_rest(const scarp::Grid& g, double dt, double ground, double crough, int steps) {
+RestResult run_rest(const scarp::Grid& g, double dt, double min_flow_depth_m, double manning_n_squared, int steps) {
   std::vector<double> zero(g.size(), 0.0);
-  scarp::Solver s(g, dt, ground, crough);
-  const scarp::State s0 = scarp::make_state(g, zero, zero, zero, ground);
+  scarp::Solver s(g, dt, min_flow_depth_m, manning_n_squared);
+  const scarp::State s0 = scarp::make_state(g, zero, zero, zero, min_flow_depth_m);
   s.set_state(s0);
   const double celmin = s.celmin();
   RestResult r;
@@ -102,13 +102,13 @@ TEST(LakeAtRest, Basin2D) {
       d += 10.0 * std::exp(-(rd * rd) / (0.005 * Lx * Lx));          // dip, 10 m -> 20 m deep at its centre
       g.dep[g.at(i, j)] = d;
     }
-  const double ground = 0.01, dt = 0.25;  // Courant: c = sqrt(g 20) = 14 m/s, dy >= 9 m -> 0.39
-  // No dry node may sit within rounding distance of the threshold (flood test: eta_{i-1} + d_i > ground).
+  const double min_flow_depth_m = 0.01, dt = 0.25;  // Courant: c = sqrt(g 20) = 14 m/s, dy >= 9 m -> 0.39
+  // No dry node may sit within rounding distance of the threshold (flood test: eta_{i-1} + d_i > min_flow_depth_m).
   double closest = 1e300;
-  for (double d : g.dep) closest = std::min(closest, std::fabs(d - ground));
+  for (double d : g.dep) closest = std::min(closest, std::fabs(d - min_flow_depth_m));
   ASSERT_GT(closest, 1e-6);
   Stopwatch sw;
-  RestResult r = run_rest(g, dt, ground, 0.0, 1000);
+  RestResult r = run_rest(g, dt, min_flow_depth_m, 0.0, 1000);
   print("Lake at rest 2-D 60x50, 1000 steps", r);
   std::cout << "  runtime " << sw.seconds() << " s\n";
   ASSERT_GT(r.shore, 50);  // the case must really have shorelines

@@ -27,10 +27,10 @@ struct Balance {
   bool edges_dry = true;   // no node of the outer rows/columns was ever wet
 };
 
-Balance run_balance(const scarp::Grid& g, const std::vector<double>& eta, double dt, double ground, int steps) {
+Balance run_balance(const scarp::Grid& g, const std::vector<double>& eta, double dt, double min_flow_depth_m, int steps) {
   std::vector<double> zero(g.size(), 0.0);
-  scarp::Solver s(g, dt, ground, 0.0);
-  const scarp::State s0 = scarp::make_state(g, eta, zero, zero, ground);
+  scarp::Solver s(g, dt, min_flow_depth_m, 0.0);
+  const scarp::State s0 = scarp::make_state(g, eta, zero, zero, min_flow_depth_m);
   s.set_state(s0);
   Balance b;
   b.v0 = scarp::water_volume(g, s0, s.celmin());

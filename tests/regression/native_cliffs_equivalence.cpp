@@ -141,8 +141,8 @@ TEST_F(CliffsEquivalence, Spherical2DBoundaryInputWallsBottomDeformation) {
   write_boundary_side(dir_ / "feed_grid_north.nc", 30, times, signal);
   CliffsParams p;
   p.coord_flag = 0;
-  p.cuke = 0.001;
-  p.ground = 0.01;
+  p.still_sea_threshold_m = 0.001;
+  p.min_flow_depth_m = 0.01;
   p.itopo = 0;
   p.dwall = 5;
   p.dt = 5;
@@ -194,8 +194,8 @@ TEST_F(CliffsEquivalence, Cartesian2DInundation) {
   write_cliffs_field(dir_ / "src_v.nc", sx, sy, {0}, "va", false,
                      [&](double, double x, double y) { return 0.1 * hump(x, y); });
   CliffsParams p;
-  p.ground = 0.05;
-  p.crough = 0.000625;
+  p.min_flow_depth_m = 0.05;
+  p.manning_n_squared = 0.000625;
   p.dt = 1;
   p.steps = 240;
   p.seaout = 5;

@@ -59,7 +59,7 @@ long differences(const std::vector<double>& cliffs, const std::vector<double>& n
   return bad;
 }
 
-// A Cliffs parameter file (docs/scheme.md §2.2) with the test's physics: cuke 0.001, h_min 0.1, n^2 0.0004.
+// A Cliffs parameter file (docs/scheme.md §2.2) with the test's physics: still_sea_threshold_m 0.001, h_min 0.1, n^2 0.0004.
 std::string cliffs_params(const std::string& grid, const std::string& child, double dt, long steps, int freeze_flag,
                           long gout, const std::vector<std::pair<int, int>>& gauges) {
   std::ostringstream f;

@@ -139,7 +139,7 @@ TEST_F(ShippedCases, Bp09CaseFollowsCliffsParameterFiles) {
   // Per grid file name: parent's file name, walls, h_min, n^2, threshold, time step, gauge nodes (i, j).
   struct GridFacts {
     std::string parent;
-    double walls = -1, hmin = 0, n2 = 0, cuke = 0, dt = 0;
+    double walls = -1, min_flow_depth_m = 0, n2 = 0, still_sea_threshold_m = 0, dt = 0;
     std::vector<std::pair<long, long>> gauges;
   };
   auto facts = [](const fs::path& file) {
@@ -165,9 +165,9 @@ TEST_F(ShippedCases, Bp09CaseFollowsCliffsParameterFiles) {
         return v ? *v : *dflt[key].value<double>();
       };
       f.walls = g["walls_at_depth_m"].value<double>().value_or(-1);
-      f.hmin = num("min_flow_depth_m", phys);
+      f.min_flow_depth_m = num("min_flow_depth_m", phys);
       f.n2 = num("manning_n_squared", phys);
-      f.cuke = num("still_sea_threshold_m", phys);
+      f.still_sea_threshold_m = num("still_sea_threshold_m", phys);
       f.dt = *g["time_step_s"].value<double>();
       out[file_of.at(name)] = f;
     }
@@ -189,9 +189,9 @@ TEST_F(ShippedCases, Bp09CaseFollowsCliffsParameterFiles) {
     const GridFacts& sh = shipped.at(file);
     EXPECT_EQ(sh.parent, cv.parent);
     EXPECT_EQ(sh.walls, cv.walls);
-    EXPECT_EQ(sh.hmin, cv.hmin);
+    EXPECT_EQ(sh.min_flow_depth_m, cv.min_flow_depth_m);
     EXPECT_EQ(sh.n2, cv.n2);
-    EXPECT_EQ(sh.cuke, cv.cuke);
+    EXPECT_EQ(sh.still_sea_threshold_m, cv.still_sea_threshold_m);
     EXPECT_EQ(sh.gauges, cv.gauges);
     const std::string stem = file.substr(0, 4);  // OK30, OK10, OK03, AO15, MB06 -> paramsOK30s.txt, ...
     const fs::path pf = params / (stem == "AO15" || stem == "MB06" ? "params" + stem + "m.txt" : "params" + stem + "s.txt");

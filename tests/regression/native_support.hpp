@@ -172,7 +172,7 @@ inline std::vector<double> read_all(const fs::path& path, const std::string& var
 struct CliffsParams {
   int coord_flag = 1;
   std::string grid = "grid.nc";
-  double cuke = 0, ground = 0.003, crough = 0;
+  double still_sea_threshold_m = 0, min_flow_depth_m = 0.003, manning_n_squared = 0;
   int itopo = 1;
   double dwall = 0, dt = 1;
   long steps = 10;
@@ -186,7 +186,7 @@ struct CliffsParams {
       std::snprintf(b, sizeof b, "%.17g", v);
       return std::string(b);
     };
-    t += num(cuke) + "\n" + num(ground) + "\n" + num(crough) + "\n" + std::to_string(itopo) + "\n" + num(dwall) + "\n" +
+    t += num(still_sea_threshold_m) + "\n" + num(min_flow_depth_m) + "\n" + num(manning_n_squared) + "\n" + std::to_string(itopo) + "\n" + num(dwall) + "\n" +
          num(dt) + "\n" + std::to_string(steps) + "\n" + std::to_string(quake) + "\n" + std::to_string(freeze) + "\n" +
          std::to_string(seaout) + "\n" + std::to_string(lonsub) + "\n" + std::to_string(latsub) + "\n" +
          std::to_string(bndout) + "\n" + std::to_string(maxout) + "\n" + std::to_string(gauges.size()) + "\n";

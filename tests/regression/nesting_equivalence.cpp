@@ -91,9 +91,9 @@ TEST_P(ChildTimeStep, OneProcessTreeEqualsCliffsTwoStageBitForBit) {
   ASSERT_TRUE(ic && ic->h);
   std::vector<scarp::NestTree::GridSetup> setups(2);
   for (auto& s : setups) {
-    s.ground = 0.1;
-    s.crough = 0.0004;
-    s.cuke = 0.001;
+    s.min_flow_depth_m = 0.1;
+    s.manning_n_squared = 0.0004;
+    s.still_sea_threshold_m = 0.001;
   }
   setups[0].name = "parent";
   setups[0].grid = parent;
@@ -174,11 +174,11 @@ TEST(Nesting, RejectsAChildOutsideItsParentOrAStepNotAboveZero) {
   std::vector<scarp::NestTree::GridSetup> s(2);
   s[0].grid = a;
   s[0].dt = 1.0;
-  s[0].ground = 0.01;
+  s[0].min_flow_depth_m = 0.01;
   s[1].grid = b;
   s[1].parent = 0;
   s[1].dt = 0.5;
-  s[1].ground = 0.01;
+  s[1].min_flow_depth_m = 0.01;
   s[1].name = "outside";
   EXPECT_THROW(scarp::NestTree(s, 0.0), scarp::Error);
   s[1].grid = a;
@@ -229,9 +229,9 @@ struct TwoLevel {
     };
     std::vector<scarp::NestTree::GridSetup> s(2);
     for (auto& e : s) {
-      e.ground = 0.1;
-      e.crough = 0.0004;
-      e.cuke = 0.0;
+      e.min_flow_depth_m = 0.1;
+      e.manning_n_squared = 0.0004;
+      e.still_sea_threshold_m = 0.0;
     }
     s[0].grid = parent;
     s[0].dt = 1.0;

@@ -183,8 +183,8 @@ inline double interp_time(double a, double b, double w_b) {
 // node with non-zero weight is dry at one of the two bracketing steps. Also tracks the run-up.
 class Run1D {
  public:
-  Run1D(const scarp::Grid& g, double dt, double ground, double crough, const scarp::State& init)
-      : g_(g), dt_(dt), solver_(g, dt, ground, crough) {
+  Run1D(const scarp::Grid& g, double dt, double min_flow_depth_m, double manning_n_squared, const scarp::State& init)
+      : g_(g), dt_(dt), solver_(g, dt, min_flow_depth_m, manning_n_squared) {
     solver_.set_state(init);
     prev_ = eta_row(g_, init, solver_.celmin());
   }
@@ -222,7 +222,7 @@ class Run1D {
     }
   }
 
-  // Run-up: the highest ground elevation (-dep) of a wet node at the end of any step, and the step at which
+  // Run-up: the highest min_flow_depth_m elevation (-dep) of a wet node at the end of any step, and the step at which
   // it was reached.
   double max_wet_ground() const { return max_wet_ground_; }
   double max_wet_ground_time() const { return max_wet_ground_t_; }
@@ -286,7 +286,7 @@ inline Solitary solitary(double H_over_d) {
 }
 
 // eta = H sech^2(gamma (x - X1)), u = -sqrt(g/d) eta on the wet nodes (dep > 0); zero on land. d = 1 m.
-inline scarp::State solitary_state(const scarp::Grid& g, const Solitary& w, double ground) {
+inline scarp::State solitary_state(const scarp::Grid& g, const Solitary& w, double min_flow_depth_m) {
   std::vector<double> eta(g.size(), 0.0), u(g.size(), 0.0), v(g.size(), 0.0);
   for (int i = 0; i < g.nx; ++i) {
     const size_t k = static_cast<size_t>(i);
@@ -295,7 +295,7 @@ inline scarp::State solitary_state(const scarp::Grid& g, const Solitary& w, doub
     eta[k] = w.H / (ch * ch);
     u[k] = -std::sqrt(SCARP_G / 1.0) * eta[k];
   }
-  return scarp::make_state(g, eta, u, v, ground);
+  return scarp::make_state(g, eta, u, v, min_flow_depth_m);
 }
 
 // ------------------------------------------------------------------------------------------------------------
@@ -340,11 +340,11 @@ inline std::vector<double> read_cliffs_ic_1d(const std::string& path, const scar
 }
 
 // The state of a Cliffs surface-deformation IC (quake = 0): cel <- dep + I[eta], xvel = I[u] (§4.2).
-inline scarp::State cliffs_ic_state(const scarp::Grid& g, const std::string& prefix, double ground) {
+inline scarp::State cliffs_ic_state(const scarp::Grid& g, const std::string& prefix, double min_flow_depth_m) {
   std::vector<double> eta = read_cliffs_ic_1d(prefix + "_h.nc", g);
   std::vector<double> u = read_cliffs_ic_1d(prefix + "_u.nc", g);
   std::vector<double> v(g.size(), 0.0);
-  return scarp::make_state(g, eta, u, v, ground);
+  return scarp::make_state(g, eta, u, v, min_flow_depth_m);
 }
 
 // ------------------------------------------------------------------------------------------------------------

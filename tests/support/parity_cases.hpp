@@ -42,25 +42,25 @@ inline scarp::Grid island_basin(int nx, int ny, bool spherical = false) {
 }
 
 // A Gaussian hump of amplitude `a` (m) moving west (u < 0) over the grid, at rest elsewhere.
-inline scarp::State hump_state(const scarp::Grid& g, double ground, double a) {
+inline scarp::State hump_state(const scarp::Grid& g, double min_flow_depth_m, double a) {
   std::vector<double> eta(g.size(), 0.0), u(g.size(), 0.0), v(g.size(), 0.0);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const double di = (i - 0.75 * g.nx) / (0.08 * g.nx + 1), dj = (j - 0.4 * g.ny) / (0.2 * g.ny + 1);
       const double e = a * std::exp(-(di * di + dj * dj));
       const size_t k = g.at(i, j);
-      if (g.dep[k] + e > ground) {
+      if (g.dep[k] + e > min_flow_depth_m) {
         eta[k] = e;
         u[k] = -std::sqrt(9.8 / std::max(g.dep[k], 1.0)) * e;
         v[k] = 0.1 * e;
       }
     }
-  return scarp::make_state(g, eta, u, v, ground);
+  return scarp::make_state(g, eta, u, v, min_flow_depth_m);
 }
 
 // A random but physical state: random surface and velocities on the wet part, random flow depths from 0 to a
 // few h_min near shore (so nodes sit on both sides of every wet/dry test), zero hmax/velmax.
-inline scarp::State random_state(const scarp::Grid& g, double ground, unsigned seed) {
+inline scarp::State random_state(const scarp::Grid& g, double min_flow_depth_m, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   scarp::State s;
@@ -68,8 +68,8 @@ inline scarp::State random_state(const scarp::Grid& g, double ground, unsigned s
   s.dep = g.dep;
   for (size_t k = 0; k < g.size(); ++k) {
     double h = g.dep[k] + 0.5 * U(rng);
-    if (g.dep[k] < 0.5 && g.dep[k] > -1.0) h = std::max(0.0, 3.0 * ground * (U(rng) + 0.6));
-    s.cel[k] = scarp::celerity_of_depth(h, ground);
+    if (g.dep[k] < 0.5 && g.dep[k] > -1.0) h = std::max(0.0, 3.0 * min_flow_depth_m * (U(rng) + 0.6));
+    s.cel[k] = scarp::celerity_of_depth(h, min_flow_depth_m);
     s.xvel[k] = 0.8 * U(rng);
     s.yvel[k] = 0.8 * U(rng);
   }

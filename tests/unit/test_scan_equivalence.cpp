@@ -7,7 +7,7 @@
 //     lines are batched as the rows / columns of one grid and swept once through the backend (lines of a sweep are
 //     independent, §6.2). Every pattern for n = 3..5 (x) and 3..4 (y) also as 1-row / 1-column grids through
 //     scarp::Solver, one step each, with and without forcing. Flood-depth and edge-depth tests land exactly on
-//     `ground` (a dyadic ground makes that reachable) and on the next double above it;
+//     `min_flow_depth_m` (a dyadic min_flow_depth_m makes that reachable) and on the next double above it;
 //   * random lines (seeded mt19937_64), n = 3..40, as 1-row (x-sweep) and 1-column (y-sweep, curvature) grids,
 //     including exactly critical flow (u = +-c) and exact flood/edge depth tests; long alternating lines with up
 //     to 201 segments (the original's tables stop at 99, §12.18);
@@ -124,11 +124,11 @@ struct NodeType {
   double c, u, v, d;
 };
 
-// Dyadic (2^-7), so that flood-depth tests F = h + d can land on ground exactly (ground - h representable).
+// Dyadic (2^-7), so that flood-depth tests F = h + d can land on min_flow_depth_m exactly (min_flow_depth_m - h representable).
 constexpr double kGround = 0.0078125;
 
-std::vector<NodeType> make_palette(double ground) {
-  const double celmin = std::sqrt(g * ground);
+std::vector<NodeType> make_palette(double min_flow_depth_m) {
+  const double celmin = std::sqrt(g * min_flow_depth_m);
   std::vector<NodeType> p;
   // W: deep wet, still (u exactly 0: may flood both ways), surface 0.3 above datum.
   p.push_back({'W', std::sqrt(g * 2.3), 0.0, 0.05, 2.0});
@@ -144,15 +144,15 @@ std::vector<NodeType> make_palette(double ground) {
   // l: dry land low enough to flood from every wet type.
   p.push_back({'l', 0.0, 0.0, 0.0, -0.05});
   // b: dry node with positive still depth and a flow depth below h_min (c > 0, < celmin), moving.
-  p.push_back({'b', std::sqrt(g * (0.4 * ground)), -0.1, 0.03, 0.005});
+  p.push_back({'b', std::sqrt(g * (0.4 * min_flow_depth_m)), -0.1, 0.03, 0.005});
   // S: deep supercritical flow to the left (u + c < 0): the two-cell branch of §7.5 (P equation with S as the
   // left neighbour; Q equation at a right shore, through the mirror ghost).
   p.push_back({'S', std::sqrt(g * 0.5), -3.0, 0.1, 0.5});
   // e: c exactly celmin (dry: c <= celmin).
   p.push_back({'e', celmin, 0.1, 0.0, -0.02});
-  // x: dry land where the flood-depth test from W gives F == ground EXACTLY (no flood: the test is >).
+  // x: dry land where the flood-depth test from W gives F == min_flow_depth_m EXACTLY (no flood: the test is >).
   const double hW = (p[0].c * p[0].c) / g - p[0].d;
-  const double dx = exact_addend(hW, ground, false);
+  const double dx = exact_addend(hW, min_flow_depth_m, false);
   p.push_back({'x', 0.0, -0.2, 0.1, dx});
   return p;
 }
@@ -169,7 +169,7 @@ TEST(ScanEquivalence, PaletteHasExactThresholds) {
   EXPECT_EQ(p[8].c, std::sqrt(g * kGround));
   // the forms used by the flood-right and flood-left tests are the same value
   EXPECT_TRUE((((p[0].c * p[0].c) / g - p[0].d) + p[9].d) == kGround);
-  // the edge depth tests of forcing variants 1 and 2 can land exactly on ground for every palette depth
+  // the edge depth tests of forcing variants 1 and 2 can land exactly on min_flow_depth_m for every palette depth
   for (const NodeType& t : p) {
     bool ok = false;
     const double e = exact_addend(t.d, kGround, false, &ok);
@@ -184,20 +184,20 @@ const double kSpacings[3][6] = {{0.8, 1.3, 0.9, 1.1, 1.2, 0.7}, {1.0, 1.0, 1.0, 
 const double kCurv[7] = {0.01, -0.02, 0.005, 0.0, 0.03, -0.015, 0.008};
 
 // Forcing of an exhaustive line: mode 0 = none (null pointers); mode 1 = a variant per line among:
-//   0 wave, 1 edge depth test exactly = ground (no update), 2 just above ground, 3 deep negative eta (edge dry).
-void line_forcing(int variant, double d1, double dn, double ground, double lo[3], double hi[3]) {
+//   0 wave, 1 edge depth test exactly = min_flow_depth_m (no update), 2 just above min_flow_depth_m, 3 deep negative eta (edge dry).
+void line_forcing(int variant, double d1, double dn, double min_flow_depth_m, double lo[3], double hi[3]) {
   switch (variant) {
     case 0:
       lo[0] = 0.1, lo[1] = -0.05, lo[2] = 0.2;
       hi[0] = -0.08, hi[1] = 0.03, hi[2] = 0.15;
       break;
     case 1:
-      lo[0] = 0.07, lo[1] = 0.02, lo[2] = exact_addend(d1, ground, false);
-      hi[0] = -0.03, hi[1] = -0.04, hi[2] = exact_addend(dn, ground, false);
+      lo[0] = 0.07, lo[1] = 0.02, lo[2] = exact_addend(d1, min_flow_depth_m, false);
+      hi[0] = -0.03, hi[1] = -0.04, hi[2] = exact_addend(dn, min_flow_depth_m, false);
       break;
     case 2:
-      lo[0] = -0.06, lo[1] = 0.01, lo[2] = exact_addend(d1, ground, true);
-      hi[0] = 0.05, hi[1] = 0.09, hi[2] = exact_addend(dn, ground, true);
+      lo[0] = -0.06, lo[1] = 0.01, lo[2] = exact_addend(d1, min_flow_depth_m, true);
+      hi[0] = 0.05, hi[1] = 0.09, hi[2] = exact_addend(dn, min_flow_depth_m, true);
       break;
     default:
       lo[0] = 0.2, lo[1] = 0.2, lo[2] = -2.5;
@@ -231,10 +231,10 @@ struct ExhaustiveStats {
 // Every pattern of `pal` of length n, batched as the lines (rows 1..m for x, columns 1..m for y) of one grid,
 // one backend sweep per batch, against the reference scan of each line. Returns "" or a failure report.
 std::string run_exhaustive(Direction dir, int n, const std::vector<NodeType>& pal, bool forcing_on, double dt,
-                           double crough, ExhaustiveStats& stats, ref::ScanCounters* counters,
+                           double manning_n_squared, ExhaustiveStats& stats, ref::ScanCounters* counters,
                            const std::string& backend_name = "openmp") {
-  const double ground = kGround;
-  const double celmin = std::sqrt(g * ground);
+  const double min_flow_depth_m = kGround;
+  const double celmin = std::sqrt(g * min_flow_depth_m);
   const bool along_x = dir == Direction::x;
   uint64_t total = 1;
   for (int k = 0; k < n; ++k) total *= pal.size();
@@ -244,8 +244,8 @@ std::string run_exhaustive(Direction dir, int n, const std::vector<NodeType>& pa
   geo.nx = along_x ? n : m + 2;
   geo.ny = along_x ? m + 2 : n;
   geo.dt = dt;
-  geo.ground = ground;
-  geo.crough = crough;
+  geo.min_flow_depth_m = min_flow_depth_m;
+  geo.manning_n_squared = manning_n_squared;
   geo.s1.assign(static_cast<size_t>(geo.nx - 1) * geo.ny, 1.0);
   if (along_x)
     for (int r = 0; r < geo.ny; ++r)
@@ -285,7 +285,7 @@ std::string run_exhaustive(Direction dir, int n, const std::vector<NodeType>& pa
       if (forcing_on) {
         const int var = static_cast<int>(mix(base + static_cast<uint64_t>(line) * 7919u + n) % 4);
         variant[line] = var;
-        line_forcing(var, st.dep[node(line, 0)], st.dep[node(line, n - 1)], ground, &lo[3 * line], &hi[3 * line]);
+        line_forcing(var, st.dep[node(line, 0)], st.dep[node(line, n - 1)], min_flow_depth_m, &lo[3 * line], &hi[3 * line]);
       }
     }
     SweepForcing f;
@@ -307,7 +307,7 @@ std::string run_exhaustive(Direction dir, int n, const std::vector<NodeType>& pa
       os << backend_name << " backend, " << (along_x ? "x" : "y") << "-sweep, n=" << n << ", line pattern (node 1..n) '"
          << pattern_name(pal, base + static_cast<uint64_t>(line - 1), n) << "', node " << pos + 1
          << ", forcing " << (forcing_on ? "variant " + std::to_string(variant[line]) : std::string("none"))
-         << ", dt=" << dt << ", crough=" << crough << "\n  " << diff;
+         << ", dt=" << dt << ", manning_n_squared=" << manning_n_squared << "\n  " << diff;
       return os.str();
     }
     for (int line = 1; line <= m; ++line) {
@@ -327,7 +327,7 @@ std::string run_exhaustive(Direction dir, int n, const std::vector<NodeType>& pa
 }
 
 // Every branch of the scan was taken at least once (the §13.2 case F list, plus the u = 0 floods, exact
-// F == ground tests and the right-shore velocity clamp). `except`: names allowed to be 0.
+// F == min_flow_depth_m tests and the right-shore velocity clamp). `except`: names allowed to be 0.
 void expect_all_branches(const ref::ScanCounters& c, const char* what, const std::vector<std::string>& except = {}) {
 #define SCARP_X_EXPECT(f)                                                             \
   if (std::find(except.begin(), except.end(), std::string(#f)) == except.end()) { \
@@ -353,8 +353,8 @@ TEST(ScanEquivalence, ExhaustiveShortLinesBatched) {
     for (Direction dir : {Direction::x, Direction::y}) {
       for (bool forcing : {false, true}) {
         if (n == 7 && (dir == Direction::y || !forcing)) continue;  // runtime: n = 7 as x-sweeps with forcing only
-        const double crough = forcing ? 0.0025 : 0.0;
-        const std::string r = run_exhaustive(dir, n, n == 7 ? pal8 : pal, forcing, 0.05, crough, stats, &cnt);
+        const double manning_n_squared = forcing ? 0.0025 : 0.0;
+        const std::string r = run_exhaustive(dir, n, n == 7 ? pal8 : pal, forcing, 0.05, manning_n_squared, stats, &cnt);
         ASSERT_TRUE(r.empty()) << r;
       }
     }
@@ -369,26 +369,26 @@ TEST(ScanEquivalence, ExhaustiveShortLinesBatched) {
 // reference scan: widths nx = 3..21 (rows and column blocks whose interior is not a multiple of the vector width,
 // a last y block narrower than the others), rows and columns that start at unaligned addresses (odd nx: row j
 // starts at j*nx doubles; y lanes start at column 1 + 8b), rows of one spacing (spacing passed as a scalar) and
-// of varying spacing, friction on and off (crough = +0 and -0), dry nodes inside wet lines (mirror ghosts,
+// of varying spacing, friction on and off (manning_n_squared = +0 and -0), dry nodes inside wet lines (mirror ghosts,
 // floods, shore limiter) and supercritical flow (the two-cell branch). Every node compared bitwise.
 TEST(ScanEquivalence, VectorisedPathTailsAndOffsets) {
   SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  const double ground = kGround, celmin = std::sqrt(g * ground);
+  const double min_flow_depth_m = kGround, celmin = std::sqrt(g * min_flow_depth_m);
   ref::ScanCounters cnt;
   long compared = 0;
   for (int nx = 3; nx <= 21; ++nx) {
     for (int ny : {3, 4, 11, 12}) {
       for (int variant = 0; variant < 4; ++variant) {
         const bool uniform = variant % 2 == 0;
-        const double crough = variant == 0 ? 0.0 : variant == 1 ? 0.0025 : variant == 2 ? -0.0 : 0.0004;
+        const double manning_n_squared = variant == 0 ? 0.0 : variant == 1 ? 0.0025 : variant == 2 ? -0.0 : 0.0004;
         SweepGeometry geo;
         geo.nx = nx;
         geo.ny = ny;
         geo.dt = 0.02 + 0.03 * U(rng);
-        geo.ground = ground;
-        geo.crough = crough;
+        geo.min_flow_depth_m = min_flow_depth_m;
+        geo.manning_n_squared = manning_n_squared;
         geo.s1.resize(static_cast<size_t>(nx - 1) * ny);
         for (int j = 0; j < ny; ++j) {
           const double row = 0.8 + U(rng);
@@ -441,18 +441,18 @@ TEST(ScanEquivalence, VectorisedPathTailsAndOffsets) {
 struct LineCase {
   int n = 0;
   std::vector<double> c, u, v, d, delta, s;  // s: curvature (y lines only; x lines use none)
-  double dt = 0.05, ground = kGround, crough = 0.0;
+  double dt = 0.05, min_flow_depth_m = kGround, manning_n_squared = 0.0;
   bool forcing = false;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   bool along_y = false;
-  int exact_flood = 0, exact_edge = 0;  // flood-depth / edge-depth tests constructed to land exactly on ground
+  int exact_flood = 0, exact_edge = 0;  // flood-depth / edge-depth tests constructed to land exactly on min_flow_depth_m
 };
 
 std::string describe(const LineCase& L) {
   std::ostringstream os;
   os.precision(17);
   os << (L.along_y ? "1-column grid (y-sweep)" : "1-row grid (x-sweep)") << " n=" << L.n << " dt=" << L.dt
-     << " ground=" << L.ground << " crough=" << L.crough;
+     << " min_flow_depth_m=" << L.min_flow_depth_m << " manning_n_squared=" << L.manning_n_squared;
   if (L.forcing)
     os << " forcing low=(" << L.lo[0] << "," << L.lo[1] << "," << L.lo[2] << ") high=(" << L.hi[0] << "," << L.hi[1]
        << "," << L.hi[2] << ")";
@@ -480,7 +480,7 @@ std::string run_line_case(const LineCase& L, ref::ScanCounters* counters = nullp
   grid.dep = L.d;
   grid.spherical = false;
   if (L.along_y) grid.zeta_override = L.s;
-  Solver solver(grid, L.dt, L.ground, L.crough, backend);
+  Solver solver(grid, L.dt, L.min_flow_depth_m, L.manning_n_squared, backend);
   State st;
   st.resize(static_cast<size_t>(L.n));
   st.dep = L.d;
@@ -520,7 +520,7 @@ TEST(ScanEquivalence, ExhaustiveShortLinesSolver) {
           L.n = n;
           L.along_y = along_y;
           L.dt = 0.04;
-          L.crough = fmode ? 0.000625 : 0.0;
+          L.manning_n_squared = fmode ? 0.000625 : 0.0;
           uint64_t p = idx;
           for (int k = 0; k < n; ++k) {
             const NodeType& t = pal[p % pal.size()];
@@ -533,7 +533,7 @@ TEST(ScanEquivalence, ExhaustiveShortLinesSolver) {
           }
           for (int k = 0; k < n - 1; ++k) L.delta.push_back(kSpacings[idx % 3][k]);
           L.forcing = fmode == 1;
-          if (L.forcing) line_forcing(static_cast<int>(mix(idx) % 4), L.d[0], L.d[n - 1], L.ground, L.lo, L.hi);
+          if (L.forcing) line_forcing(static_cast<int>(mix(idx) % 4), L.d[0], L.d[n - 1], L.min_flow_depth_m, L.lo, L.hi);
           const std::string r = run_line_case(L, &cnt);
           ASSERT_TRUE(r.empty()) << "pattern '" << pattern_name(pal, idx, n) << "'\n" << r;
           ++count;
@@ -554,12 +554,12 @@ LineCase random_line(std::mt19937_64& rng, int n, bool along_y) {
   LineCase L;
   L.n = n;
   L.along_y = along_y;
-  // dyadic values let the exact constructions below hit F == ground; the others give the nearest doubles
+  // dyadic values let the exact constructions below hit F == min_flow_depth_m; the others give the nearest doubles
   const double grounds[6] = {1.0 / 1024, 0.003, 0.0078125, 0.01, 0.03125, 0.05};
-  L.ground = grounds[rng() % 6];
-  const double celmin = std::sqrt(g * L.ground);
+  L.min_flow_depth_m = grounds[rng() % 6];
+  const double celmin = std::sqrt(g * L.min_flow_depth_m);
   const double croughs[4] = {0.0, 0.000625, 0.003, 0.02};
-  L.crough = croughs[rng() % 4];
+  L.manning_n_squared = croughs[rng() % 4];
   L.dt = uni(0.005, 0.08);
   // bathymetry family
   const int fam = static_cast<int>(rng() % 4);
@@ -573,12 +573,12 @@ LineCase random_line(std::mt19937_64& rng, int n, bool along_y) {
     switch (fam) {
       case 0: d = uni(-0.5, 1.5); break;                                    // independent
       case 1: d = off + slope * k + uni(-0.02, 0.02); break;                // slope
-      case 2: d = uni(-3.0, 3.0) * L.ground; break;                         // near datum
+      case 2: d = uni(-3.0, 3.0) * L.min_flow_depth_m; break;                         // near datum
       default: d = 0.3 * std::sin(0.9 * k + off) + uni(-0.05, 0.05); break;  // bars
     }
     const double h = eta0 + d + uni(-0.05, 0.05);
     double c, u, v;
-    if (h > L.ground && !chance(0.15)) {
+    if (h > L.min_flow_depth_m && !chance(0.15)) {
       c = std::sqrt(g * h);
       u = chance(0.2) ? 0.0 : uni(-1.0, 1.0);
       v = uni(-0.5, 0.5);
@@ -597,7 +597,7 @@ LineCase random_line(std::mt19937_64& rng, int n, bool along_y) {
     L.d.push_back(d);
     L.s.push_back(along_y ? (chance(0.2) ? 0.0 : uni(-0.05, 0.05)) : 0.0);
   }
-  // Exact flood-depth tests: dry node next to a wet one gets a depth with F == ground (or the next above/below).
+  // Exact flood-depth tests: dry node next to a wet one gets a depth with F == min_flow_depth_m (or the next above/below).
   for (int k = 0; k < n; ++k) {
     if (!(L.c[k] <= celmin) || !chance(0.3)) continue;
     int from = -1;
@@ -607,7 +607,7 @@ LineCase random_line(std::mt19937_64& rng, int n, bool along_y) {
     const double h = (L.c[from] * L.c[from]) / g - L.d[from];
     const int which = static_cast<int>(rng() % 3);
     bool ok = false;
-    double dk = exact_addend(h, L.ground, which == 1, &ok);
+    double dk = exact_addend(h, L.min_flow_depth_m, which == 1, &ok);
     if (which == 2) dk = std::nextafter(dk, -1e300);
     if (ok && which == 0) ++L.exact_flood;
     L.d[k] = dk;
@@ -622,8 +622,8 @@ LineCase random_line(std::mt19937_64& rng, int n, bool along_y) {
       const int kind = static_cast<int>(rng() % 5);
       bool ok = false;
       e[2] = kind <= 1 ? uni(-0.3, 0.3)
-             : kind == 2 ? exact_addend(dedge, L.ground, false, &ok)
-             : kind == 3 ? exact_addend(dedge, L.ground, true)
+             : kind == 2 ? exact_addend(dedge, L.min_flow_depth_m, false, &ok)
+             : kind == 3 ? exact_addend(dedge, L.min_flow_depth_m, true)
                          : -dedge;
       if (ok) ++L.exact_edge;
     }
@@ -646,7 +646,7 @@ TEST(ScanEquivalence, RandomLines) {
     exact_flood += L.exact_flood;
     exact_edge += L.exact_edge;
   }
-  std::printf("[random lines] %ld lines, %ld flood-depth tests F == ground exactly, %ld edge tests F == ground\n"
+  std::printf("[random lines] %ld lines, %ld flood-depth tests F == min_flow_depth_m exactly, %ld edge tests F == min_flow_depth_m\n"
               "  reference branches: %s\n",
               count, exact_flood, exact_edge, cnt.str().c_str());
   expect_all_branches(cnt, "random lines");
@@ -667,8 +667,8 @@ TEST(ScanEquivalence, LongAlternatingLines) {
       L.n = n;
       L.along_y = variant & 1;
       L.dt = 0.02;
-      L.crough = 0.001;
-      L.ground = kGround;
+      L.manning_n_squared = 0.001;
+      L.min_flow_depth_m = kGround;
       long wet_nodes = 0;
       for (int k = 0; k < n; ++k) {
         const bool wet = (k % 2 == 0) != ((variant & 2) != 0);
@@ -704,7 +704,7 @@ TEST(ScanEquivalence, LongAlternatingLines) {
 struct Sim {
   std::string name;
   Grid grid;
-  double dt = 0, ground = 0, crough = 0;
+  double dt = 0, min_flow_depth_m = 0, manning_n_squared = 0;
   State init;
   int steps = 0;
   // Fills the forcing arrays (xlo/xhi: ny*3 for the x-sweep, ylo/yhi: nx*3 for the y-sweep) at time t.
@@ -728,9 +728,9 @@ struct CountingObserver : scarp::PassObserver {
 SimStats run_sim(const Sim& sim, const std::string& backend = "openmp", scarp::PassObserver* observer = nullptr,
                  ref::ScanCounters* counters = nullptr, bool quiet = false) {
   SimStats stats;
-  Solver solver(sim.grid, sim.dt, sim.ground, sim.crough, backend);
+  Solver solver(sim.grid, sim.dt, sim.min_flow_depth_m, sim.manning_n_squared, backend);
   if (observer) solver.backend().set_pass_observer(observer);
-  const double celmin = std::sqrt(g * sim.ground);
+  const double celmin = std::sqrt(g * sim.min_flow_depth_m);
   solver.set_state(sim.init);
   State want = sim.init;
   const int nx = sim.grid.nx, ny = sim.grid.ny;
@@ -784,9 +784,9 @@ SimStats run_sim(const Sim& sim, const std::string& backend = "openmp", scarp::P
   return stats;
 }
 
-double celerity(double h, double ground) { return h > ground ? std::sqrt(g * h) : 0.0; }
+double celerity(double h, double min_flow_depth_m) { return h > min_flow_depth_m ? std::sqrt(g * h) : 0.0; }
 
-State initial_state(const Grid& grid, double ground, const std::function<double(int, int)>& eta,
+State initial_state(const Grid& grid, double min_flow_depth_m, const std::function<double(int, int)>& eta,
                     const std::function<double(int, int)>& u, const std::function<double(int, int)>& v) {
   State s;
   s.resize(grid.size());
@@ -794,7 +794,7 @@ State initial_state(const Grid& grid, double ground, const std::function<double(
   for (int j = 0; j < grid.ny; ++j)
     for (int i = 0; i < grid.nx; ++i) {
       const size_t k = grid.at(i, j);
-      s.cel[k] = celerity(grid.dep[k] + eta(i, j), ground);
+      s.cel[k] = celerity(grid.dep[k] + eta(i, j), min_flow_depth_m);
       s.xvel[k] = u(i, j);
       s.yvel[k] = v(i, j);
     }
@@ -830,13 +830,13 @@ Sim beach_1d(bool land_west) {
     G.dep[i] = std::min(1.0, -1.0 + 0.04 * xs);
   }
   s.dt = 0.03;
-  s.ground = 0.003;
-  s.crough = 0.000625;
+  s.min_flow_depth_m = 0.003;
+  s.manning_n_squared = 0.000625;
   s.steps = 1400;
   const double x0 = land_west ? 0.7 * L : 0.3 * L;
   const double dir = land_west ? -1.0 : 1.0;
   s.init = initial_state(
-      G, s.ground, [&](int i, int) { return 0.12 * sech2(0.25 * (G.x[i] - x0)); },
+      G, s.min_flow_depth_m, [&](int i, int) { return 0.12 * sech2(0.25 * (G.x[i] - x0)); },
       [&](int i, int) {
         const double e = 0.12 * sech2(0.25 * (G.x[i] - x0));
         return G.dep[i] > 0 ? dir * e * std::sqrt(g / G.dep[i]) : 0.0;
@@ -879,11 +879,11 @@ Sim channel_y() {
   }
   G.zeta_override = zeta;
   s.dt = 0.04;
-  s.ground = 0.002;
-  s.crough = 0.001;
+  s.min_flow_depth_m = 0.002;
+  s.manning_n_squared = 0.001;
   s.steps = 1200;
   s.init = initial_state(
-      G, s.ground, [&](int, int j) { return 0.15 * sech2(0.3 * (G.y[j] - 12.0)); }, [](int, int) { return 0.02; },
+      G, s.min_flow_depth_m, [&](int, int j) { return 0.15 * sech2(0.3 * (G.y[j] - 12.0)); }, [](int, int) { return 0.02; },
       [&](int, int j) {
         return G.dep[j] > 0 ? 0.15 * sech2(0.3 * (G.y[j] - 12.0)) * std::sqrt(g / G.dep[j]) : 0.0;
       });
@@ -916,8 +916,8 @@ Sim bars_1d(int seed) {
   for (int i = 1; i < nx; ++i) G.x[i] = G.x[i - 1] + 0.5 + 0.25 * U(rng);
   for (int i = 0; i < nx; ++i) G.dep[i] = 0.04 + 0.12 * std::sin(0.45 * i + seed) + 0.03 * U(rng);
   s.dt = 0.02;
-  s.ground = 0.003;
-  s.crough = seed == 1 ? 0.0 : 0.0025;
+  s.min_flow_depth_m = 0.003;
+  s.manning_n_squared = seed == 1 ? 0.0 : 0.0025;
   s.steps = 600;
   std::vector<double> e0(nx), u0(nx), v0(nx);
   for (int i = 0; i < nx; ++i) {
@@ -925,12 +925,12 @@ Sim bars_1d(int seed) {
     u0[i] = 0.1 * U(rng);
     v0[i] = 0.05 * U(rng);
   }
-  s.init = initial_state(G, s.ground, [&](int i, int) { return e0[i]; }, [&](int i, int) { return u0[i]; },
+  s.init = initial_state(G, s.min_flow_depth_m, [&](int i, int) { return e0[i]; }, [&](int i, int) { return u0[i]; },
                          [&](int i, int) { return v0[i]; });
   const double d1 = G.dep[0], dn = G.dep[nx - 1];
   s.forcing = [d1, dn](double t, std::vector<double>& xlo, std::vector<double>& xhi, std::vector<double>&,
                        std::vector<double>&) {
-    // the edge depth test F = eta + d swings through ground
+    // the edge depth test F = eta + d swings through min_flow_depth_m
     const double el = -d1 + 0.06 * std::sin(2 * M_PI * t / 3.0) + 0.01;
     const double er = -dn + 0.06 * std::cos(2 * M_PI * t / 4.0) + 0.01;
     xlo[0] = 0.3 * std::sin(t);
@@ -970,8 +970,8 @@ Sim cartesian_2d() {
       G.dep[G.at(i, j)] = d;
     }
   s.dt = 0.05;
-  s.ground = 0.005;
-  s.crough = 0.000625;
+  s.min_flow_depth_m = 0.005;
+  s.manning_n_squared = 0.000625;
   s.steps = 500;
   const double x0 = G.x[28], y0 = G.y[10];
   auto hump = [&](int i, int j) {
@@ -979,7 +979,7 @@ Sim cartesian_2d() {
     return 0.08 * std::exp(-r2 / 20.0);
   };
   s.init = initial_state(
-      G, s.ground, hump, [&](int i, int j) { return -0.5 * hump(i, j); },
+      G, s.min_flow_depth_m, hump, [&](int i, int j) { return -0.5 * hump(i, j); },
       [&](int i, int j) { return 0.2 * hump(i, j) + 0.003 * std::sin(0.3 * (i + j)); });
   s.forcing = [nx, ny](double t, std::vector<double>& xlo, std::vector<double>& xhi, std::vector<double>& ylo,
                        std::vector<double>& yhi) {
@@ -1027,15 +1027,15 @@ Sim spherical_2d() {
       G.dep[G.at(i, j)] = d;
     }
   s.dt = 1.5;
-  s.ground = 0.1;  // thin layers with explicit friction and this dt would be unstable
-  s.crough = 0.000625;
+  s.min_flow_depth_m = 0.1;  // thin layers with explicit friction and this dt would be unstable
+  s.manning_n_squared = 0.000625;
   s.steps = 500;
   auto hump = [&](int i, int j) {
     const double r2 = (i - 16.0) * (i - 16.0) + (j - 8.0) * (j - 8.0);
     return 0.6 * std::exp(-r2 / 10.0);
   };
   s.init = initial_state(
-      G, s.ground, hump, [&](int i, int j) { return 0.3 * hump(i, j); },
+      G, s.min_flow_depth_m, hump, [&](int i, int j) { return 0.3 * hump(i, j); },
       [&](int i, int j) { return -0.2 * hump(i, j); });
   s.forcing = [nx, ny](double t, std::vector<double>& xlo, std::vector<double>& xhi, std::vector<double>& ylo,
                        std::vector<double>& yhi) {
@@ -1061,7 +1061,7 @@ Sim spherical_2d() {
 
 // Seeded random simulations: random shapes (including 1-row, 1-column, 2-wide and 3-wide grids), random
 // bathymetry around the datum, random initial humps and velocities, friction, spherical or Cartesian, random
-// time-varying forcing on all sides, edge depth tests exactly at ground.
+// time-varying forcing on all sides, edge depth tests exactly at min_flow_depth_m.
 constexpr int kRandomSims = 14;
 Sim random_sim(int sim_i) {
   std::mt19937_64 rng(7700 + sim_i);
@@ -1093,8 +1093,8 @@ Sim random_sim(int sim_i) {
     for (auto& v : z) v = uni(-0.02, 0.02);
     G.zeta_override = z;
   }
-  s.ground = hscale * (sim_i % 2 ? 0.005 : 0.002);
-  s.crough = (sim_i % 3 == 0) ? 0.0 : 0.002;
+  s.min_flow_depth_m = hscale * (sim_i % 2 ? 0.005 : 0.002);
+  s.manning_n_squared = (sim_i % 3 == 0) ? 0.0 : 0.002;
   const double cmax = std::sqrt(g * hscale * 0.8) + 1.0;
   const double dmin = G.spherical ? 0.5 * dxy * 111000.0 * 0.8 : 0.5;
   s.dt = 0.25 * dmin / cmax;
@@ -1106,7 +1106,7 @@ Sim random_sim(int sim_i) {
   for (auto& v : nv) v = uni(-0.1, 0.1);
   const int nxx = G.nx;
   s.init = initial_state(
-      G, s.ground, hump, [&](int i, int j) { return nu[static_cast<size_t>(j) * nxx + i]; },
+      G, s.min_flow_depth_m, hump, [&](int i, int j) { return nu[static_cast<size_t>(j) * nxx + i]; },
       [&](int i, int j) { return nv[static_cast<size_t>(j) * nxx + i]; });
   const double ph[4] = {uni(0, 6), uni(0, 6), uni(0, 6), uni(0, 6)};
   const double per = uni(2, 8) * (G.spherical ? 30.0 : 1.0);
@@ -1115,7 +1115,7 @@ Sim random_sim(int sim_i) {
   for (int j = 0; j < G.ny; ++j) dl[j] = G.dep[G.at(0, j)], dr[j] = G.dep[G.at(G.nx - 1, j)];
   for (int i = 0; i < G.nx; ++i) ds[i] = G.dep[G.at(i, 0)], dn[i] = G.dep[G.at(i, G.ny - 1)];
   const int nx = G.nx, ny = G.ny;
-  const double ground = s.ground;
+  const double min_flow_depth_m = s.min_flow_depth_m;
   s.forcing = [=](double t, std::vector<double>& xlo, std::vector<double>& xhi, std::vector<double>& ylo,
                   std::vector<double>& yhi) {
     const double w = 2 * M_PI / per;
@@ -1126,8 +1126,8 @@ Sim random_sim(int sim_i) {
       xhi[3 * j + 0] = -0.1 * std::sin(w * t + ph[1] + j);
       xhi[3 * j + 1] = 0.05 * std::sin(w * t - j);
       xhi[3 * j + 2] = famp * std::sin(w * t + ph[1]);
-      // edge depth tests F = d + eta exactly at ground, just above it, or at 0
-      if (j % 5 == 2) xlo[3 * j + 2] = exact_addend(dl[j], ground, (j / 5) % 2 == 1);
+      // edge depth tests F = d + eta exactly at min_flow_depth_m, just above it, or at 0
+      if (j % 5 == 2) xlo[3 * j + 2] = exact_addend(dl[j], min_flow_depth_m, (j / 5) % 2 == 1);
       if (j % 7 == 3) xhi[3 * j + 2] = -dr[j];
     }
     for (int i = 0; i < nx; ++i) {
@@ -1138,7 +1138,7 @@ Sim random_sim(int sim_i) {
       yhi[3 * i + 1] = -0.1 * std::sin(w * t + ph[3] + i);
       yhi[3 * i + 2] = famp * std::sin(w * t + ph[3]);
       if (i % 6 == 1) yhi[3 * i + 2] = -dn[i] + famp * std::sin(w * t);
-      if (i % 4 == 2) ylo[3 * i + 2] = exact_addend(ds[i], ground, (i / 4) % 2 == 1);
+      if (i % 4 == 2) ylo[3 * i + 2] = exact_addend(ds[i], min_flow_depth_m, (i / 4) % 2 == 1);
     }
   };
   return s;
@@ -1187,7 +1187,7 @@ TEST(ScanEquivalence, SimSpherical2D) {
   SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
   const Sim s = spherical_2d();
   // the curvature term must be active
-  const SweepGeometry geo = scarp::make_geometry(s.grid, s.dt, s.ground, s.crough);
+  const SweepGeometry geo = scarp::make_geometry(s.grid, s.dt, s.min_flow_depth_m, s.manning_n_squared);
   ASSERT_EQ(geo.zeta.size(), static_cast<size_t>(s.grid.ny));
   EXPECT_NE(geo.zeta[0], 0.0);
   const SimStats st = run_sim(s);
@@ -1213,7 +1213,7 @@ TEST(ScanEquivalence, SimsCoverEveryBranch) {
   for (const Sim& s : all_sims())
     if (!run_sim(s, "openmp", nullptr, &cnt, true).ok) return;
   std::printf("[all sims] reference branches: %s\n", cnt.str().c_str());
-  // a wet node with u exactly 0 next to floodable land, F == ground exactly and exactly critical flow do not
+  // a wet node with u exactly 0 next to floodable land, F == min_flow_depth_m exactly and exactly critical flow do not
   // arise in these simulations (as in case F of docs/scheme.md §13.2); the line tests cover them
   expect_all_branches(cnt, "simulations", {"flood_right_u0", "flood_left_u0", "flood_F_eq_ground", "sonic_tie"});
 }
@@ -1239,7 +1239,7 @@ std::vector<std::string> other_backends() {
       geo.nx = 3;
       geo.ny = 3;
       geo.dt = 0.01;
-      geo.ground = kGround;
+      geo.min_flow_depth_m = kGround;
       geo.s1.assign(6, 1.0);
       geo.s2.assign(2, 1.0);
       geo.zeta.assign(3, 0.0);

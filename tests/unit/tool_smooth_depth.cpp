@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "host/core/netcdf.hpp"
-#include "host/tools/depth_smoothing.hpp"
+#include "host/tools/smooth_depth.hpp"
 #include "../support/tool_files.hpp"
 
 using scarp::NcFile;

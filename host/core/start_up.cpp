@@ -1,0 +1,105 @@
+// start_up.cpp — walls, depth and time-step checks, and the initial state (start_up.hpp).
+#include "start_up.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace scarp {
+
+void apply_walls(Grid& grid, double wall_depth) {
+  for (double& d : grid.dep)
+    if (d <= wall_depth) d = -999.0;
+}
+
+std::vector<double> declared_fill_values(const NcFile& file, int varid) {
+  std::vector<double> fills;
+  for (const char* att : {"_FillValue", "missing_value"})
+    for (double v : file.att_numbers(varid, att)) fills.push_back(v);
+  return fills;
+}
+
+void reject_fill_values_in_depth(const Grid& grid, const std::string& variable, const std::vector<double>& fills) {
+  constexpr double kFillMagnitude = 1e30;  // no real depth or height comes near this
+  for (size_t k = 0; k < grid.dep.size(); ++k) {
+    const double d = grid.dep[k];
+    const bool declared = std::find(fills.begin(), fills.end(), d) != fills.end() ||
+                          std::find(fills.begin(), fills.end(), -d) != fills.end();  // depth may be negated
+    if (declared || std::fabs(d) >= kFillMagnitude)
+      throw Error(fmt::format("{}: depth variable '{}' has a fill value ({:g}) at node ({}, {}): every node needs a "
+                              "depth",
+                              grid.path, variable, d, k % static_cast<size_t>(grid.nx) + 1,
+                              k / static_cast<size_t>(grid.nx) + 1));
+  }
+}
+
+InitialFields cliffs_initial_fields(const InitialConditions& ic, bool bottom_deformation) {
+  InitialFields f;
+  if (ic.h) f.eta = {&ic, &ic.h->values};
+  if (ic.u) f.u = {&ic, &ic.u->values};
+  if (ic.v) f.v = {&ic, &ic.v->values};
+  f.bottom_deformation = bottom_deformation;
+  return f;
+}
+
+State initial_state(Grid& grid, const InitialFields& f, double min_flow_depth_m) {
+  State s;
+  s.resize(grid.size());
+  s.cel = grid.dep;
+  if (f.u.present()) add_interpolated(*f.u.lattice, *f.u.values, grid, s.xvel);
+  if (f.v.present()) add_interpolated(*f.v.lattice, *f.v.values, grid, s.yvel);
+  if (f.eta.present()) {
+    if (f.bottom_deformation)
+      add_interpolated(*f.eta.lattice, *f.eta.values, grid, grid.dep, -1.0);  // dep + I[-eta0]
+    else
+      add_interpolated(*f.eta.lattice, *f.eta.values, grid, s.cel);  // cel + I[eta0]
+  }
+  for (double& c : s.cel) c = celerity_of_depth(c, min_flow_depth_m);
+  s.dep = grid.dep;
+  return s;
+}
+
+CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geo, const State& s, double celmin) {
+  CourantNumber worst;
+  // Shorter spacing on either side of index k of a line of n nodes; spacing(m) = distance from node m to m+1.
+  auto shortest = [](int k, int n, auto spacing) {
+    double dx = INFINITY;
+    if (k > 0) dx = std::min(dx, spacing(k - 1));
+    if (k < n - 1) dx = std::min(dx, spacing(k));
+    return dx;
+  };
+  for (int j = 0; j < grid.ny; ++j) {
+    for (int i = 0; i < grid.nx; ++i) {
+      const size_t k = grid.at(i, j);
+      if (!(s.cel[k] > celmin)) continue;
+      double courant = 0;
+      if (geo.xrun()) {
+        const double dx = shortest(i, grid.nx, [&](int m) { return geo.s1[static_cast<size_t>(j) * (grid.nx - 1) + m]; });
+        courant = std::max(courant, (std::fabs(s.xvel[k]) + s.cel[k]) * geo.dt / dx);
+      }
+      if (geo.yrun()) {
+        const double dy = shortest(j, grid.ny, [&](int m) { return geo.s2[static_cast<size_t>(m)]; });
+        courant = std::max(courant, (std::fabs(s.yvel[k]) + s.cel[k]) * geo.dt / dy);
+      }
+      if (courant > worst.value) {
+        worst.value = courant;
+        worst.i = i;
+        worst.j = j;
+        worst.stable_dt = geo.dt / courant;
+      }
+    }
+  }
+  return worst;
+}
+
+void require_courant_at_most_one(const CourantNumber& c, const Grid& grid, double dt, const std::string& where_dt) {
+  if (!(c.value > 1.0)) return;
+  const size_t k = grid.at(c.i, c.j);
+  throw Error(fmt::format("{} {:g} s gives Courant number {:.3g} > 1 at wet node ({}, {}) (x = {:g}, y = {:g}, depth "
+                          "{:g} m) of {}: the scheme is unstable there; use a time step <= {:.3g} s",
+                          where_dt, dt, c.value, c.i + 1, c.j + 1, grid.x[static_cast<size_t>(c.i)],
+                          grid.y[static_cast<size_t>(c.j)], grid.dep[k], grid.path, c.stable_dt));
+}
+
+}  // namespace scarp
