@@ -142,6 +142,10 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
     fy = {n.south.data(), n.north.data()};
   }
   n.solver->step(fx, fy);
+  if (n.setup.move_bottom) {
+    State moved = n.solver->state();
+    if (n.setup.move_bottom(n.t, t, moved)) n.solver->set_state(moved);
+  }
   n.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   n.t = t;
   ++n.steps;

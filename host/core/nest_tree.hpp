@@ -52,6 +52,9 @@ class NestTree {
     std::function<State(double t)> initial_state;
     // Boundary input read from files (the root only); null = still water outside.
     std::shared_ptr<BoundaryInput> file_input;
+    // A sea floor that moves during the run (a kinematic rupture): after each step from t0 to t1, s, moves the
+    // bottom (dep) of the state and returns true if it moved. Null: the bottom stays.
+    std::function<bool(double t0, double t1, State& state)> move_bottom;
   };
 
   // Called after a grid starts (step 0) and after each of its steps, with the grid's index, step and time.

@@ -56,6 +56,9 @@ struct InitialFields {
   InitialField u;                   // velocity along x / east, m/s
   InitialField v;                   // velocity along y / north, m/s
   bool bottom_deformation = false;  // Cliffs' quake = 1: eta0 moves the bottom and the water surface with it
+  // With bottom_deformation: added to the sea surface after the bottom moved (a Kajiura-filtered surface minus the
+  // bottom uplift, m); absent otherwise.
+  InitialField surface_after_bottom;
 };
 
 // The fields of Cliffs' IC files (one lattice shared by _h, _u and _v).
@@ -146,6 +149,8 @@ inline State initial_state(Grid& grid, const InitialFields& f, double ground) {
     else
       add_interpolated(*f.eta.lattice, *f.eta.values, grid, s.cel);  // cel + I[eta0]
   }
+  if (f.surface_after_bottom.present())
+    add_interpolated(*f.surface_after_bottom.lattice, *f.surface_after_bottom.values, grid, s.cel);
   for (double& c : s.cel) c = celerity_of_depth(c, ground);
   s.dep = grid.dep;
   return s;

@@ -15,15 +15,14 @@ namespace scarp::native {
 
 const std::array<const char*, 4> kBoundarySides = {"west", "east", "south", "north"};
 
-namespace {
-
 namespace fs = std::filesystem;
 
-// A path of the case file, relative to the case file's directory unless absolute.
 std::string resolve(const std::string& dir, const std::string& path) {
   if (path.empty() || fs::path(path).is_absolute() || dir.empty()) return path;
   return (fs::path(dir) / path).lexically_normal().string();
 }
+
+namespace {
 
 // A cadence table's every_steps / every_s, in steps of dt; `fallback` when neither is given.
 long read_cadence(TableReader& t, double dt, long fallback) {
@@ -310,8 +309,14 @@ void read_inputs(TableReader& top, Case& c) {
     c.stop_when_input_ends = b->flag("stop_when_input_ends").value_or(false);
     b->finish();
   }
-  if (!c.has_boundary && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity)
-    throw Error(c.path + ": the case has no input: give [initial] fields or [boundary] files (docs/case-file.md)");
+  read_source(top, c);
+  if (!c.faults.empty() && (c.surface_deformation || c.bottom_deformation))
+    throw Error(c.where(c.surface_deformation ? "initial.surface_deformation" : "initial.bottom_deformation") +
+                " and [source] faults are both given: the faults make the deformation; give one of them");
+  if (!c.has_boundary && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity &&
+      c.faults.empty())
+    throw Error(c.path + ": the case has no input: give [initial] fields, [source] faults or [boundary] files "
+                         "(docs/case-file.md)");
 }
 
 // [[gauge]], each placed on its grid (the root's unless it names one).

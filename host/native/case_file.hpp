@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../../backends/error.hpp"
+#include "../core/fault_source.hpp"
 #include "toml_reader.hpp"
 
 namespace scarp::native {
@@ -101,6 +102,12 @@ struct Case {
   std::optional<FieldSource> bottom_deformation;   // bottom uplift eta0 (the surface moves with it), m
   std::optional<FieldSource> u_velocity;           // initial velocity along x / east, m/s
   std::optional<FieldSource> v_velocity;           // initial velocity along y / north, m/s
+  // [source]: an earthquake given by its faults ([[source.fault]] tables and a subfaults CSV file), applied on every
+  // grid (each evaluates it at its own nodes). Positions are as given (degrees or m), checked against the grids
+  // once they are read.
+  std::vector<Subfault> faults;
+  std::vector<bool> fault_in_degrees;              // per fault: given as longitude_deg/latitude_deg (else x_m/y_m)
+  SourceOptions source;
   bool has_boundary = false;                       // [boundary] given
   std::array<std::string, 4> boundary_files;       // west, east, south, north (resolved; "" = not given)
   bool stop_when_input_ends = false;               // end the run when the boundary input ends
@@ -111,6 +118,12 @@ struct Case {
 
   std::string where(const std::string& key) const { return keys.where(key); }
 };
+
+// A path given in the case file, relative to the case file's directory `dir` unless absolute.
+std::string resolve(const std::string& dir, const std::string& path);
+
+// [source] (case_source.cpp): its options, [[source.fault]] tables and subfaults file, into c.faults.
+void read_source(TableReader& top, Case& c);
 
 // Reads and validates a case file. Throws Error naming the file, the line and the key.
 Case read_case(const std::string& path);

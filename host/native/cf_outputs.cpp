@@ -123,6 +123,43 @@ FieldAttributes velocity(const Grid& g, bool is_u) {
 
 }  // namespace
 
+void write_deformation_file(const std::string& path, const Grid& grid, const GridDeformation& d, const CfContext& cf) {
+  NcFile f = create_cf_file(path, cf, "sea-floor deformation of the [source] faults");
+  f.put_att(NC_GLOBAL, "comment", "Okada (1985) surface displacement of the case's rectangular subfaults, summed "
+                                  "(docs/case-file.md, [source])");
+  const Axes axes = define_axes(f, grid, every(grid.nx, 1), every(grid.ny, 1));
+  const std::vector<int> dims = {axes.ydim, axes.xdim};
+  const size_t nx = static_cast<size_t>(grid.nx), ny = static_cast<size_t>(grid.ny);
+  const std::vector<size_t> chunks = {std::max<size_t>(1, std::min(ny, kMaxChunkValues / nx)), nx};
+  const struct {
+    const char* name;
+    FieldAttributes a;
+    const std::vector<double>* values;
+  } fields[] = {
+      {"uz", {nullptr, "vertical displacement of the sea floor (Okada), up", "m", nullptr}, &d.uz},
+      {"ux", {nullptr, grid.spherical ? "eastward displacement (Okada)" : "displacement along x (Okada)", "m", nullptr},
+       &d.ux},
+      {"uy", {nullptr, grid.spherical ? "northward displacement (Okada)" : "displacement along y (Okada)", "m", nullptr},
+       &d.uy},
+      {"horizontal_term",
+       {nullptr, "uplift by the horizontal displacement of the slope, ux dd/dx + uy dd/dy (Tanioka and Satake 1996)",
+        "m", nullptr},
+       &d.horizontal_term},
+      {"bottom_uplift", {nullptr, "uplift of the sea floor: uz + horizontal_term, as applied", "m", nullptr},
+       &d.bottom_uplift},
+      {"surface_uplift",
+       {nullptr, "initial sea-surface displacement: bottom_uplift, Kajiura-filtered if asked for, as applied", "m",
+        nullptr},
+       &d.surface_uplift},
+  };
+  std::vector<int> ids;
+  for (const auto& field : fields) ids.push_back(define_field(f, field.name, NC_DOUBLE, dims, chunks, field.a, cf));
+  f.enddef();
+  axes.write(f);
+  for (size_t k = 0; k < ids.size(); ++k) f.write_double(ids[k], {0, 0}, {ny, nx}, fields[k].values->data());
+  f.close();
+}
+
 // ---- Frames ---------------------------------------------------------------------------------------------
 
 CfFramesWriter::CfFramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,

@@ -12,6 +12,7 @@
 
 #include "../../backends/backend.hpp"
 #include "../core/grid.hpp"
+#include "../core/fault_source.hpp"
 #include "../core/netcdf.hpp"
 
 namespace scarp::native {
@@ -25,6 +26,10 @@ struct CfContext {
   int deflate_level = 4;    // 0 = off
   std::string time_units() const { return "seconds since " + event_start; }
 };
+
+// `scarp deform`'s <grid>_deformation.nc: uz, ux, uy, the horizontal-displacement term, the bottom uplift and the
+// sea-surface uplift of a source on the grid's own coordinates (double; the uplifts hold float32 values).
+void write_deformation_file(const std::string& path, const Grid& grid, const GridDeformation& d, const CfContext& cf);
 
 // Sea-state frames of one grid, subsampled; one record at the start and at every frame step.
 class CfFramesWriter {

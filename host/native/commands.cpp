@@ -1,5 +1,6 @@
 // commands.cpp — native-mode subcommands:
 //   scarp run [--backend B] [--device D] [--quiet] [--profile] [--dump-dir DIR [--dump-steps A:B]] [--out DIR] CASE.toml
+//   scarp deform CASE.toml --out DIR
 //   scarp convert-cliffs [-o CASE.toml] [--child PARAMS]... OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMS [notes...]
 #include <fmt/format.h>
 
@@ -7,6 +8,7 @@
 
 #include "../cli.hpp"
 #include "convert_cliffs.hpp"
+#include "fault_inputs.hpp"
 #include "native_run.hpp"
 
 namespace scarp {
@@ -31,6 +33,17 @@ void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions
     const native::RunSummary s = native::run_case(*run_options);
     native::print_summary(s);
     return s.interrupted ? 130 : 0;  // 128 + SIGINT, as a shell reports a program ended by Ctrl-C
+  });
+
+  auto deform_case = std::make_shared<std::string>();
+  auto deform_out = std::make_shared<std::string>();
+  auto* deform = app.add_subcommand("deform", "Write the sea-floor deformation of a case's [source] faults on each "
+                                              "of its grids (<grid>_deformation.nc), without running the tsunami");
+  deform->add_option("case", *deform_case, "the case file")->required();
+  deform->add_option("--out", *deform_out, "output directory")->required();
+  reg.add(deform, [deform_case, deform_out] {
+    for (const std::string& path : native::deform_case(*deform_case, *deform_out)) fmt::print("wrote {}\n", path);
+    return 0;
   });
 
   auto convert_options = std::make_shared<native::ConvertOptions>();

@@ -26,6 +26,7 @@
 #include "case_file.hpp"
 #include "cf_inputs.hpp"
 #include "cf_outputs.hpp"
+#include "fault_inputs.hpp"
 #include "interrupt.hpp"
 #include "../core/output_files.hpp"
 
@@ -108,6 +109,7 @@ struct GridInputs {
   CourantNumber courant;                   // the largest at the start
   std::vector<GaugeNode> gauges;           // the gauges placed in this grid
   std::vector<std::string> frame_variables;
+  std::optional<GridSource> source;        // the [source] faults on this grid (none without [source])
 };
 
 // Everything a run reads, checked before any output exists.
@@ -139,6 +141,14 @@ RunInputs read_inputs(const RunOptions& opt) {
     GridInputs& g = in.grids[n];
     g.spec = &c.grids[n];
     g.grid = read_grid_file(*g.spec, c, g.report);
+  }
+  if (!c.faults.empty()) {
+    std::vector<const Grid*> grids;
+    for (const GridInputs& g : in.grids) grids.push_back(&g.grid);
+    check_fault_positions(c, grids);
+  }
+  for (GridInputs& g : in.grids) {
+    if (!c.faults.empty()) g.source = source_on_grid(c, g.grid);  // before walls: the slope of the sea floor
     if (g.spec->walls_at_depth_m) apply_walls(g.grid, *g.spec->walls_at_depth_m);  // §3.3, before the ICs
     if (g.spec->parent_index >= 0) check_nesting(c, g, in.grids[static_cast<size_t>(g.spec->parent_index)]);
   }
@@ -167,7 +177,7 @@ RunInputs read_inputs(const RunOptions& opt) {
     const GridSpec& spec = *g.spec;
     const GridPhysics& ph = spec.physics;
     // §4.2 (may change grid.dep). A nested grid gets the same fields (the same record) when it starts later.
-    g.initial = initial_state(g.grid, fields, ph.min_flow_depth_m);
+    g.initial = initial_state(g.grid, g.source ? source_initial_fields(fields, *g.source) : fields, ph.min_flow_depth_m);
     const SweepGeometry geometry = make_geometry(g.grid, spec.time_step_s, ph.min_flow_depth_m, ph.manning_n_squared);
     g.courant = max_courant_number(g.grid, geometry, g.initial, std::sqrt(SCARP_G * ph.min_flow_depth_m));
     require_courant_at_most_one(g.courant, g.grid, spec.time_step_s, c.where(spec.key + ".time_step_s"));
@@ -304,6 +314,15 @@ std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
     s.backend = opt.backend;
     s.backend_options = opt.backend_options;
     s.initial_state = [&g](double) { return std::move(g.initial); };
+    if (g.source && g.source->motion) {  // a kinematic rupture: the bottom where it is at t, and moving on
+      std::shared_ptr<BottomMotion> motion = g.source->motion;
+      s.initial_state = [&g, motion](double t) {
+        State start = std::move(g.initial);
+        motion->move(-INFINITY, t, start);
+        return start;
+      };
+      s.move_bottom = [motion](double t0, double t1, State& state) { return motion->move(t0, t1, state); };
+    }
     setups.push_back(std::move(s));
   }
   setups.front().file_input = in.boundary;

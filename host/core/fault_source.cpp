@@ -1,0 +1,269 @@
+// fault_source.cpp — subfaults on a grid (fault_source.hpp). The local frame of a subfault is GeoClaw's
+// (dtopotools.SubFault): the reference point is moved along the dip to the bottom edge's centre, the offset turned
+// into degrees with the cosine of the reference point's latitude; a node at (lon, lat) is then
+// (x, y) = (LAT2METER cos(lat) (lon - lon_b), LAT2METER (lat - lat_b)) metres from it, turned to along-strike and
+// up-dip distances for Okada's formulas.
+#include "fault_source.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "okada.hpp"
+
+namespace scarp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegree = kPi / 180.0;
+
+// A subfault in its Okada frame: the bottom edge's centre (grid coordinates), the strike and the dislocation.
+struct FaultFrame {
+  OkadaFault okada;
+  double x_bottom = 0, y_bottom = 0;  // degrees or m
+  double sin_strike = 0, cos_strike = 0;
+};
+
+// The horizontal vector (up_x, up_y) from the bottom edge to the top edge (up-dip: to the left of the strike), in
+// grid units (degrees with the cosine of the reference point's latitude, as GeoClaw), and the share of the width
+// between the reference point and the bottom edge (returned).
+double up_dip_offset(const Subfault& f, bool spherical, double& up_x, double& up_y) {
+  const double up_dip_m = f.width_m * std::cos(f.dip_deg * kDegree);
+  up_x = -up_dip_m * std::cos(f.strike_deg * kDegree);
+  up_y = up_dip_m * std::sin(f.strike_deg * kDegree);
+  if (spherical) {
+    up_x /= kFaultMetresPerDegree * std::cos(f.y * kDegree);
+    up_y /= kFaultMetresPerDegree;
+  }
+  return f.reference == FaultReference::top_center ? 1.0 : f.reference == FaultReference::centroid ? 0.5 : 0.0;
+}
+
+FaultFrame fault_frame(const Subfault& f, bool spherical) {
+  FaultFrame fr;
+  const double dip = f.dip_deg * kDegree;
+  fr.sin_strike = std::sin(f.strike_deg * kDegree);
+  fr.cos_strike = std::cos(f.strike_deg * kDegree);
+  double up_x = 0, up_y = 0;
+  const double below = up_dip_offset(f, spherical, up_x, up_y);
+  fr.x_bottom = f.x - below * up_x;
+  fr.y_bottom = f.y - below * up_y;
+  fr.okada.length_m = f.length_m;
+  fr.okada.width_m = f.width_m;
+  fr.okada.bottom_depth_m = f.depth_m + below * f.width_m * std::sin(dip);
+  fr.okada.dip_rad = dip;
+  fr.okada.strike_slip_m = f.slip_m * std::cos(f.rake_deg * kDegree);
+  fr.okada.dip_slip_m = f.slip_m * std::sin(f.rake_deg * kDegree);
+  return fr;
+}
+
+// Adds the displacement of one subfault at every node of the grid to (ux, uy, uz), east/north/up.
+void add_subfault(const Grid& grid, const Subfault& f, double poisson, GridDeformation& d) {
+  const FaultFrame fr = fault_frame(f, grid.spherical);
+  for (int j = 0; j < grid.ny; ++j) {
+    const double lat = grid.y[static_cast<size_t>(j)];
+    const double yy = grid.spherical ? kFaultMetresPerDegree * (lat - fr.y_bottom) : lat - fr.y_bottom;
+    const double metres_x = grid.spherical ? kFaultMetresPerDegree * std::cos(lat * kDegree) : 1.0;
+    for (int i = 0; i < grid.nx; ++i) {
+      const double xx = metres_x * (grid.x[static_cast<size_t>(i)] - fr.x_bottom);
+      const double along = xx * fr.sin_strike + yy * fr.cos_strike;
+      const double up_dip = -(xx * fr.cos_strike - yy * fr.sin_strike);
+      const SurfaceDisplacement u = okada_surface_displacement(fr.okada, along, up_dip, poisson);
+      const size_t k = grid.at(i, j);
+      d.ux[k] += u.ux * fr.sin_strike - u.uy * fr.cos_strike;
+      d.uy[k] += u.ux * fr.cos_strike + u.uy * fr.sin_strike;
+      d.uz[k] += u.uz;
+    }
+  }
+}
+
+// Metres per unit of the grid's x at row j, and of its y.
+double metres_per_x(const Grid& g, int j) {
+  return g.spherical ? kFaultMetresPerDegree * std::cos(g.y[static_cast<size_t>(j)] * kDegree) : 1.0;
+}
+double metres_per_y(const Grid& g) { return g.spherical ? kFaultMetresPerDegree : 1.0; }
+
+// ux dd/dx + uy dd/dy by centred differences of the depth (one-sided at the edges; 0 along an axis of one node).
+std::vector<double> horizontal_term(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy) {
+  std::vector<double> h(g.size(), 0.0);
+  auto slope = [](const std::vector<double>& c, int k, int n, auto depth_at, double metres) {
+    if (n < 2) return 0.0;
+    const int lo = std::max(k - 1, 0), hi = std::min(k + 1, n - 1);
+    return (depth_at(hi) - depth_at(lo)) / (metres * (c[static_cast<size_t>(hi)] - c[static_cast<size_t>(lo)]));
+  };
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const double dx = slope(g.x, i, g.nx, [&](int m) { return g.dep[g.at(m, j)]; }, metres_per_x(g, j));
+      const double dy = slope(g.y, j, g.ny, [&](int m) { return g.dep[g.at(i, m)]; }, metres_per_y(g));
+      const size_t k = g.at(i, j);
+      h[k] = ux[k] * dx + uy[k] * dy;
+    }
+  }
+  return h;
+}
+
+// Kajiura's Green function of the surface above a unit bottom uplift at distance rho depths (Kajiura 1963):
+//   G(rho) = (1/pi) sum_n (-1)^n (2n+1) / ((2n+1)^2 + rho^2)^(3/2), whose 2-D Fourier transform is 1/cosh(kH),
+// tabulated on rho in [0, kKajiuraReach] (the series alternates: the mean of two partial sums).
+constexpr double kKajiuraReach = 6.0;  // depths: G(6) / G(0) ~ 1e-4 (G decays as exp(-pi rho / 2))
+constexpr int kKajiuraTable = 600;
+
+const std::array<double, kKajiuraTable + 1>& kajiura_table() {
+  static const std::array<double, kKajiuraTable + 1> table = [] {
+    std::array<double, kKajiuraTable + 1> t{};
+    for (int m = 0; m <= kKajiuraTable; ++m) {
+      const double rho2 = std::pow(kKajiuraReach * m / kKajiuraTable, 2);
+      double sum = 0, previous = 0;
+      for (int n = 0; n < 20000; ++n) {
+        const double a = 2.0 * n + 1.0;
+        previous = sum;
+        sum += (n % 2 ? -1.0 : 1.0) * a / std::pow(a * a + rho2, 1.5);
+      }
+      t[static_cast<size_t>(m)] = 0.5 * (sum + previous) / kPi;
+    }
+    return t;
+  }();
+  return table;
+}
+
+double kajiura_green(double rho) {
+  const auto& t = kajiura_table();
+  const double s = rho / kKajiuraReach * kKajiuraTable;
+  const int m = static_cast<int>(s);
+  if (m >= kKajiuraTable) return 0.0;
+  const double w = s - m;
+  return t[static_cast<size_t>(m)] * (1 - w) + t[static_cast<size_t>(m) + 1] * w;
+}
+
+// The filtered surface at node (i, j) of depth H > 0: the uplift weighted by G(r / H) times the nodes' areas
+// within kKajiuraReach depths, the weights normalised to sum 1 (a uniform uplift passes unchanged).
+double kajiura_at(const Grid& g, const std::vector<double>& uplift, const std::vector<double>& area, int i, int j) {
+  const double H = g.dep[g.at(i, j)];
+  const double reach_m = kKajiuraReach * H;
+  const double mx = metres_per_x(g, j), my = metres_per_y(g);
+  const double x0 = g.x[static_cast<size_t>(i)], y0 = g.y[static_cast<size_t>(j)];
+  auto range = [](const std::vector<double>& c, double lo, double hi) {
+    return std::make_pair(static_cast<int>(std::lower_bound(c.begin(), c.end(), lo) - c.begin()),
+                          static_cast<int>(std::upper_bound(c.begin(), c.end(), hi) - c.begin()));
+  };
+  const auto [i0, i1] = range(g.x, x0 - reach_m / mx, x0 + reach_m / mx);
+  const auto [j0, j1] = range(g.y, y0 - reach_m / my, y0 + reach_m / my);
+  double sum = 0, weights = 0;
+  for (int jj = j0; jj < j1; ++jj) {
+    const double dy = my * (g.y[static_cast<size_t>(jj)] - y0);
+    for (int ii = i0; ii < i1; ++ii) {
+      const double dx = mx * (g.x[static_cast<size_t>(ii)] - x0);
+      const double w = kajiura_green(std::sqrt(dx * dx + dy * dy) / H) * area[g.at(ii, jj)];
+      sum += w * uplift[g.at(ii, jj)];
+      weights += w;
+    }
+  }
+  return weights > 0 ? sum / weights : uplift[g.at(i, j)];
+}
+
+std::vector<double> kajiura_filter(const Grid& g, const std::vector<double>& uplift) {
+  const std::vector<double> area = node_areas(g);
+  std::vector<double> out = uplift;  // land (depth <= 0) keeps the uplift: no water column to filter
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      if (g.dep[g.at(i, j)] > 0) out[g.at(i, j)] = kajiura_at(g, uplift, area, i, j);
+  return out;
+}
+
+double as_float32(double v) { return static_cast<double>(static_cast<float>(v)); }
+
+// uz, ux, uy and the horizontal term of the instantaneous (or the kinematic) subfaults; the bottom uplift (rounded).
+GridDeformation sum_subfaults(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options,
+                              bool kinematic) {
+  GridDeformation d;
+  for (auto* v : {&d.uz, &d.ux, &d.uy, &d.horizontal_term}) v->assign(grid.size(), 0.0);
+  for (const Subfault& f : faults)
+    if (f.kinematic() == kinematic) add_subfault(grid, f, options.poisson_ratio, d);
+  if (options.horizontal_displacement) d.horizontal_term = horizontal_term(grid, d.ux, d.uy);
+  d.bottom_uplift.resize(grid.size());
+  for (size_t k = 0; k < grid.size(); ++k) d.bottom_uplift[k] = as_float32(d.uz[k] + d.horizontal_term[k]);
+  return d;
+}
+
+}  // namespace
+
+std::string subfault_problem(const Subfault& f) {
+  auto finite = [](double v) { return std::isfinite(v); };
+  for (double v : {f.strike_deg, f.dip_deg, f.rake_deg, f.slip_m, f.length_m, f.width_m, f.depth_m, f.x, f.y,
+                   f.rupture_time_s, f.rise_time_s})
+    if (!finite(v)) return "has a value that is not a finite number";
+  if (!(f.dip_deg > 0 && f.dip_deg <= 90)) return fmt::format("'dip_deg' must be in (0, 90], found {}", f.dip_deg);
+  if (!(f.length_m > 0)) return fmt::format("'length_km' must be > 0, found {}", f.length_m / 1e3);
+  if (!(f.width_m > 0)) return fmt::format("'width_km' must be > 0, found {}", f.width_m / 1e3);
+  if (!(f.depth_m >= 0)) return fmt::format("'depth_km' must be >= 0, found {}", f.depth_m / 1e3);
+  if (f.rupture_time_s < 0) return fmt::format("'rupture_time_s' must be >= 0, found {}", f.rupture_time_s);
+  if (f.rise_time_s < 0) return fmt::format("'rise_time_s' must be >= 0, found {}", f.rise_time_s);
+  const double above = f.reference == FaultReference::bottom_center ? 1.0
+                       : f.reference == FaultReference::centroid    ? 0.5
+                                                                    : 0.0;
+  const double top_m = f.depth_m - above * f.width_m * std::sin(f.dip_deg * kDegree);
+  if (top_m < -1e-9 * f.width_m)
+    return fmt::format("'depth_km' = {} puts the top edge {:.4g} km above the sea floor's datum (depth {:.4g} km at "
+                       "the {}): the fault must be under ground",
+                       f.depth_m / 1e3, -top_m / 1e3, f.depth_m / 1e3,
+                       above == 1.0 ? "bottom edge" : above == 0.5 ? "centroid" : "top edge");
+  return "";
+}
+
+void subfault_centroid(const Subfault& f, bool spherical, double& x, double& y) {
+  double up_x = 0, up_y = 0;
+  const double below = up_dip_offset(f, spherical, up_x, up_y);
+  x = f.x + (0.5 - below) * up_x;  // the bottom edge is at -below, the centroid at 0.5 - below up-dip offsets
+  y = f.y + (0.5 - below) * up_y;
+}
+
+GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {
+  GridDeformation d = sum_subfaults(grid, faults, options, false);
+  d.surface_uplift = d.bottom_uplift;
+  if (options.kajiura_filter) {
+    d.surface_uplift = kajiura_filter(grid, d.bottom_uplift);
+    for (double& v : d.surface_uplift) v = as_float32(v);
+  }
+  return d;
+}
+
+void BottomMotion::add(double rupture_time_s, double rise_time_s, std::vector<double> uplift_m) {
+  groups_.push_back({rupture_time_s, rise_time_s, std::move(uplift_m)});
+}
+
+double BottomMotion::fraction(const Group& g, double t_s) {
+  if (!(t_s > g.rupture_time_s)) return 0.0;
+  if (!(t_s < g.rupture_time_s + g.rise_time_s)) return 1.0;
+  return (t_s - g.rupture_time_s) / g.rise_time_s;
+}
+
+bool BottomMotion::move(double t0_s, double t1_s, State& s) const {
+  bool moved = false;
+  for (const Group& g : groups_) {
+    const double step = fraction(g, t1_s) - fraction(g, t0_s);
+    if (step == 0) continue;
+    moved = true;
+    for (size_t k = 0; k < s.dep.size(); ++k) s.dep[k] -= step * g.uplift_m[k];  // the water column rises with it
+  }
+  return moved;
+}
+
+BottomMotion bottom_motion(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {
+  std::vector<std::pair<double, double>> timings;
+  for (const Subfault& f : faults)
+    if (f.kinematic() && std::find(timings.begin(), timings.end(), std::make_pair(f.rupture_time_s, f.rise_time_s)) ==
+                             timings.end())
+      timings.emplace_back(f.rupture_time_s, f.rise_time_s);
+  BottomMotion motion;
+  for (const auto& [rupture, rise] : timings) {
+    std::vector<Subfault> group;
+    for (const Subfault& f : faults)
+      if (f.kinematic() && f.rupture_time_s == rupture && f.rise_time_s == rise) group.push_back(f);
+    motion.add(rupture, rise, sum_subfaults(grid, group, options, true).bottom_uplift);
+  }
+  return motion;
+}
+
+}  // namespace scarp
