@@ -6,6 +6,7 @@
 
 #include "../../kernels/portable.h"
 #include "../core/solver.hpp"
+#include "../core/start_up.hpp"
 
 namespace scarp::native {
 
@@ -122,6 +123,16 @@ FieldAttributes velocity(const Grid& g, bool is_u) {
 }
 
 }  // namespace
+
+CfContext cf_context(const Case& c, const std::string& command) {
+  CfContext cf;
+  cf.event_start = c.event_start;
+  cf.title = c.title;
+  cf.case_file = c.path;
+  cf.history = local_time_text() + ": scarp " + command + " " + c.path;
+  cf.deflate_level = c.output.deflate_level;
+  return cf;
+}
 
 void write_deformation_file(const std::string& path, const Grid& grid, const GridDeformation& d, const CfContext& cf) {
   NcFile f = create_cf_file(path, cf, "sea-floor deformation of the [source] faults");

@@ -14,6 +14,7 @@
 #include "../core/grid.hpp"
 #include "../core/fault_source.hpp"
 #include "../core/netcdf.hpp"
+#include "case_file.hpp"
 
 namespace scarp::native {
 
@@ -26,6 +27,9 @@ struct CfContext {
   int deflate_level = 4;    // 0 = off
   std::string time_units() const { return "seconds since " + event_start; }
 };
+
+// The context of the outputs of `scarp COMMAND` on case c (its history line names the command).
+CfContext cf_context(const Case& c, const std::string& command);
 
 // `scarp deform`'s <grid>_deformation.nc: uz, ux, uy, the horizontal-displacement term, the bottom uplift and the
 // sea-surface uplift of a source on the grid's own coordinates (double; the uplifts hold float32 values).

@@ -67,12 +67,7 @@ std::vector<std::string> deform_case(const std::string& case_path, const std::st
   for (const Grid& g : grids) pointers.push_back(&g);
   check_fault_positions(c, pointers);
   for (Subfault& f : c.faults) f.rupture_time_s = f.rise_time_s = 0;  // the final deformation
-  CfContext cf;
-  cf.event_start = c.event_start;
-  cf.title = c.title;
-  cf.case_file = c.path;
-  cf.history = local_time_text() + ": scarp deform " + c.path;
-  cf.deflate_level = c.output.deflate_level;
+  const CfContext cf = cf_context(c, "deform");
   OutputFiles files(out_dir);  // under temporary names until all are written: a failure leaves nothing
   for (size_t n = 0; n < grids.size(); ++n) {
     const GridDeformation d = deform_grid(grids[n], c.faults, c.source);

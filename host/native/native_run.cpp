@@ -379,12 +379,7 @@ class NativeSink final : public NestTree::GridSink {
   NativeSink(const RunInputs& in, NestTree& tree, OutputFiles& files, std::ostream& log)
       : in_(in), tree_(tree), log_(log), out_(static_cast<size_t>(tree.size())) {
     const Case& c = in.c;
-    CfContext cf;
-    cf.event_start = c.event_start;
-    cf.title = c.title;
-    cf.case_file = c.path;
-    cf.history = local_time_text() + ": scarp run " + c.path;
-    cf.deflate_level = c.output.deflate_level;
+    const CfContext cf = cf_context(c, "run");
     const double dt_root = c.grids.front().time_step_s;
     for (int g = 0; g < tree.size(); ++g) {
       const GridInputs& gi = in.grids[static_cast<size_t>(g)];
