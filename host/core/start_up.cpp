@@ -55,6 +55,8 @@ State initial_state(Grid& grid, const InitialFields& f, double min_flow_depth_m)
     else
       add_interpolated(*f.eta.lattice, *f.eta.values, grid, s.cel);  // cel + I[eta0]
   }
+  if (f.surface_after_bottom.present())
+    add_interpolated(*f.surface_after_bottom.lattice, *f.surface_after_bottom.values, grid, s.cel);
   for (double& c : s.cel) c = celerity_of_depth(c, min_flow_depth_m);
   s.dep = grid.dep;
   return s;

@@ -40,6 +40,9 @@ struct InitialFields {
   InitialField u;                   // velocity along x / east, m/s
   InitialField v;                   // velocity along y / north, m/s
   bool bottom_deformation = false;  // Cliffs' quake = 1: eta0 moves the bottom and the water surface with it
+  // With bottom_deformation: added to the sea surface after the bottom moved (a Kajiura-filtered surface minus the
+  // bottom uplift, m); absent otherwise.
+  InitialField surface_after_bottom;
 };
 
 // The fields of Cliffs' IC files (one lattice shared by _h, _u and _v).
