@@ -139,6 +139,12 @@ class Backend {
   virtual std::string name() const = 0;
   // Copies the whole state (dep included) to the backend.
   virtual void upload(const State& state) = 0;
+  // Takes the state over (dep included), as upload does; a backend that keeps its state in host memory as a State
+  // moves it in instead of copying (no second copy of the grid's arrays).
+  virtual void adopt(State&& state) { upload(state); }
+  // The backend's own state when it lives in host memory as a State (the double build of the openmp backend),
+  // current after every call; null where the state must be downloaded.
+  virtual const State* host_state() const { return nullptr; }
   // Copies cel, xvel, yvel, hmax and velmax back (dep never changes during a run).
   virtual void download(State& state) = 0;
   // One 1-D sweep of every line in direction `dir` (docs/scheme.md §7/§14).

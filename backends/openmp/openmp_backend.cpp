@@ -46,8 +46,7 @@ int thread_id() {
 }  // namespace
 
 OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
-  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
-  for (auto* a : {&s_.dep, &s_.cel, &s_.xvel, &s_.yvel, &s_.hmax, &s_.velmax}) a->assign(n, 0);
+  // The state arrays come with the first upload or adopt (so a state handed over by adopt is never held twice).
   // arrival_ is allocated by the first arrival check (ensure_arrival): runs without one do not hold it.
   to_real(s1_, geo_.s1);
   to_real(s2_, geo_.s2);
@@ -98,6 +97,23 @@ void OpenMPBackend::upload(const State& state) {
   to_real(s_.yvel, state.yvel);
   to_real(s_.hmax, state.hmax);
   to_real(s_.velmax, state.velmax);
+}
+
+void OpenMPBackend::adopt(State&& state) {
+#if defined(SCARP_REAL_FLOAT)
+  upload(state);
+#else
+  check_state_size(state, geo_, "openmp");
+  s_ = std::move(state);
+#endif
+}
+
+const State* OpenMPBackend::host_state() const {
+#if defined(SCARP_REAL_FLOAT)
+  return nullptr;
+#else
+  return &s_;
+#endif
 }
 
 void OpenMPBackend::download(State& state) {

@@ -12,6 +12,8 @@ class OpenMPBackend final : public Backend {
   std::string name() const override { return "openmp"; }
   void upload(const State& state) override;
   void download(State& state) override;
+  void adopt(State&& state) override;
+  const State* host_state() const override;
   void sweep(Direction dir, const SweepForcing& forcing) override;
   void update_max() override;
   void update_arrival(double t, double threshold_m) override;
@@ -27,10 +29,15 @@ class OpenMPBackend final : public Backend {
     std::vector<unsigned char> flags;
     std::vector<scarp_index> wide_flags;  // the flag bits as wide integers (the vectorised loops), same layout
   };
-  // The state in the kernels' precision (State's arrays, as scarp_real).
+  // The state in the kernels' precision (State's arrays, as scarp_real). In the double build it is a State, which
+  // the host reads in place (host_state) and adopt moves in.
+#if defined(SCARP_REAL_FLOAT)
   struct RealState {
     RealVector dep, cel, xvel, yvel, hmax, velmax;
   };
+#else
+  using RealState = State;
+#endif
   SweepGeometry geo_;
   RealState s_;                     // the state, owned by the backend
   RealVector arrival_;              // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny once used

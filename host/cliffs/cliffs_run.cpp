@@ -98,23 +98,28 @@ CliffsInputs read_inputs(const CliffsArgs& a) {
   }
   in.t0 = in.boundary ? in.boundary->start_time() : (in.ic ? in.ic->ts.front() : 0.0);
   in.initial = initial_state(grid, in.ic ? cliffs_initial_fields(*in.ic, P.quake == 1) : InitialFields{}, P.min_flow_depth_m);
+  if (in.ic)  // applied: only the log's figures of the files are needed from here on
+    for (auto* f : {&in.ic->h, &in.ic->u, &in.ic->v})
+      if (*f) std::vector<double>().swap((*f)->values);
   return in;
 }
 
-// The tree of one grid (the master grid; its children are fed through files, added with the outputs).
-std::unique_ptr<NestTree> make_tree(const CliffsInputs& in, const CliffsRunOptions& opt) {
+// The tree of one grid (the master grid; its children are fed through files, added with the outputs). The grid and
+// the initial state move into the tree (one copy of each): use tree.grid(0) from here on.
+std::unique_ptr<NestTree> make_tree(CliffsInputs& in, const CliffsRunOptions& opt) {
   std::vector<NestTree::GridSetup> setups(1);
   NestTree::GridSetup& s = setups[0];
   s.name = in.P.master_stem();
-  s.grid = in.grid;
+  s.grid = std::move(in.grid);
   s.dt = in.P.dt;
   s.min_flow_depth_m = in.P.min_flow_depth_m;
   s.manning_n_squared = in.P.manning_n_squared;
   s.still_sea_threshold_m = in.P.still_sea_threshold_m;
   s.backend = opt.backend;
   s.backend_options = opt.backend_options;
-  const State initial = in.initial;
-  s.initial_state = [initial](double) { return initial; };
+  // The root starts once: the state is handed over, not copied.
+  auto initial = std::make_shared<State>(std::move(in.initial));
+  s.initial_state = [initial](double) { return std::move(*initial); };
   s.file_input = in.boundary;
   return std::make_unique<NestTree>(std::move(setups), in.t0);
 }
@@ -129,9 +134,9 @@ void log_inputs(std::ostream& log, const CliffsArgs& a, const CliffsInputs& in, 
                      P.file, P.spherical() ? "spherical" : "Cartesian", P.master_grid, P.children.size(), P.still_sea_threshold_m,
                      P.min_flow_depth_m, P.manning_n_squared, P.itopo, P.dwall, P.dt, P.steps_total, P.quake, P.freeze_flag, P.seaout,
                      P.lonsub, P.latsub, P.bndout, P.maxout, P.gauges.size());
-  log << fmt::format("grid {} x {}\n", in.grid.nx, in.grid.ny);
-  auto [s1lo, s1hi] = value_range(solver.geometry().s1);
-  auto [s2lo, s2hi] = value_range(solver.geometry().s2);
+  log << fmt::format("grid {} x {}\n", solver.grid().nx, solver.grid().ny);
+  auto [s1lo, s1hi] = solver.metric_ranges().s1;
+  auto [s2lo, s2hi] = solver.metric_ranges().s2;
   log << fmt::format("x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m\n", s1lo, s1hi, s2lo, s2hi);
   if (const BoundaryInput* bnd = in.boundary.get()) {
     for (auto& f : bnd->files()) log << "boundary input " << f << "\n";
@@ -170,16 +175,19 @@ class CliffsSink final : public NestTree::GridSink {
   }
   void stepped(int, long step, double t) override {
     const auto io_start = std::chrono::steady_clock::now();
+    const bool shot = shots_ && step % P_.seaout == 0, gauge = gauges_ && step % P_.gout == 0;
+    const bool max_due = step > 0 && step % P_.maxout == 0;
+    if (step != 0 && !shot && !gauge && !max_due) return;  // nothing due: no download from a device backend
     const State& s = tree_.solver(0).state();
     const double celmin = tree_.solver(0).celmin();
     if (step == 0) volume_start = water_volume(tree_.grid(0), s, celmin);
-    if (shots_ && step % P_.seaout == 0) {
+    if (shot) {
       shots_->write(t, s, celmin);
       log_ << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots_->records(), t,
                           shots_->last_max_elevation());
     }
-    if (gauges_ && step % P_.gout == 0) gauges_->write(t, s, celmin);
-    if (step > 0 && step % P_.maxout == 0) maxwave_.write(s, s.dep, celmin);
+    if (gauge) gauges_->write(t, s, celmin);
+    if (max_due) maxwave_.write(s, s.dep, celmin);
     io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io_start).count();
   }
   void input_ended(int, long step) override { log_ << "bndr feed ended at step " << step << "\n"; }
@@ -262,12 +270,15 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   const CliffsArgs a = parse_args(opt.args);
   // Inputs first: every check that can fail does so before an output file exists.
   CliffsInputs in = read_inputs(a);
+  {
+    const SweepGeometry geometry = make_geometry(in.grid, in.P.dt, in.P.min_flow_depth_m, in.P.manning_n_squared);
+    require_courant_at_most_one(max_courant_number(in.grid, geometry, in.initial, geometry.celmin()), in.grid, in.P.dt,
+                                in.P.file + ": 'time step'");
+  }
   std::unique_ptr<NestTree> tree = make_tree(in, opt);
   Solver& solver = tree->solver(0);
   const std::unique_ptr<PassDumper> dumper =
-      attach_pass_dumper(solver.backend(), opt.dump_dir, opt.dump_steps, in.grid.nx, in.grid.ny);
-  require_courant_at_most_one(max_courant_number(in.grid, solver.geometry(), in.initial, solver.celmin()), in.grid,
-                              in.P.dt, in.P.file + ": 'time step'");
+      attach_pass_dumper(solver.backend(), opt.dump_dir, opt.dump_steps, solver.grid().nx, solver.grid().ny);
 
   // Outputs. On any failure from here on, every file created is removed.
   std::vector<std::string> created;

@@ -42,13 +42,14 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
       if (s.parent < 0 || static_cast<size_t>(s.parent) >= g)
         throw Error("grid '" + s.name + "': its parent must be listed before it");
       Node& p = nodes_[static_cast<size_t>(s.parent)];
-      const std::string problem = nesting_problem(s.name, s.grid.x, s.grid.y, s.grid.spherical, p.setup.grid);
+      const std::string problem = nesting_problem(s.name, s.grid.x, s.grid.y, s.grid.spherical, p.solver->grid());
       if (!problem.empty()) throw Error("nest tree: " + problem);
       // The arrival test uses the parent's threshold and h_min, as a Cliffs parent run writing the child's feed
       // files does.
       n.input = std::make_shared<BoundaryInput>(s.grid, s.still_sea_threshold_m);
       Feed f;
-      f.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.setup.grid, p.setup.still_sea_threshold_m, p.setup.min_flow_depth_m);
+      f.feed = std::make_unique<ChildFeed>(s.name, s.grid.x, s.grid.y, p.solver->grid(), p.setup.still_sea_threshold_m,
+                                           p.setup.min_flow_depth_m);
       f.child = static_cast<int>(g);
       BoundaryInput* input = n.input.get();
       f.record = [input](double t, const std::vector<double>& w, const std::vector<double>& e,
@@ -57,10 +58,13 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
     } else {
       n.input = s.file_input;
     }
-    n.solver = std::make_unique<Solver>(s.grid, s.dt, s.min_flow_depth_m, s.manning_n_squared, s.backend, s.backend_options);
-    n.west.assign(3 * static_cast<size_t>(s.grid.ny), 0.0);
+    const size_t nx = static_cast<size_t>(s.grid.nx), ny = static_cast<size_t>(s.grid.ny);
+    // The solver keeps the grid (the one copy: grid(g) is the solver's).
+    n.solver = std::make_unique<Solver>(std::move(n.setup.grid), s.dt, s.min_flow_depth_m, s.manning_n_squared,
+                                        s.backend, s.backend_options);
+    n.west.assign(3 * ny, 0.0);
     n.east = n.west;
-    n.south.assign(3 * static_cast<size_t>(s.grid.nx), 0.0);
+    n.south.assign(3 * nx, 0.0);
     n.north = n.south;
   }
 }
@@ -82,6 +86,7 @@ void NestTree::start() {
   Node& root = nodes_[0];
   root.t = root.t_start = t_start_;
   root.solver->set_state(root.setup.initial_state(root.t));
+  root.solver->release_metrics();
   root.started = true;
   notify(0, 0, root.t);
   feed_children(0);
@@ -112,6 +117,7 @@ void NestTree::advance_child(int c) {
     if (!ch.input->started()) return;
     ch.t = ch.t_start = ch.input->start_time();
     ch.solver->set_state(ch.setup.initial_state(ch.t));
+    ch.solver->release_metrics();
     ch.started = true;
     notify(c, 0, ch.t);
     feed_children(c);
@@ -144,7 +150,7 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
   n.solver->step(fx, fy);
   if (n.setup.move_bottom) {
     State moved = n.solver->state();
-    if (n.setup.move_bottom(n.t, t, moved)) n.solver->set_state(moved);
+    if (n.setup.move_bottom(n.t, t, moved)) n.solver->set_state(std::move(moved));
   }
   n.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   n.t = t;

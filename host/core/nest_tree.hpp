@@ -38,7 +38,7 @@ class NestTree {
   // What the tree needs to know about one grid. The root comes first; every parent before its children.
   struct GridSetup {
     std::string name;                 // for messages and output names
-    Grid grid;                        // coordinates and (final) depth
+    Grid grid;                        // coordinates and (final) depth; the tree moves it into the grid's solver
     int parent = -1;                  // index of the parent grid in the list, -1 for the root
     double dt = 0;                    // time step, s (> 0; a child's need not divide its parent's)
     double min_flow_depth_m = 0;                // h_min, m
@@ -85,7 +85,7 @@ class NestTree {
 
   int size() const { return static_cast<int>(nodes_.size()); }
   const std::string& name(int g) const { return nodes_[static_cast<size_t>(g)].setup.name; }
-  const Grid& grid(int g) const { return nodes_[static_cast<size_t>(g)].setup.grid; }
+  const Grid& grid(int g) const { return nodes_[static_cast<size_t>(g)].solver->grid(); }
   bool started(int g) const { return nodes_[static_cast<size_t>(g)].started; }
   double time(int g) const { return nodes_[static_cast<size_t>(g)].t; }
   double start_time(int g) const { return nodes_[static_cast<size_t>(g)].t_start; }

@@ -5,24 +5,36 @@
 
 #include "../../kernels/portable.h"
 #include "../../backends/error.hpp"
+#include "run_log.hpp"
 
 namespace scarp {
 
-Solver::Solver(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend,
+Solver::Solver(Grid grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend,
                const BackendOptions& options)
-    : grid_(grid), geo_(make_geometry(grid, dt, min_flow_depth_m, manning_n_squared)), celmin_(geo_.celmin()),
-      backend_(make_backend(backend, geo_, options)) {
+    : grid_(std::move(grid)), geo_(make_geometry(grid_, dt, min_flow_depth_m, manning_n_squared)),
+      celmin_(geo_.celmin()), backend_(make_backend(backend, geo_, options)) {
+  ranges_.s1 = value_range(geo_.s1);
+  ranges_.s2 = value_range(geo_.s2);
   if (!(min_flow_depth_m > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(min_flow_depth_m) + ")");
   if (!(dt > 0)) throw Error("time step must be > 0 (got " + std::to_string(dt) + ")");
 }
 
-void Solver::set_state(const State& s) {
+void Solver::set_state(State s) {
+  if (backend_->host_state()) {
+    backend_->adopt(std::move(s));
+    return;
+  }
   backend_->upload(s);
-  host_ = s;
+  host_ = std::move(s);
   host_current_ = true;
 }
 
+void Solver::release_metrics() {
+  for (auto* a : {&geo_.s1, &geo_.s2, &geo_.zeta}) std::vector<double>().swap(*a);
+}
+
 const State& Solver::state() {
+  if (const State* own = backend_->host_state()) return *own;
   if (!host_current_) {
     backend_->download(host_);
     host_current_ = true;

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "../../backends/backend.hpp"
 #include "grid.hpp"
@@ -12,8 +13,9 @@ namespace scarp {
 
 class Solver {
  public:
-  // dt: time step (s); min_flow_depth_m: h_min (m, > 0); manning_n_squared: friction coefficient n^2.
-  Solver(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend = "openmp",
+  // dt: time step (s); min_flow_depth_m: h_min (m, > 0); manning_n_squared: friction coefficient n^2. The solver
+  // keeps the grid (pass it with std::move where the caller does not need its own copy).
+  Solver(Grid grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend = "openmp",
          const BackendOptions& options = {});
 
   const Grid& grid() const { return grid_; }
@@ -21,10 +23,18 @@ class Solver {
   Backend& backend() { return *backend_; }
   double celmin() const { return celmin_; }
 
-  // Sets the whole state (dep included) on the backend.
-  void set_state(const State& s);
-  // The current state (downloaded from the backend when it changed since the last call).
+  // Sets the whole state (dep included) on the backend; pass it with std::move to hand it over without a copy.
+  void set_state(State s);
+  // The current state: the backend's own where it lives on the host, else downloaded when it changed since the
+  // last call.
   const State& state();
+  // Drops the host copies of the geometry's metric arrays (s1, s2, zeta: the backend has its own) once start-up
+  // (logs, the Courant check) is done; geometry() then keeps its scalars and metric_ranges() the ranges.
+  void release_metrics();
+  struct MetricRanges {
+    std::pair<double, double> s1, s2;  // (min, max) of the x and y spacings, m ((0, 0) without that sweep)
+  };
+  const MetricRanges& metric_ranges() const { return ranges_; }
   // One time step with the given boundary forcing of each sweep (defaults: still water outside).
   void step(const SweepForcing& fx = {}, const SweepForcing& fy = {});
   // Time steps taken since construction.
@@ -35,7 +45,8 @@ class Solver {
   SweepGeometry geo_;
   double celmin_;
   std::unique_ptr<Backend> backend_;
-  State host_;
+  MetricRanges ranges_;
+  State host_;  // the downloaded state (backends without host_state)
   bool host_current_ = false;
   long steps_ = 0;
 };

@@ -191,6 +191,8 @@ RunInputs read_inputs(const RunOptions& opt) {
       if (g.grid.ny > 2) g.frame_variables.push_back("v");
     }
   }
+  for (auto* src : {&in.eta, &in.u, &in.v})  // applied to every grid: only the log's figures are needed now
+    if (*src) std::vector<double>().swap((*src)->values);
   in.directory = !opt.out_dir.empty()            ? opt.out_dir
                  : !c.output.directory.empty() ? c.output.directory
                                                : fs::path(c.path).stem().string() + "-output";
@@ -204,9 +206,9 @@ std::string ratio_text(double r) {
 }
 
 // The log's account of one grid: what was read, how, and how it runs.
-void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const SweepGeometry& geometry) {
+void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const Solver& solver) {
   const GridSpec& spec = *g.spec;
-  const Grid& grid = g.grid;
+  const Grid& grid = solver.grid();
   const GridReport& r = g.report;
   log << fmt::format("grid '{}': {} ({} x {} nodes, {}; coordinates from {}); depth '{}' (found by {}{}), x '{}', "
                      "y '{}'\n",
@@ -216,8 +218,8 @@ void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const Sweep
   if (spec.parent_index >= 0)
     log << fmt::format("  nested in '{}': {} steps per parent step, {} per root step\n", spec.parent,
                        ratio_text(spec.steps_per_parent_step), ratio_text(spec.steps_per_root_step));
-  const auto [s1lo, s1hi] = value_range(geometry.s1);
-  const auto [s2lo, s2hi] = value_range(geometry.s2);
+  const auto [s1lo, s1hi] = solver.metric_ranges().s1;
+  const auto [s2lo, s2hi] = solver.metric_ranges().s2;
   const auto [dlo, dhi] = value_range(grid.dep);
   log << fmt::format("  x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m, depth {:.8g} .. {:.8g} m{}\n", s1lo,
                      s1hi, s2lo, s2hi, dlo, dhi,
@@ -246,7 +248,7 @@ void log_inputs(std::ostream& log, const RunInputs& in, NestTree& tree) {
   log << "case " << c.path << (c.title.empty() ? "" : ": " + c.title) << "\n";
   log << fmt::format("backend {}, threads {}; {} grid{}, {} steps of the root grid\n", tree.solver(0).backend().name(),
                      omp_get_max_threads(), in.grids.size(), in.grids.size() > 1 ? "s" : "", c.steps);
-  for (size_t g = 0; g < in.grids.size(); ++g) log_grid(log, c, in.grids[g], tree.solver(static_cast<int>(g)).geometry());
+  for (size_t g = 0; g < in.grids.size(); ++g) log_grid(log, c, in.grids[g], tree.solver(static_cast<int>(g)));
   auto log_source = [&](const char* what, const FieldSource* s, const std::optional<InitialSource>& src) {
     if (!src) return;
     log << fmt::format("{} {} '{}': {} x {} points, min {:.8g}, max {:.8g}", what, s->file, src->variable,
@@ -306,7 +308,7 @@ std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
     const GridSpec& spec = *g.spec;
     NestTree::GridSetup s;
     s.name = spec.name;
-    s.grid = g.grid;
+    s.grid = std::move(g.grid);  // the tree's solver keeps the one copy: tree.grid(g) from here on
     s.parent = spec.parent_index;
     s.dt = spec.time_step_s;
     s.min_flow_depth_m = spec.physics.min_flow_depth_m;
