@@ -44,6 +44,16 @@ struct SweepGeometry {
   double min_flow_depth_m = 0;  // h_min, minimal flow depth, m (> 0)
   double manning_n_squared = 0; // friction coefficient n^2
   double celmin() const { return std::sqrt(SCARP_G * min_flow_depth_m); }  // celerity of h_min: dry at or below it, m/s
+  // This geometry without its metric arrays (s1, s2, zeta), made without copying them.
+  SweepGeometry scalars() const {
+    SweepGeometry g;
+    g.nx = nx;
+    g.ny = ny;
+    g.dt = dt;
+    g.min_flow_depth_m = min_flow_depth_m;
+    g.manning_n_squared = manning_n_squared;
+    return g;
+  }
   bool xrun() const { return nx > 2; }
   bool yrun() const { return ny > 2; }
   // Lines of each sweep (docs/scheme.md §3.1): x-sweep rows and y-sweep columns, 0-based.

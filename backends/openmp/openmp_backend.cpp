@@ -45,34 +45,35 @@ int thread_id() {
 }
 }  // namespace
 
-OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry) {
+OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry.scalars()) {
   // The state arrays come with the first upload or adopt (so a state handed over by adopt is never held twice).
   // arrival_ is allocated by the first arrival check (ensure_arrival): runs without one do not hold it.
-  to_real(s1_, geo_.s1);
-  to_real(s2_, geo_.s2);
-  to_real(zeta_, geo_.zeta);
-  // Rows whose x spacing is one value (every grid scarp builds: the spacing depends on the row only).
-  uniform_row_.assign(static_cast<size_t>(geo_.ny), 0);
+  to_real(s2_, geometry.s2);
+  to_real(zeta_, geometry.zeta);
+  // Rows whose x spacing is one value in scarp_real (every grid scarp builds: the spacing depends on the row only).
+  const size_t nx = static_cast<size_t>(geo_.nx), ny = static_cast<size_t>(geo_.ny);
+  uniform_row_.assign(ny, 0);
   bool all_uniform = geo_.nx > 2;
   if (geo_.nx > 2)
-    for (int j = 0; j < geo_.ny; ++j) {
-      const scarp_real* r = s1_.data() + static_cast<size_t>(j) * (geo_.nx - 1);
+    for (size_t j = 0; j < ny; ++j) {
+      const double* r = geometry.s1.data() + j * (nx - 1);
+      const scarp_real first = static_cast<scarp_real>(r[0]);
       bool same = true;
-      for (int i = 1; i < geo_.nx - 1 && same; ++i) same = std::memcmp(&r[i], &r[0], sizeof r[0]) == 0;
-      uniform_row_[static_cast<size_t>(j)] = same;
+      for (size_t i = 1; i < nx - 1 && same; ++i) {
+        const scarp_real v = static_cast<scarp_real>(r[i]);
+        same = std::memcmp(&v, &first, sizeof v) == 0;
+      }
+      uniform_row_[j] = same;
       all_uniform = all_uniform && same;
     }
   // Every row of one spacing: s1_ keeps one value per row (the lines then address it with stride 0), not nx-1.
   if (all_uniform) {
-    RealVector per_row(static_cast<size_t>(geo_.ny));
-    for (int j = 0; j < geo_.ny; ++j) per_row[static_cast<size_t>(j)] = s1_[static_cast<size_t>(j) * (geo_.nx - 1)];
-    s1_.swap(per_row);
+    s1_.resize(ny);
+    for (size_t j = 0; j < ny; ++j) s1_[j] = static_cast<scarp_real>(geometry.s1[j * (nx - 1)]);
     s1_per_row_ = true;
+  } else {
+    to_real(s1_, geometry.s1);
   }
-  // The metrics live on in s1_, s2_, zeta_ only (geo_ is the geometry's copy: its arrays are not needed).
-  std::vector<double>().swap(geo_.s1);
-  std::vector<double>().swap(geo_.s2);
-  std::vector<double>().swap(geo_.zeta);
   const size_t longest = static_cast<size_t>(std::max(geo_.nx, geo_.ny));
   zeros_.assign(longest, 0);
   if (!kRealIsDouble) {

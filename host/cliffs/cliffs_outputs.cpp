@@ -63,26 +63,34 @@ CliffsScreenshotWriter::CliffsScreenshotWriter(const std::string& out, const Gri
   create(h_, out + "_sea_h.nc", "ha", "Surface Displacement", "meters");
   if (has_u_) create(u_, out + "_sea_u.nc", "ua", "U (zonal) Velocity", "meters/second");
   if (has_v_) create(v_, out + "_sea_v.nc", "va", "V (meridional) Velocity", "meters/second");
-  buf_.resize(is_.size() * js_.size());
+  buf_.resize(is_.size() * std::min(js_.size(), kRowsPerWrite));
 }
 
 void CliffsScreenshotWriter::write(double t, const State& s, double celmin) {
-  const std::vector<size_t> start = {record_, 0, 0}, count = {1, js_.size(), is_.size()};
-  auto put = [&](Out& o, auto value) {
-    size_t n = 0;
-    for (int j : js_)
-      for (int i : is_) {
-        const size_t k = grid_.at(i, j);
-        buf_[n++] = s.cel[k] > celmin ? static_cast<float>(value(k)) : kFill;
+  // A block of kRowsPerWrite sampled rows at a time: the buffer stays small on large grids (same file contents).
+  bool first_value = true;
+  auto put = [&](Out& o, bool track_max, auto value) {
+    for (size_t r0 = 0; r0 < js_.size(); r0 += kRowsPerWrite) {
+      const size_t rows = std::min(kRowsPerWrite, js_.size() - r0);
+      size_t n = 0;
+      for (size_t r = r0; r < r0 + rows; ++r)
+        for (int i : is_) {
+          const size_t k = grid_.at(i, js_[r]);
+          buf_[n++] = s.cel[k] > celmin ? static_cast<float>(value(k)) : kFill;
+        }
+      if (track_max) {
+        const float m = *std::max_element(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(n));
+        last_max_ = first_value ? m : std::max(last_max_, m);
+        first_value = false;
       }
+      o.file.write_float(o.data_var, {record_, r0, 0}, {1, rows, is_.size()}, buf_.data());
+    }
     o.file.write_double(o.time_var, {record_}, {1}, &t);
-    o.file.write_float(o.data_var, start, count, buf_.data());
     o.file.sync();
   };
-  put(h_, [&](size_t k) { return eta_of(s, s.dep, k); });
-  last_max_ = *std::max_element(buf_.begin(), buf_.end());
-  if (has_u_) put(u_, [&](size_t k) { return s.xvel[k]; });
-  if (has_v_) put(v_, [&](size_t k) { return s.yvel[k]; });
+  put(h_, true, [&](size_t k) { return eta_of(s, s.dep, k); });
+  if (has_u_) put(u_, false, [&](size_t k) { return s.xvel[k]; });
+  if (has_v_) put(v_, false, [&](size_t k) { return s.yvel[k]; });
   ++record_;
 }
 
@@ -156,19 +164,24 @@ CliffsMaxwaveWriter::CliffsMaxwaveWriter(const std::string& out, const Grid& gri
   file_.enddef();
   file_.write_double(vx, {0}, {grid.x.size()}, grid.x.data());
   file_.write_double(vy, {0}, {grid.y.size()}, grid.y.data());
-  e_.resize(grid.size());
-  v_.resize(grid.size());
+  const size_t block = static_cast<size_t>(grid.nx) * std::min(static_cast<size_t>(grid.ny), kRowsPerWrite);
+  e_.resize(block);
+  v_.resize(block);
 }
 
 void CliffsMaxwaveWriter::write(const State& s, const std::vector<double>& dep, double celmin) {
-  for (size_t k = 0; k < grid_.size(); ++k) {
-    const bool wet = s.hmax[k] > celmin;
-    e_[k] = wet ? static_cast<float>(surface_elevation(s.hmax[k], dep[k])) : kFill;
-    v_[k] = wet ? static_cast<float>(std::sqrt(s.velmax[k])) : kFill;
+  const size_t nx = static_cast<size_t>(grid_.nx), ny = static_cast<size_t>(grid_.ny);
+  for (size_t j0 = 0; j0 < ny; j0 += kRowsPerWrite) {  // a block of rows at a time (small buffers)
+    const size_t rows = std::min(kRowsPerWrite, ny - j0);
+    for (size_t n = 0; n < rows * nx; ++n) {
+      const size_t k = j0 * nx + n;
+      const bool wet = s.hmax[k] > celmin;
+      e_[n] = wet ? static_cast<float>(surface_elevation(s.hmax[k], dep[k])) : kFill;
+      v_[n] = wet ? static_cast<float>(std::sqrt(s.velmax[k])) : kFill;
+    }
+    file_.write_float(e_var_, {j0, 0}, {rows, nx}, e_.data());
+    file_.write_float(v_var_, {j0, 0}, {rows, nx}, v_.data());
   }
-  const std::vector<size_t> start = {0, 0}, count = {static_cast<size_t>(grid_.ny), static_cast<size_t>(grid_.nx)};
-  file_.write_float(e_var_, start, count, e_.data());
-  file_.write_float(v_var_, start, count, v_.data());
   file_.sync();
 }
 

@@ -14,6 +14,10 @@
 
 namespace scarp {
 
+// Rows written per NetCDF call by the screenshot and max-wave writers: their buffers hold this many rows, not the
+// whole grid.
+constexpr size_t kRowsPerWrite = 64;
+
 // Screenshots: one record at t0, then every `seaout` steps; subsampled by lonsub/latsub.
 class CliffsScreenshotWriter {
  public:

@@ -124,7 +124,7 @@ SweepGeometry make_geometry(const Grid& g, double dt, double min_flow_depth_m, d
   return s;
 }
 
-std::vector<double> node_areas(const Grid& g) {
+NodeAreas::NodeAreas(const Grid& g) {
   const double pi = SCARP_PI, R = SCARP_EARTH_R;
   const double beta = (pi * R) / 180.0;
   auto half_width = [](const std::vector<double>& c, int k) {
@@ -134,15 +134,19 @@ std::vector<double> node_areas(const Grid& g) {
     const double hi = k < n - 1 ? c[k + 1] - c[k] : 0.0;
     return 0.5 * (lo + hi);
   };
-  std::vector<double> a(g.size());
+  for (int i = 0; i < g.nx; ++i) half_x_.push_back(half_width(g.x, i));
   for (int j = 0; j < g.ny; ++j) {
-    const double wy = half_width(g.y, j) * ((g.spherical && g.ny > 1) ? beta : 1.0);
+    width_y_.push_back(half_width(g.y, j) * ((g.spherical && g.ny > 1) ? beta : 1.0));
     const double cl = g.spherical ? std::cos((pi / 180.0) * g.y[j]) : 1.0;
-    for (int i = 0; i < g.nx; ++i) {
-      const double wx = half_width(g.x, i) * ((g.spherical && g.nx > 1) ? beta * cl : 1.0);
-      a[g.at(i, j)] = wx * wy;
-    }
+    x_scale_.push_back((g.spherical && g.nx > 1) ? beta * cl : 1.0);
   }
+}
+
+std::vector<double> node_areas(const Grid& g) {
+  const NodeAreas areas(g);
+  std::vector<double> a(g.size());
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) a[g.at(i, j)] = areas.at(i, j);
   return a;
 }
 

@@ -34,6 +34,19 @@ void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::v
 SweepGeometry make_geometry(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared);
 
 // Area represented by node (i,j), m^2 (half-spacing box, with cos(lat) in spherical grids); for mass balance.
+// Holds one factor per column and two per row, not one value per node.
+class NodeAreas {
+ public:
+  explicit NodeAreas(const Grid& grid);
+  double at(int i, int j) const { return (half_x_[static_cast<size_t>(i)] * x_scale_[static_cast<size_t>(j)]) *
+                                         width_y_[static_cast<size_t>(j)]; }
+
+ private:
+  std::vector<double> half_x_;   // per column: half the sum of its two x spacings, m or degrees
+  std::vector<double> x_scale_;  // per row: degrees -> m along x (beta cos(lat)), 1 in Cartesian grids
+  std::vector<double> width_y_;  // per row: its y half-spacing sum, m
+};
+// NodeAreas as one value per node (nx*ny).
 std::vector<double> node_areas(const Grid& grid);
 
 }  // namespace scarp

@@ -86,7 +86,6 @@ void NestTree::start() {
   Node& root = nodes_[0];
   root.t = root.t_start = t_start_;
   root.solver->set_state(root.setup.initial_state(root.t));
-  root.solver->release_metrics();
   root.started = true;
   notify(0, 0, root.t);
   feed_children(0);
@@ -117,7 +116,6 @@ void NestTree::advance_child(int c) {
     if (!ch.input->started()) return;
     ch.t = ch.t_start = ch.input->start_time();
     ch.solver->set_state(ch.setup.initial_state(ch.t));
-    ch.solver->release_metrics();
     ch.started = true;
     notify(c, 0, ch.t);
     feed_children(c);

@@ -15,6 +15,7 @@ Solver::Solver(Grid grid, double dt, double min_flow_depth_m, double manning_n_s
       celmin_(geo_.celmin()), backend_(make_backend(backend, geo_, options)) {
   ranges_.s1 = value_range(geo_.s1);
   ranges_.s2 = value_range(geo_.s2);
+  geo_ = geo_.scalars();
   if (!(min_flow_depth_m > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(min_flow_depth_m) + ")");
   if (!(dt > 0)) throw Error("time step must be > 0 (got " + std::to_string(dt) + ")");
 }
@@ -29,8 +30,8 @@ void Solver::set_state(State s) {
   host_current_ = true;
 }
 
-void Solver::release_metrics() {
-  for (auto* a : {&geo_.s1, &geo_.s2, &geo_.zeta}) std::vector<double>().swap(*a);
+SweepGeometry Solver::geometry() const {
+  return make_geometry(grid_, geo_.dt, geo_.min_flow_depth_m, geo_.manning_n_squared);
 }
 
 const State& Solver::state() {
@@ -67,10 +68,13 @@ State make_state(const Grid& grid, const std::vector<double>& eta, const std::ve
 
 
 double water_volume(const Grid& grid, const State& s, double celmin) {
-  const std::vector<double> area = node_areas(grid);
+  const NodeAreas area(grid);
   double total = 0;
-  for (size_t k = 0; k < grid.size(); ++k)
-    if (s.cel[k] > celmin) total += (s.cel[k] * s.cel[k]) / SCARP_G * area[k];
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const size_t k = grid.at(i, j);
+      if (s.cel[k] > celmin) total += (s.cel[k] * s.cel[k]) / SCARP_G * area.at(i, j);
+    }
   return total;
 }
 

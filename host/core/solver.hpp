@@ -19,7 +19,10 @@ class Solver {
          const BackendOptions& options = {});
 
   const Grid& grid() const { return grid_; }
-  const SweepGeometry& geometry() const { return geo_; }
+  // The full geometry (metric arrays included), made again on each call: the solver does not keep the arrays
+  // (its backend has its own copy). For tests and tools; scalars() has the time step and physics.
+  SweepGeometry geometry() const;
+  const SweepGeometry& scalars() const { return geo_; }
   Backend& backend() { return *backend_; }
   double celmin() const { return celmin_; }
 
@@ -28,9 +31,7 @@ class Solver {
   // The current state: the backend's own where it lives on the host, else downloaded when it changed since the
   // last call.
   const State& state();
-  // Drops the host copies of the geometry's metric arrays (s1, s2, zeta: the backend has its own) once start-up
-  // (logs, the Courant check) is done; geometry() then keeps its scalars and metric_ranges() the ranges.
-  void release_metrics();
+  // The ranges of the spacings (the logs).
   struct MetricRanges {
     std::pair<double, double> s1, s2;  // (min, max) of the x and y spacings, m ((0, 0) without that sweep)
   };
@@ -42,7 +43,7 @@ class Solver {
 
  private:
   Grid grid_;
-  SweepGeometry geo_;
+  SweepGeometry geo_;  // without its metric arrays (SweepGeometry::scalars) once the backend is made
   double celmin_;
   std::unique_ptr<Backend> backend_;
   MetricRanges ranges_;
