@@ -6,6 +6,7 @@
 
 #include "../../kernels/portable.h"
 #include "../core/solver.hpp"
+#include "../core/run_log.hpp"
 #include "../core/start_up.hpp"
 
 namespace scarp::native {
