@@ -10,8 +10,14 @@ namespace scarp {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Below this |cos(dip)| the fault is vertical: the general I terms divide by cos(dip) (Okada's DC3D uses 1e-6 too).
-constexpr double kVerticalCos = 1e-6;
+// Below this |cos(dip)| the fault is vertical (eq. 29): only a dip that is 90 degrees to the rounding of double
+// (cos(pi/2) = 6.1e-17 in double). Okada's DC3D takes the vertical forms below 1e-6, which moves the displacement
+// by O(cos(dip)) ~ 1e-6 relative; scarp does not need to: steep_i_terms stays accurate down to cos(dip) = 0.
+constexpr double kVerticalCos = 1e-14;
+// Below this cos(dip) the I terms are taken from steep_i_terms: eq. (28) divides by cos(dip) twice (I1 and I3 hold
+// sin/cos times I5 and I4), so its terms grow as 1/cos^2 and cancel in Chinnery's sum, losing ~eps/cos^2 (1e-4 at
+// 89.9999 deg). At and above 0.1 (dips below 84.3 deg) eq. (28) as printed loses at most ~1e-14.
+constexpr double kSteepCos = 0.1;
 
 struct DipGeometry {
   double sd = 0, cd = 0;  // sin and cos of the dip (cd = 0 for a vertical fault)
@@ -25,6 +31,7 @@ struct DipGeometry {
 struct Corner {
   double xi = 0, eta = 0, q = 0;
   double r = 0;           // R = sqrt(xi^2 + eta^2 + q^2)
+  double r_eta = 0;       // R + eta (0 on the singular line)
   double yt = 0, dt = 0;  // y~ = eta cos + q sin, d~ = eta sin - q cos
   double x = 0;           // X = sqrt(xi^2 + q^2)
   double theta = 0;       // atan(xi eta / (q R))
@@ -48,6 +55,7 @@ Corner make_corner(double xi, double eta, double q, const DipGeometry& g) {
   c.x = std::sqrt(xi * xi + q * q);
   c.theta = q != 0 ? std::atan(xi * eta / (q * c.r)) : 0.0;
   const double r_eta = plus_r(eta, c.r, xi * xi + q * q);
+  c.r_eta = r_eta > 0 ? r_eta : 0.0;
   if (r_eta > 0) {
     c.ln_r_eta = std::log(r_eta);
     c.inv_r_eta = 1.0 / r_eta;
@@ -65,11 +73,67 @@ struct ITerms {
   double i1 = 0, i2 = 0, i3 = 0, i4 = 0, i5 = 0;
 };
 
+// (ln(1 + a) - a) / a^2 (-> -1/2 at a = 0), without the cancellation of its direct form for small a.
+double log1p_rest(double a) {
+  if (std::fabs(a) > 0.1) return (std::log1p(a) - a) / (a * a);
+  double sum = 0, power = 1;  // the series -1/2 + a/3 - a^2/4 + ... to a^21 (< 1e-21)
+  for (int k = 2; k < 24; ++k, power *= a) sum += (k % 2 ? power : -power) / k;
+  return sum;
+}
+
+// (atan(t) - t) / t^3 (-> -1/3 at t = 0), likewise.
+double atan_rest(double t) {
+  if (std::fabs(t) > 0.3) return (std::atan(t) - t) / (t * t * t);
+  double sum = 0, power = 1;  // the series -1/3 + t^2/5 - t^4/7 + ... to t^36 (< 1e-18)
+  for (int k = 1; k < 20; ++k, power *= t * t) sum += (k % 2 ? -power : power) / (2 * k + 1);
+  return sum;
+}
+
+// The I terms of eq. (28) for a steep fault (0 < cos(dip) < kSteepCos, R + eta > 0), rewritten so that nothing is
+// divided by cos(dip) (c, s below). They are the printed ones up to a function of xi and q alone at each corner,
+// which cancels exactly in Chinnery's sum (the two corners of one xi share it):
+//  - I4 = m/c [ln(R + d~) - s ln(R + eta)]: with R + d~ = (R + eta)(1 + c b), b = -(q + eta c/(1 + s)) / (R + eta)
+//    (d~ - eta = -c (q + eta c/(1 + s)), as 1 - s = c^2/(1 + s)), I4 = m [b + c b^2 rest(c b) + c ln(R + eta)/(1 + s)]
+//    with rest(a) = (ln(1 + a) - a)/a^2; likewise I3, whose two O(1/c) parts cancel analytically.
+//  - I5 = (2m/c) atan(N / D), N = eta (X + q c) + X (R + X) s, D = xi (R + X) c, is sign(xi) m pi/c - (2m/c)
+//    atan2(D, N): the first part is dropped (a function of xi). With t = D/N and N > 0, atan(t)/c = (D/N)/c (1 + t^2
+//    rest(t)), rest(t) = (atan t - t)/t^3, and I1 = -m xi/(c (R + d~)) - s/c I5 less the function m xi/(c X) is
+//    -m xi Q / (N X (R + d~)) + 2 m s c xi^3 (R + X)^3 rest(t) / N^3, with Q = q [eta (R + eta s) + s X (X + R)]
+//    + eta c (xi^2 + X R) (the numerator of 1/(R + d~) + 1/X - 2 s (R + X)/N, divided by its factor c).
+//    Where N <= 0 (within ~c|eta| of the singular point xi = q = 0) the shifted forms are taken as they are.
+ITerms steep_i_terms(const Corner& c, const DipGeometry& g) {
+  const double m = g.m, s = g.sd, cd = g.cd, one_s = 1.0 + s;
+  const double b = -(c.q + c.eta * cd / one_s) / c.r_eta;
+  const double a = cd * b, rest = log1p_rest(a);
+  ITerms t;
+  t.i4 = m * (b + cd * b * b * rest + cd / one_s * c.ln_r_eta);
+  t.i3 = m * ((c.eta / one_s + s * b * b * c.r_eta) / (c.r_eta * (1 + a)) + s * b * b * rest - c.ln_r_eta / one_s);
+  if (c.xi == 0) return t;  // I5 = 0 (Okada's singular case), and so I1
+  // R s + eta and R + eta s without cancellation where eta < 0 (R + eta is c.r_eta, R - R s = R c^2/(1 + s)).
+  const double cc = cd * cd / one_s;
+  const double rs_eta = c.eta >= 0 ? c.r * s + c.eta : c.r_eta - c.r * cc;
+  const double r_eta_s = c.eta >= 0 ? c.r + c.eta * s : c.r_eta - c.eta * cc;
+  const double n = c.x * (rs_eta + c.x * s) + c.eta * c.q * cd;
+  const double d = c.xi * (c.r + c.x) * cd;
+  if (n > 0) {
+    const double tt = d / n, rest_t = atan_rest(tt), rx = c.r + c.x;
+    t.i5 = -2.0 * m * c.xi * rx / n * (1 + tt * tt * rest_t);
+    const double q_num = c.q * (c.eta * r_eta_s + s * c.x * rx) + c.eta * cd * (c.xi * c.xi + c.x * c.r);
+    t.i1 = -m * c.xi * q_num / (n * c.x * c.r_dt) + 2.0 * m * s * cd * std::pow(c.xi * rx / n, 3) * rest_t;
+  } else {
+    t.i5 = -2.0 * m / cd * std::atan2(d, n);
+    t.i1 = -m / cd * (c.xi / c.r_dt + c.xi / c.x) - s / cd * t.i5;
+  }
+  return t;
+}
+
 // The I terms of eq. (28), or of eq. (29) for a vertical fault (cos(dip) = 0).
 ITerms i_terms(const Corner& c, const DipGeometry& g) {
   ITerms t;
   const double m = g.m;
-  if (g.cd != 0) {
+  if (g.cd != 0 && g.cd < kSteepCos && c.r_eta > 0) {
+    t = steep_i_terms(c, g);
+  } else if (g.cd != 0) {
     // I5 is 0 where xi = 0 (Okada's singular case).
     if (c.xi != 0)
       t.i5 = m * 2.0 / g.cd *

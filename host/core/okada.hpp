@@ -26,8 +26,9 @@ struct SurfaceDisplacement {
 };
 
 // Okada's (1985) equations (25)-(30) at the surface point (x, y), m, for Poisson ratio `poisson` (0.25 is
-// lambda = mu). A dip within 1e-6 of vertical (|cos(dip)| < 1e-6) takes the cos(dip) = 0 forms of the I terms,
-// as Okada's DC3D does.
+// lambda = mu). A dip that is vertical to double's rounding (|cos(dip)| < 1e-14) takes the cos(dip) = 0 forms of
+// the I terms (eq. 29); steep dips (cos(dip) < 0.1) take eq. (28) rewritten without its divisions by cos(dip)
+// (okada.cpp, steep_i_terms), so that the displacement is as precise at 89.9999 deg as at 45 deg.
 SurfaceDisplacement okada_surface_displacement(const OkadaFault& fault, double x_m, double y_m, double poisson);
 
 }  // namespace scarp
