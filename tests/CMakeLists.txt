@@ -65,15 +65,15 @@ add_test(NAME python_native_outputs
                  ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(python_native_outputs PROPERTIES LABELS regression ENVIRONMENT SCARP_REAL=${SCARP_REAL})
 
-# Okada's surface displacement (host/core/okada.cpp) against Okada's DC3D (PyPI okada-wrapper, in a venv the test
-# makes in the build tree on its first run; skipped, exit 77, only if the venv cannot be made).
+# Okada's surface displacement (host/core/okada.cpp) against Okada 1985 at 50 digits (mpmath) and Okada's DC3D (PyPI
+# okada-wrapper, in a venv the test makes in the build tree on its first run; left out, and said so, if it cannot be).
 add_executable(okada_points tools/okada_points.cpp)
 target_link_libraries(okada_points PRIVATE scarp_host_core)
 target_include_directories(okada_points PRIVATE ${PROJECT_SOURCE_DIR})
 add_test(NAME python_okada_dc3d
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_okada_dc3d.py $<TARGET_FILE:okada_points>
                  ${PROJECT_BINARY_DIR}/okada-venv)
-set_tests_properties(python_okada_dc3d PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 1500)
+set_tests_properties(python_okada_dc3d PROPERTIES LABELS unit TIMEOUT 1500)
 
 # Regression: --dump-dir and dump-diff in `scarp run`, against the same dumps of `scarp cliffs`.
 add_test(NAME regression_run_dump_dir

@@ -1,15 +1,18 @@
 #!/usr/bin/python3
-"""scarp's Okada (1985) surface displacement (host/core/okada.cpp, through tests/tools/okada_points) against
-Okada's own DC3D (Okada 1992, as wrapped by the PyPI package okada-wrapper; at z = 0 its displacement is the
-1985 surface solution), and the physical checks: antisymmetry of a vertical strike-slip fault's uplift, the
-r^-3 decay far away, and the sign reciprocity of the slip.
+"""scarp's Okada (1985) surface displacement (host/core/okada.cpp, through tests/tools/okada_points) against two
+independent implementations: Okada's 1985 formulas evaluated with mpmath at 50 digits (okada_mpmath.py, the
+reference, bounded as the issue asks: ACCURACY), and Okada's own DC3D (Okada 1992, as wrapped by the PyPI package
+okada-wrapper, and its DC3D.f rebuilt with REAL*8 arguments; at z = 0 it is the 1985 solution), itself compared
+with the reference under its own measured bounds. Then the physical checks: antisymmetry of a vertical strike-slip
+fault's uplift, the r^-2 decay far away, and the sign reciprocity of the slip.
 
 Usage: test_okada_dc3d.py OKADA_POINTS VENV_DIR [--points N] [--seed S]
 The virtual environment (with Debian's numpy through --system-site-packages) is made in VENV_DIR with
-okada-wrapper from PyPI on the first run; if it truly cannot be made (no network, no Fortran compiler), the
-test exits 77 (ctest: skipped).
+okada-wrapper from PyPI on the first run; if it cannot be made (no network, no Fortran compiler), DC3D is left out
+and said so, and the rest runs.
 """
 import argparse
+import multiprocessing
 import os
 import subprocess
 import sys
@@ -17,8 +20,7 @@ import tarfile
 
 import numpy as np
 
-SKIP = 77
-
+import okada_mpmath
 
 def ensure_venv(venv):
     """The venv's python, with okada_wrapper importable and Okada's DC3D.f (from the okada-wrapper source
@@ -113,39 +115,89 @@ def random_cases(rng, n_faults, points_per_fault):
     return np.array(rows), np.array(singular)
 
 
+def reference_values(rows):
+    """Okada 1985 at 50 digits (okada_mpmath.py) at every row, on two processes."""
+    with multiprocessing.Pool(2) as pool:
+        return np.array(pool.starmap(okada_mpmath.displacement, rows.tolist(), chunksize=50))
+
+
+def accuracy_bands(rows, singular, u, ref):
+    """The measures the test bounds, for displacements u against the reference ref (see ACCURACY below):
+    (a) max |u - ref| / slip over every point, singular lines and far field included;
+    (b) max |u - ref| / |ref| per component, near the fault (distance from the centroid <= 30 sqrt(L W)), off the
+        singular lines and off the component's own nodal lines (|ref component| >= 1e-2 |ref|)."""
+    L, W, d, dip = rows[:, 0], rows[:, 1], rows[:, 2], np.radians(rows[:, 3])
+    slip = np.sqrt((rows[:, 4:7] ** 2).sum(axis=1))
+    err = np.abs(u - ref)
+    every = (err / slip[:, None]).max(axis=0)
+    centroid_y, centroid_depth = W / 2 * np.cos(dip), d - W / 2 * np.sin(dip)
+    rho = np.sqrt(rows[:, 8] ** 2 + (rows[:, 9] - centroid_y) ** 2 + centroid_depth ** 2) / np.sqrt(L * W)
+    size = np.linalg.norm(ref, axis=1)
+    near = []
+    for k in range(3):
+        mask = ~singular & (rho <= 30) & (np.abs(ref[:, k]) >= 1e-2 * size)
+        near.append((err[mask, k] / np.abs(ref[mask, k])).max())
+    return every, np.array(near), rho
+
+
+# The bounds: (a) 1e-12 of the slip anywhere; (b) 1e-9 relative near the fault (the issue's 1e-9, where the value
+# is well-conditioned). Beyond 30 sqrt(L W) the four corners of Chinnery's sum cancel: the error relative to |u|
+# grows as ~1e-13 (r / sqrt(L W))^2 while |u| falls as r^-2, so (a) holds there too and is what the far field gets.
+ACCURACY = {"every_per_slip": 1e-12, "near_relative": 1e-9}
+
+
 def compare(args, python):
     rng = np.random.default_rng(args.seed)
     rows, singular = random_cases(rng, args.points // 100, 100)
     ours = evaluate([args.okada_points], rows)
+    assert np.all(np.isfinite(ours)), "scarp's Okada returned a non-finite value"
+    failures = 0
+    table2 = okada_mpmath.table2_worst()  # the reference itself against Okada's published check values
+    print(f"the 50-digit reference vs Okada's (1985) Table 2: {table2:.2f} units of the last published digit")
+    if table2 > 0.51:
+        failures += 1
+        print("FAIL: the reference does not reproduce Okada's Table 2")
+    ref = reference_values(rows)
+    every, near, rho = accuracy_bands(rows, singular, ours, ref)
+    print(f"{len(rows)} points on {len(rows) // 100} faults (dips incl. 90, 89.9999, 1, 0.5 deg; tops 0 to 300 km; "
+          f"{singular.sum()} on singular lines; distances up to {rho.max():.0f} sqrt(L W))")
+    print(f"scarp vs Okada 1985 at 50 digits: (a) max |du| / slip (ux, uy, uz) = {every[0]:.1e} {every[1]:.1e} "
+          f"{every[2]:.1e} everywhere; (b) max relative difference (ux, uy, uz) = {near[0]:.1e} {near[1]:.1e} "
+          f"{near[2]:.1e} within 30 sqrt(L W), off singular and nodal lines")
+    if every.max() > ACCURACY["every_per_slip"] or near.max() > ACCURACY["near_relative"]:
+        failures += 1
+        print(f"FAIL: scarp's Okada is outside the bounds {ACCURACY}")
+    if python is not None:
+        failures += compare_dc3d(args, python, rows, singular, ref)
+    return failures
+
+
+# DC3D (REAL*8 build) against the 50-digit reference, off the steep band, where it is bounded: measured 8e-13 of the
+# slip and 3e-8 relative (seed 14). In the band 85 deg <= dip < 90 deg it is only reported: it is off by O(1) there.
+DC3D_ACCURACY = {"every_per_slip": 1e-11, "near_relative": 1e-7}
+
+
+def compare_dc3d(args, python, rows, singular, ref):
+    """DC3D, the second independent implementation, against the same reference. Its own precision is that of its
+    formulation, not of its REAL*8 build (every declaration of DC3D_double.f, arguments, COMMON blocks and DATA
+    constants, is REAL*8 or D0): it sets |xi|, |eta|, |q| < 1e-6 (m here) to 0 and takes the vertical forms below
+    |cos(dip)| = 1e-6, forms R + xi and R + eta by subtraction, and its I terms divide by cos(dip)^2, so that near
+    vertical it loses ~eps/cos(dip)^2 (the printed 1985 forms do too; scarp rewrites them: okada.cpp)."""
     both = evaluate([python, "-c", DC3D_SCRIPT, os.path.join(os.path.abspath(args.venv), "dc3d_double")], rows)
     theirs, single = both[:, :3], both[:, 3:]
-    assert np.all(np.isfinite(ours)), "scarp's Okada returned a non-finite value"
     assert np.all(np.isfinite(both)), "DC3D failed at a point"
-    slip = np.sqrt(rows[:, 4] ** 2 + rows[:, 5] ** 2 + rows[:, 6] ** 2)
-    # Relative difference, with a floor of 1e-9 of the slip (a node of the field, where uz crosses 0).
-    floor = 1e-9 * slip[:, None]
-    rel = np.abs(ours - theirs) / np.maximum(np.abs(theirs), floor)
-    failures = 0
-    rel_single = np.abs(ours - single) / np.maximum(np.abs(single), floor)
-    print(f"okada-wrapper as installed (REAL*4 arguments and results): max relative difference of uz "
-          f"{rel_single[~singular, 2].max():.2e} off the singular lines")
-    # Near vertical (85 deg < dip, cos(dip) >= 1e-6) both Okada's 1985 I terms and DC3D divide by cos(dip) (DC3D
-    # by its square) and lose digits to cancellation: that band is reported, with its own bound.
     dip = rows[:, 3]
-    steep = (dip > 85.0) & (np.cos(np.radians(dip)) >= 1e-6)
-    # The bounds are those measured (not the 1e-9 aimed at: see docs/case-file.md, [source], on the precision).
-    bands = (("off the singular lines", ~singular & ~steep, 1e-4),
-             ("on the singular lines (the limits)", singular & ~steep, 1e-4),
-             ("at dips in (85, 90) deg, not vertical", steep, 1e-4))
-    for name, mask, limit in bands:
-        worst = rel[mask].max(axis=0)
-        k = np.argmax(rel[mask][:, 2])
-        print(f"{mask.sum()} points {name}: max relative difference ux {worst[0]:.2e}, uy {worst[1]:.2e}, "
-              f"uz {worst[2]:.2e} (uz worst at L W d dip U1 U2 U3 nu x y = {rows[mask][k].tolist()})")
-        if worst[2] > limit:
-            failures += 1
-            print(f"FAIL: uz differs by more than {limit:g} {name}")
-    print(f"{len(rows)} points on {len(rows) // 100} faults (dips incl. 90, 89.9999, 1, 0.5 deg; tops 0 to 300 km)")
+    steep = (dip >= 85) & (dip < 90)
+    failures = 0
+    for name, u in (("DC3D (REAL*8 build)", theirs), ("okada-wrapper as installed (REAL*4)", single)):
+        for band, mask in (("dips < 85 or 90 deg", ~steep), ("85 <= dip < 90 deg", steep)):
+            every, near, _ = accuracy_bands(rows[mask], singular[mask], u[mask], ref[mask])
+            print(f"{name} vs Okada 1985 at 50 digits, {band}: (a) {every[0]:.1e} {every[1]:.1e} {every[2]:.1e}; "
+                  f"(b) {near[0]:.1e} {near[1]:.1e} {near[2]:.1e}")
+            bounded = u is theirs and not band.startswith("85")
+            if bounded and (every.max() > DC3D_ACCURACY["every_per_slip"] or near.max() > DC3D_ACCURACY["near_relative"]):
+                failures += 1
+                print(f"FAIL: DC3D is outside its bounds {DC3D_ACCURACY}: the reference or its build changed")
     return failures
 
 
@@ -200,8 +252,7 @@ def main():
     failures = physical_checks(args)
     python = ensure_venv(args.venv)
     if python is None:
-        print("SKIP: no okada-wrapper (DC3D) to compare with; the physical checks ran")
-        return 1 if failures else SKIP
+        print("no okada-wrapper (DC3D): only the 50-digit reference is compared with")
     failures += compare(args, python)
     print("FAILED" if failures else "all Okada checks passed")
     return 1 if failures else 0
