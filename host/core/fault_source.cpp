@@ -212,11 +212,48 @@ std::string subfault_problem(const Subfault& f) {
   return "";
 }
 
-void subfault_centroid(const Subfault& f, bool spherical, double& x, double& y) {
+std::array<std::array<double, 2>, 4> subfault_outline(const Subfault& f, bool spherical) {
   double up_x = 0, up_y = 0;
   const double below = up_dip_offset(f, spherical, up_x, up_y);
-  x = f.x + (0.5 - below) * up_x;  // the bottom edge is at -below, the centroid at 0.5 - below up-dip offsets
-  y = f.y + (0.5 - below) * up_y;
+  // Half the length along the strike, in grid units (degrees with the reference latitude's cosine, as up_dip_offset).
+  double half_x = 0.5 * f.length_m * std::sin(f.strike_deg * kDegree);
+  double half_y = 0.5 * f.length_m * std::cos(f.strike_deg * kDegree);
+  if (spherical) {
+    half_x /= kFaultMetresPerDegree * std::cos(f.y * kDegree);
+    half_y /= kFaultMetresPerDegree;
+  }
+  const double bottom_x = f.x - below * up_x, bottom_y = f.y - below * up_y;  // the bottom edge's centre
+  return {{{bottom_x - half_x, bottom_y - half_y},
+           {bottom_x + half_x, bottom_y + half_y},
+           {bottom_x + up_x - half_x, bottom_y + up_y - half_y},
+           {bottom_x + up_x + half_x, bottom_y + up_y + half_y}}};
+}
+
+bool outline_meets_grid(const std::array<std::array<double, 2>, 4>& outline, const Grid& grid) {
+  // Separating axes of two convex sets: they are apart if and only if their projections on one of the rectangle's
+  // axes or on the normal of one of the outline's edges do not overlap. The outline's edges, in order around it:
+  // bottom (0-1), up the dip (1-3), top (3-2), down (2-0).
+  const std::array<double, 2> box[4] = {{grid.x.front(), grid.y.front()}, {grid.x.back(), grid.y.front()},
+                                        {grid.x.front(), grid.y.back()}, {grid.x.back(), grid.y.back()}};
+  std::vector<std::array<double, 2>> axes = {{1, 0}, {0, 1}};
+  const int order[5] = {0, 1, 3, 2, 0};
+  for (int e = 0; e < 4; ++e) {
+    const auto& a = outline[static_cast<size_t>(order[e])];
+    const auto& b = outline[static_cast<size_t>(order[e + 1])];
+    if (a != b) axes.push_back({a[1] - b[1], b[0] - a[0]});
+  }
+  for (const auto& n : axes) {
+    auto project = [&](const std::array<double, 2>& p) { return n[0] * p[0] + n[1] * p[1]; };
+    double lo_o = project(outline[0]), hi_o = lo_o, lo_b = project(box[0]), hi_b = lo_b;
+    for (int k = 1; k < 4; ++k) {
+      lo_o = std::min(lo_o, project(outline[static_cast<size_t>(k)]));
+      hi_o = std::max(hi_o, project(outline[static_cast<size_t>(k)]));
+      lo_b = std::min(lo_b, project(box[k]));
+      hi_b = std::max(hi_b, project(box[k]));
+    }
+    if (hi_o < lo_b || hi_b < lo_o) return false;
+  }
+  return true;
 }
 
 GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {

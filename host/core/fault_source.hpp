@@ -4,6 +4,7 @@
 // their rise time during the run). docs/case-file.md, [source], states the conventions.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -45,8 +46,12 @@ struct SourceOptions {
   bool kajiura_filter = false;           // the sea surface is Kajiura's filter of the uplift
 };
 
-// A subfault's horizontal position in grid coordinates: its plane's centroid (for the "outside every grid" check).
-void subfault_centroid(const Subfault& f, bool spherical, double& x, double& y);
+// The surface projection of a subfault's plane, in grid coordinates: the ends of its bottom edge, then of its top
+// edge (for the "outside every grid" check; a vertical fault's four points lie on one segment).
+std::array<std::array<double, 2>, 4> subfault_outline(const Subfault& f, bool spherical);
+
+// Whether the convex outline (four points, possibly on one segment) meets the grid's rectangle of nodes.
+bool outline_meets_grid(const std::array<std::array<double, 2>, 4>& outline, const Grid& grid);
 
 // The deformation of a set of subfaults on a grid's nodes (nx*ny values each, x fastest), m.
 struct GridDeformation {

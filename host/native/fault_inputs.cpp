@@ -19,16 +19,16 @@ void check_fault_positions(const Case& c, const std::vector<const Grid*>& grids)
                                   spherical ? "x_m, y_m" : "longitude_deg, latitude_deg",
                                   spherical ? "spherical" : "Cartesian",
                                   spherical ? "longitude_deg, latitude_deg" : "x_m, y_m"));
-    double x = 0, y = 0;
-    subfault_centroid(f, spherical, x, y);
-    bool inside = false;
-    for (const Grid* g : grids)
-      inside = inside || (x >= g->x.front() && x <= g->x.back() && y >= g->y.front() && y <= g->y.back());
-    if (!inside)
-      throw CaseError(fmt::format("{}: the fault's centroid ({:.6g}, {:.6g}) is outside every grid (the root spans "
-                                  "{:.6g} .. {:.6g}, {:.6g} .. {:.6g})",
-                                  f.where, x, y, grids.front()->x.front(), grids.front()->x.back(),
-                                  grids.front()->y.front(), grids.front()->y.back()));
+    // A fault partly over a grid is allowed: the grid gets its part of the deformation.
+    const auto outline = subfault_outline(f, spherical);
+    bool meets = false;
+    for (const Grid* g : grids) meets = meets || outline_meets_grid(outline, *g);
+    if (!meets)
+      throw CaseError(fmt::format("{}: the fault's surface projection ({:.6g}, {:.6g}) .. ({:.6g}, {:.6g}) is outside "
+                                  "every grid (the root spans {:.6g} .. {:.6g}, {:.6g} .. {:.6g})",
+                                  f.where, outline[0][0], outline[0][1], outline[3][0], outline[3][1],
+                                  grids.front()->x.front(), grids.front()->x.back(), grids.front()->y.front(),
+                                  grids.front()->y.back()));
   }
 }
 

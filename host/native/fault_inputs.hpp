@@ -22,7 +22,7 @@ struct GridSource {
 };
 
 // Each fault in the grids' coordinates (longitude_deg/latitude_deg on spherical grids, x_m/y_m on Cartesian ones),
-// and its centroid inside at least one grid; else a CaseError naming the fault's table or row.
+// and its surface projection meeting at least one grid (partly is enough); else a CaseError naming the fault's table or row.
 void check_fault_positions(const Case& c, const std::vector<const Grid*>& grids);
 
 // The faults on `grid` (its depth as read, before walls: the slope of the horizontal-displacement term).
