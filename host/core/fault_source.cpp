@@ -85,8 +85,9 @@ double metres_per_x(const Grid& g, int j) {
 }
 double metres_per_y(const Grid& g) { return g.spherical ? kFaultMetresPerDegree : 1.0; }
 
-// ux dd/dx + uy dd/dy by centred differences of the depth (one-sided at the edges; 0 along an axis of one node).
-std::vector<double> horizontal_term(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy) {
+}  // namespace
+
+std::vector<double> slope_uplift(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy) {
   std::vector<double> h(g.size(), 0.0);
   auto slope = [](const std::vector<double>& c, int k, int n, auto depth_at, double metres) {
     if (n < 2) return 0.0;
@@ -103,6 +104,8 @@ std::vector<double> horizontal_term(const Grid& g, const std::vector<double>& ux
   }
   return h;
 }
+
+namespace {
 
 // Kajiura's Green function of the surface above a unit bottom uplift at distance rho depths (Kajiura 1963):
 //   G(rho) = (1/pi) sum_n (-1)^n (2n+1) / ((2n+1)^2 + rho^2)^(3/2), whose 2-D Fourier transform is 1/cosh(kH),
@@ -181,7 +184,7 @@ GridDeformation sum_subfaults(const Grid& grid, const std::vector<Subfault>& fau
   for (auto* v : {&d.uz, &d.ux, &d.uy, &d.horizontal_term}) v->assign(grid.size(), 0.0);
   for (const Subfault& f : faults)
     if (f.kinematic() == kinematic) add_subfault(grid, f, options.poisson_ratio, d);
-  if (options.horizontal_displacement) d.horizontal_term = horizontal_term(grid, d.ux, d.uy);
+  if (options.horizontal_displacement) d.horizontal_term = slope_uplift(grid, d.ux, d.uy);
   d.bottom_uplift.resize(grid.size());
   for (size_t k = 0; k < grid.size(); ++k) d.bottom_uplift[k] = as_float32(d.uz[k] + d.horizontal_term[k]);
   return d;

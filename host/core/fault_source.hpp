@@ -13,8 +13,9 @@
 
 namespace scarp {
 
-// Metres per degree of latitude in the fault's local frame: GeoClaw's LAT2METER (Earth radius 6367.5 km).
-constexpr double kFaultMetresPerDegree = 111133.84012073894;
+// Metres per degree of latitude in the fault's local frame: GeoClaw's LAT2METER = Rearth * DEG2RAD with Rearth =
+// 6367.5 km (clawpack/geoclaw data.py), the same double (111133.84012073893).
+constexpr double kFaultMetresPerDegree = 6367.5e3 * (3.14159265358979323846 / 180.0);
 
 // Where (x, y, depth) of a subfault is given: GeoClaw's coordinate_specification "centroid", "top center",
 // "bottom center" (the centre of the fault plane, of its top edge, of its bottom edge).
@@ -61,6 +62,12 @@ struct GridDeformation {
   std::vector<double> bottom_uplift;    // uz + horizontal_term: what moves the sea floor
   std::vector<double> surface_uplift;   // the sea surface's initial displacement (Kajiura-filtered if asked for)
 };
+
+// Tanioka and Satake's (1996) uplift of a sloping sea floor moved sideways by (ux, uy) (east/north, m), at every
+// node: ux dH/dx + uy dH/dy with H the grid's depth (positive down), by centred differences (one-sided at the
+// edges). The floor at a fixed point is then the floor that was at (x - ux, y - uy): moved down a slope that deepens
+// seaward, it is replaced by shallower floor, an uplift.
+std::vector<double> slope_uplift(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy);
 
 // Sums the subfaults on the grid `grid` (its depth before walls: the slope of the horizontal term) and forms the
 // uplifts. The uplifts are rounded to float32, as every deformation scarp reads from a file is (docs/scheme.md

@@ -119,6 +119,41 @@ TEST_F(FaultSource, FaultPartlyOverTheGridIsAllowed) {
   EXPECT_GT(*std::max_element(uz.begin(), uz.end()), 0.3);
 }
 
+// A finite-fault model as a CSV on a geographic grid (41 x 41 nodes of 0.05 deg around 141 E, 38 N): two adjacent
+// subfaults in one file deform the grid by the sum of what each deforms alone, at every node to the last bit
+// (each grid sums its subfaults at its own nodes, in double).
+TEST_F(FaultSource, SubfaultsFileOnAGeographicGridIsTheSumOfItsSubfaults) {
+  GridFile g;
+  g.spherical = true;
+  for (int i = 0; i <= 40; ++i) g.x.push_back(140.0 + 0.05 * i);
+  for (int j = 0; j <= 40; ++j) g.y.push_back(37.0 + 0.05 * j);
+  g.depth.assign(g.x.size() * g.y.size(), 3000.0);
+  g.write(dir_ / "geo.nc");
+  const std::string header = "strike_deg,dip_deg,rake_deg,slip_m,length_km,width_km,depth_km,reference,"
+                             "longitude_deg,latitude_deg\n";
+  const std::string south = "10,15,90,3,25,20,8,centroid,141.0,37.89\n";
+  const std::string north = "10,15,80,5,25,20,8,centroid,141.04,38.11\n";
+  const struct {
+    const char* name;
+    std::string rows;
+  } files[] = {{"both", south + north}, {"south", south}, {"north", north}};
+  for (const auto& f : files) {
+    write_text(dir_ / (std::string(f.name) + ".csv"), header + f.rows);
+    write_text(dir_ / (std::string(f.name) + ".toml"),
+               std::string("[run]\nsteps = 1\n[physics]\nmin_flow_depth_m = 0.01\n[[grid]]\nname = \"geo\"\n"
+                           "file = \"geo.nc\"\ntime_step_s = 2\n[source]\nsubfaults_file = \"") +
+                   f.name + ".csv\"\n");
+    const Outcome o = run_scarp(dir_, std::string("deform ") + f.name + ".toml --out " + f.name);
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+  }
+  const std::vector<double> both = read_all(dir_ / "both/geo_deformation.nc", "uz");
+  const std::vector<double> a = read_all(dir_ / "south/geo_deformation.nc", "uz");
+  const std::vector<double> b = read_all(dir_ / "north/geo_deformation.nc", "uz");
+  ASSERT_EQ(both.size(), 41u * 41u);
+  for (size_t k = 0; k < both.size(); ++k) ASSERT_EQ(both[k], a[k] + b[k]) << k;
+  EXPECT_GT(*std::max_element(both.begin(), both.end()), 0.5);
+}
+
 TEST_F(FaultSource, BadFaultsAreOneLineErrors) {
   auto with = [&](const std::string& from, const std::string& to) {
     std::string s = kFault;
