@@ -34,20 +34,14 @@ x_m = 60000
 y_m = 40000
 )";
 
-// Strike 0 (north), dip 20, top-center at (x_m, 40 km): its surface projection spans x .. x + 18.8 km (the bottom
-// edge east of the top one), y 20 .. 60 km; x_m follows.
-const char* kEdgeFault = R"(
-[[source.fault]]
-strike_deg = 0
-dip_deg = 20
-rake_deg = 90
-slip_m = 4
-length_km = 40
-width_km = 20
-depth_km = 3
-reference = "top-center"
-y_m = 40000
-)";
+// kFault turned to strike 0 (north) with its top-center at (x_m, 40 km): its surface projection spans x .. x + 18.8
+// km (the bottom edge east of the top one), y 20 .. 60 km.
+std::string edge_fault(const std::string& x_m) {
+  std::string s = kFault;
+  s.replace(s.find("strike_deg = 30"), 15, "strike_deg = 0");
+  s.replace(s.find("x_m = 60000"), 11, "x_m = " + x_m);
+  return s;
+}
 
 std::string basin_case(const std::string& inputs) {
   return std::string("[run]\nsteps = 40\n[physics]\nmin_flow_depth_m = 0.01\n[[grid]]\nname = \"basin\"\n"
@@ -112,7 +106,7 @@ TEST_F(FaultSource, KinematicRuptureRaisesTheSurfaceOverItsRiseTime) {
 // The basin spans x 0 .. 120 km: a fault from x = 115 km has its centroid (124.4 km) outside but its top part over
 // the basin, which gets that part of the deformation; at 121 km (BadFaultsAreOneLineErrors) it misses the basin.
 TEST_F(FaultSource, FaultPartlyOverTheGridIsAllowed) {
-  write_text(dir_ / "edge.toml", basin_case(kEdgeFault + std::string("x_m = 115000\n")));
+  write_text(dir_ / "edge.toml", basin_case(edge_fault("115000")));
   const Outcome d = run_scarp(dir_, "deform edge.toml --out deform");
   ASSERT_EQ(d.exit_code, 0) << d.err;
   const std::vector<double> uz = read_all(dir_ / "deform/basin_deformation.nc", "uz");
@@ -168,7 +162,7 @@ TEST_F(FaultSource, BadFaultsAreOneLineErrors) {
       {with("length_km = 40", "length_km = -4"), "'length_km' must be > 0, found -4"},
       {with("depth_km = 3", "depth_km = -1"), "'depth_km' must be >= 0, found -1"},
       {with("x_m = 60000", "x_m = 900000"), "is outside every grid"},
-      {kEdgeFault + std::string("x_m = 121000\n"), "is outside every grid"},
+      {edge_fault("121000"), "is outside every grid"},
       {with("reference = \"top-center\"", "reference = \"top\""), "must be \"centroid\", \"top-center\""},
       {with("x_m = 60000\ny_m = 40000", "longitude_deg = 1\nlatitude_deg = 2"), "but the grids are Cartesian"},
       {"[source]\nsubfaults_file = \"f.csv\"\n", "f.csv:2: 'dip_deg' = \"abc\" is not a number"},

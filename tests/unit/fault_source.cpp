@@ -55,17 +55,8 @@ TEST(SlopeUplift, GeographicSlopeInMetres) {
 // x = LAT2METER cos(lat) (lon - lon_b), y = LAT2METER (lat - lat_b) from it, turned to along-strike and up-dip.
 TEST(FaultOnGeographicGrid, MatchesOkadaInGeoClawsFrame) {
   const Grid g = lattice(true, 140.0, 0.05, 41, 37.0, 0.05, 41);
-  Subfault f;
-  f.strike_deg = 30;
-  f.dip_deg = 25;
-  f.rake_deg = 80;
-  f.slip_m = 5;
-  f.length_m = 60e3;
-  f.width_m = 30e3;
-  f.depth_m = 15e3;
-  f.reference = FaultReference::centroid;
-  f.x = 141.0;
-  f.y = 38.0;
+  // where, strike, dip, rake (deg), slip (m), length, width, depth of the centroid (m), reference, lon, lat.
+  const Subfault f{"test", 30, 25, 80, 5, 60e3, 30e3, 15e3, FaultReference::centroid, 141.0, 38.0};
   const GridDeformation d = deform_grid(g, {f}, SourceOptions{});
 
   const double strike = f.strike_deg * kDegree, dip = f.dip_deg * kDegree;
