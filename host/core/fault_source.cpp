@@ -85,8 +85,9 @@ double metres_per_x(const Grid& g, int j) {
 }
 double metres_per_y(const Grid& g) { return g.spherical ? kFaultMetresPerDegree : 1.0; }
 
-// ux dd/dx + uy dd/dy by centred differences of the depth (one-sided at the edges; 0 along an axis of one node).
-std::vector<double> horizontal_term(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy) {
+}  // namespace
+
+std::vector<double> slope_uplift(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy) {
   std::vector<double> h(g.size(), 0.0);
   auto slope = [](const std::vector<double>& c, int k, int n, auto depth_at, double metres) {
     if (n < 2) return 0.0;
@@ -103,6 +104,8 @@ std::vector<double> horizontal_term(const Grid& g, const std::vector<double>& ux
   }
   return h;
 }
+
+namespace {
 
 // Kajiura's Green function of the surface above a unit bottom uplift at distance rho depths (Kajiura 1963):
 //   G(rho) = (1/pi) sum_n (-1)^n (2n+1) / ((2n+1)^2 + rho^2)^(3/2), whose 2-D Fourier transform is 1/cosh(kH),
@@ -181,7 +184,7 @@ GridDeformation sum_subfaults(const Grid& grid, const std::vector<Subfault>& fau
   for (auto* v : {&d.uz, &d.ux, &d.uy, &d.horizontal_term}) v->assign(grid.size(), 0.0);
   for (const Subfault& f : faults)
     if (f.kinematic() == kinematic) add_subfault(grid, f, options.poisson_ratio, d);
-  if (options.horizontal_displacement) d.horizontal_term = horizontal_term(grid, d.ux, d.uy);
+  if (options.horizontal_displacement) d.horizontal_term = slope_uplift(grid, d.ux, d.uy);
   d.bottom_uplift.resize(grid.size());
   for (size_t k = 0; k < grid.size(); ++k) d.bottom_uplift[k] = as_float32(d.uz[k] + d.horizontal_term[k]);
   return d;
@@ -212,11 +215,48 @@ std::string subfault_problem(const Subfault& f) {
   return "";
 }
 
-void subfault_centroid(const Subfault& f, bool spherical, double& x, double& y) {
+std::array<std::array<double, 2>, 4> subfault_outline(const Subfault& f, bool spherical) {
   double up_x = 0, up_y = 0;
   const double below = up_dip_offset(f, spherical, up_x, up_y);
-  x = f.x + (0.5 - below) * up_x;  // the bottom edge is at -below, the centroid at 0.5 - below up-dip offsets
-  y = f.y + (0.5 - below) * up_y;
+  // Half the length along the strike, in grid units (degrees with the reference latitude's cosine, as up_dip_offset).
+  double half_x = 0.5 * f.length_m * std::sin(f.strike_deg * kDegree);
+  double half_y = 0.5 * f.length_m * std::cos(f.strike_deg * kDegree);
+  if (spherical) {
+    half_x /= kFaultMetresPerDegree * std::cos(f.y * kDegree);
+    half_y /= kFaultMetresPerDegree;
+  }
+  const double bottom_x = f.x - below * up_x, bottom_y = f.y - below * up_y;  // the bottom edge's centre
+  return {{{bottom_x - half_x, bottom_y - half_y},
+           {bottom_x + half_x, bottom_y + half_y},
+           {bottom_x + up_x - half_x, bottom_y + up_y - half_y},
+           {bottom_x + up_x + half_x, bottom_y + up_y + half_y}}};
+}
+
+bool outline_meets_grid(const std::array<std::array<double, 2>, 4>& outline, const Grid& grid) {
+  // Separating axes of two convex sets: they are apart if and only if their projections on one of the rectangle's
+  // axes or on the normal of one of the outline's edges do not overlap. The outline's edges, in order around it:
+  // bottom (0-1), up the dip (1-3), top (3-2), down (2-0).
+  const std::array<double, 2> box[4] = {{grid.x.front(), grid.y.front()}, {grid.x.back(), grid.y.front()},
+                                        {grid.x.front(), grid.y.back()}, {grid.x.back(), grid.y.back()}};
+  std::vector<std::array<double, 2>> axes = {{1, 0}, {0, 1}};
+  const int order[5] = {0, 1, 3, 2, 0};
+  for (int e = 0; e < 4; ++e) {
+    const auto& a = outline[static_cast<size_t>(order[e])];
+    const auto& b = outline[static_cast<size_t>(order[e + 1])];
+    if (a != b) axes.push_back({a[1] - b[1], b[0] - a[0]});
+  }
+  for (const auto& n : axes) {
+    auto project = [&](const std::array<double, 2>& p) { return n[0] * p[0] + n[1] * p[1]; };
+    double lo_o = project(outline[0]), hi_o = lo_o, lo_b = project(box[0]), hi_b = lo_b;
+    for (int k = 1; k < 4; ++k) {
+      lo_o = std::min(lo_o, project(outline[static_cast<size_t>(k)]));
+      hi_o = std::max(hi_o, project(outline[static_cast<size_t>(k)]));
+      lo_b = std::min(lo_b, project(box[k]));
+      hi_b = std::max(hi_b, project(box[k]));
+    }
+    if (hi_o < lo_b || hi_b < lo_o) return false;
+  }
+  return true;
 }
 
 GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {
