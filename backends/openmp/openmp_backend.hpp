@@ -22,7 +22,8 @@ class OpenMPBackend final : public Backend {
   void set_pass_timer(PassTimes* timer) override;
 
  private:
-  static constexpr int kLineBlock = 8;  // columns swept together in the y-sweep (one cache line of doubles)
+  static constexpr int kLineBlock = 32;  // columns swept together in the y-sweep (4 cache lines of doubles per row:
+                                        // longer vector loops, fewer row fetches; OK30 1 thread: 32 is 1.5x faster than 8)
   // Scratch of one block of lines for one thread: post-front state and flag bytes, kLineBlock*max(nx, ny) each.
   struct LineScratch {
     RealVector c, u, v;
