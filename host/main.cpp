@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include <fmt/format.h>
 
 #include "../backends/backend.hpp"
@@ -56,6 +60,12 @@ int print_info() {
 
 int main(int argc, char** argv) {
   using namespace scarp;
+#if defined(__GLIBC__)
+  // Arrays of 256 KiB and more get their own pages, returned to the system when freed. glibc would otherwise raise
+  // this threshold after the first large free, so that later grid-sized temporaries (file reads, start-up) stay in
+  // its heap after use and count in the peak memory (about 9 B per node on a 1024 x 1024 grid).
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
+#endif
   CLI::App app{"scarp — a portable C++ implementation of the Cliffs tsunami model (VTCS-2, moving shoreline)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(SCARP_VERSION));

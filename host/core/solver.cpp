@@ -21,6 +21,9 @@ Solver::Solver(Grid grid, double dt, double min_flow_depth_m, double manning_n_s
 }
 
 void Solver::set_state(State s) {
+  // A state without running maxima (initial_state) starts them at 0.
+  if (s.hmax.empty()) s.hmax.assign(s.cel.size(), 0.0);
+  if (s.velmax.empty()) s.velmax.assign(s.cel.size(), 0.0);
   if (backend_->host_state()) {
     backend_->adopt(std::move(s));
     return;

@@ -27,6 +27,7 @@ class Solver {
   double celmin() const { return celmin_; }
 
   // Sets the whole state (dep included) on the backend; pass it with std::move to hand it over without a copy.
+  // Empty hmax and velmax (a state from initial_state) start at 0.
   void set_state(State s);
   // The current state: the backend's own where it lives on the host, else downloaded when it changed since the
   // last call.

@@ -45,7 +45,10 @@ InitialFields cliffs_initial_fields(const InitialConditions& ic, bool bottom_def
 
 State initial_state(Grid& grid, const InitialFields& f, double min_flow_depth_m) {
   State s;
-  s.resize(grid.size());
+  // hmax and velmax stay empty: the solver makes them zero when it takes the state (Solver::set_state), after the
+  // initial-condition fields are released, so the start-up peak holds them and the fields never at once.
+  s.xvel.assign(grid.size(), 0.0);
+  s.yvel.assign(grid.size(), 0.0);
   s.cel = grid.dep;
   if (f.u.present()) add_interpolated(*f.u.lattice, *f.u.values, grid, s.xvel);
   if (f.v.present()) add_interpolated(*f.v.lattice, *f.v.values, grid, s.yvel);

@@ -49,7 +49,8 @@ struct InitialFields {
 InitialFields cliffs_initial_fields(const InitialConditions& ic, bool bottom_deformation);
 
 // §4.2 in its order: cel = dep; xvel += I[u]; yvel += I[v]; then dep += I[-eta0] (bottom deformation, changes
-// grid.dep) or cel += I[eta0]; cel = celerity(cel). hmax = velmax = 0. `min_flow_depth_m` is h_min, m.
+// grid.dep) or cel += I[eta0]; cel = celerity(cel). hmax and velmax are left empty (Solver::set_state makes them
+// 0). `min_flow_depth_m` is h_min, m.
 State initial_state(Grid& grid, const InitialFields& fields, double min_flow_depth_m);
 
 // The largest Courant number (|u| + c) dt / dx over the wet nodes (c > celmin) and the sweep directions of the
