@@ -18,7 +18,9 @@
 #include "cliffs/cliffs_run.hpp"
 #include "tools/demo.hpp"
 #include "../backends/error.hpp"
+#include "core/input_checks.hpp"
 #include "core/pass_dump.hpp"
+#include <new>
 
 
 namespace scarp {
@@ -121,8 +123,11 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, action] : reg.actions)
       if (*sub) return action();
+  } catch (const std::bad_alloc&) {  // a last resort: sizes are checked before they are allocated
+    std::fprintf(stderr, "scarp: error: out of memory: the inputs need more memory than this machine has\n");
+    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "scarp: error: %s\n", e.what());
+    std::fprintf(stderr, "scarp: error: %s\n", printable(e.what()).c_str());  // always one line
     return 1;
   }
   return 0;

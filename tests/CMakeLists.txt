@@ -71,6 +71,13 @@ add_test(NAME regression_run_dump_dir
                  ${CMAKE_BINARY_DIR}/dump_dir_run)
 set_tests_properties(regression_run_dump_dir PROPERTIES LABELS regression)
 
+# Regression: classes of bad input end in one clean error line with exit status 1 and nothing left behind; SIGTERM
+# and two quick SIGINTs leave readable outputs (tests/regression/bad_inputs.py, docs/reliability.md).
+add_test(NAME regression_bad_inputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/bad_inputs.py $<TARGET_FILE:scarp>
+                 ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(regression_bad_inputs PROPERTIES LABELS regression TIMEOUT 600)
+
 # Regression: the latitude tangents of the original (host/cliffs_tan.hpp), pinned by its numbers on a 5-node case.
 add_test(NAME python_cliffs_latitude_tangent
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cliffs_latitude_tangent.py $<TARGET_FILE:scarp>)

@@ -6,17 +6,10 @@
 #include <fstream>
 
 #include "../../backends/error.hpp"
+#include "../core/input_checks.hpp"
 #include "../core/netcdf.hpp"
 
 namespace scarp {
-
-namespace {
-
-bool file_exists(const std::string& path) {
-  std::ifstream f(path);
-  return static_cast<bool>(f);
-}
-}  // namespace
 
 // ---- Initial conditions -------------------------------------------------------------------------------
 
@@ -61,7 +54,8 @@ IcField read_ic_field(const std::string& path, const SourceLayout& primary, int 
   field.values.resize(slab.size());
   for (size_t k = 0; k < slab.size(); ++k) {
     double v = static_cast<double>(slab[k]);
-    if (std::isnan(v)) throw Error(path + ": data variable '" + f.var_name(var) + "' has NaN values");
+    if (!std::isfinite(v))
+      throw Error(path + ": data variable '" + f.var_name(var) + "' has non-finite values (NaN or Inf)");
     field.values[k] = v < kMissingBelow ? 0.0 : v;
   }
   return field;
@@ -77,7 +71,7 @@ void min_max(const std::optional<IcField>& f, double& mx, double& mn) {
 
 std::optional<InitialConditions> read_initial_conditions(const std::string& base, std::optional<double> t_start) {
   const std::string ph = base + "_h.nc", pu = base + "_u.nc", pv = base + "_v.nc";
-  const bool has_h = file_exists(ph), has_u = file_exists(pu), has_v = file_exists(pv);
+  const bool has_h = input_file_exists(ph), has_u = input_file_exists(pu), has_v = input_file_exists(pv);
   if (!has_h && !has_u && !has_v) return std::nullopt;
   InitialConditions ic;
   ic.primary = has_h ? ph : has_u ? pu : pv;

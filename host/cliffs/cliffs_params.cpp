@@ -3,10 +3,12 @@
 #include "cliffs_params.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
 #include "../../backends/error.hpp"
+#include "../core/input_checks.hpp"
 
 namespace scarp {
 
@@ -14,7 +16,8 @@ namespace {
 
 class LineReader {
  public:
-  explicit LineReader(const std::string& path) : path_(path), in_(path) {
+  explicit LineReader(const std::string& path) : path_(path) {
+    if (input_file_exists(path)) in_.open(path);  // a FIFO would block the open
     if (!in_) throw Error(path + ": cannot open the parameter file");
   }
 
@@ -56,8 +59,8 @@ class LineReader {
     errno = 0;
     char* end = nullptr;
     long v = std::strtol(t.c_str(), &end, 10);
-    if (t.empty() || *end != '\0' || errno)
-      throw Error(where() + ": '" + field + "' must be an integer, found '" + t + "'");
+    if (t.empty() || end != t.c_str() + t.size() || errno)  // the whole token (a NUL byte would end c_str())
+      throw Error(where() + ": '" + field + "' must be an integer, found '" + printable(t) + "'");
     return v;
   }
   double real(const std::string& field) {
@@ -67,8 +70,9 @@ class LineReader {
     errno = 0;
     char* end = nullptr;
     double v = std::strtod(t.c_str(), &end);
-    if (t.empty() || *end != '\0' || errno)
-      throw Error(where() + ": '" + field + "' must be a number, found '" + t + "'");
+    if (t.empty() || end != t.c_str() + t.size() || errno)
+      throw Error(where() + ": '" + field + "' must be a number, found '" + printable(t) + "'");
+    if (!std::isfinite(v)) throw Error(where() + ": '" + field + "' must be a finite number, found '" + t + "'");
     return v;
   }
   std::string where() const { return path_ + ":" + std::to_string(line_no_); }
@@ -126,6 +130,9 @@ CliffsParams read_cliffs_params(const std::string& path) {
   if (!(p.dt > 0)) throw Error(r.where() + ": 'time step' must be > 0, found " + std::to_string(p.dt));
   p.steps_total = r.integer("total number of steps");
   if (p.steps_total < 0) throw Error(r.where() + ": 'total number of steps' must be >= 0");
+  if (static_cast<double>(p.steps_total) > kMaxSteps)
+    throw Error(r.where() + ": 'total number of steps' must be at most 2^53 = " +
+                std::to_string(static_cast<long>(kMaxSteps)) + ", found " + std::to_string(p.steps_total));
   p.quake = static_cast<int>(r.integer("bottom-deformation flag"));
   p.freeze_flag = static_cast<int>(r.integer("stop-when-forcing-ends flag"));
   p.seaout = positive(r.integer("steps between screenshots"), "steps between screenshots");

@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "../core/input_checks.hpp"
 #include "../core/start_up.hpp"
 #include "cliffs_inputs.hpp"
 #include "cliffs_outputs.hpp"
@@ -271,20 +272,24 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   // Outputs. On any failure from here on, every file created is removed.
   std::vector<std::string> created;
   CliffsRunSummary summary;
+  require_writable_directory(a.outdir, a.out + "_log.txt: cannot create the log");
+  require_replaceable_output(a.out + "_log.txt");
   std::ofstream log(a.out + "_log.txt");
   if (!log) throw Error(a.out + "_log.txt: cannot create the log (does the directory '" + a.outdir + "' exist?)");
   std::printf("*%s_log.txt*\n", a.out.c_str());
   created.push_back(a.out + "_log.txt");
+  bool running = false;  // outputs that cannot be created leave nothing; a run that fails keeps its log
   try {
     log_inputs(log, a, in, solver);
     const auto feeds = add_feed_files(a.out, in, *tree, log, created);
     CliffsSink sink(a.out, in.P, *tree, log, created);
     tree->add_sink(&sink);
+    running = true;
     run_loop(opt, in.P, *tree, sink, log, summary);
   } catch (const std::exception& e) {
     log << "error: " << e.what() << "\n";
     log.close();
-    for (size_t k = 1; k < created.size(); ++k) std::remove(created[k].c_str());  // keep the log with the error
+    for (size_t k = running ? 1 : 0; k < created.size(); ++k) std::remove(created[k].c_str());
     throw;
   }
   summary.outputs = created;

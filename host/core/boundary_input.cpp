@@ -34,6 +34,8 @@ BoundarySide read_side(const std::string& path, int expected_points) {
     if (!std::isfinite(v)) throw Error(path + ": variable '" + f.var_name(0) + "' has non-finite values");
   for (size_t k = 0; k + 1 < s.time.size(); ++k)
     if (!(s.time[k + 1] > s.time[k])) throw Error(path + ": variable '" + f.var_name(1) + "' is not increasing");
+  for (double t : s.time)
+    if (!std::isfinite(t)) throw Error(path + ": variable '" + f.var_name(1) + "' has non-finite values");
   return s;
 }
 

@@ -20,6 +20,7 @@ std::vector<double> read_real_variable(const NcFile& f, int varid, const std::st
 }
 
 void check_increasing(const std::vector<double>& c, const std::string& file, const std::string& name) {
+  require_coordinate_values(c, file, name);
   for (size_t k = 0; k + 1 < c.size(); ++k) {
     if (!(c[k + 1] > c[k]))
       throw Error(file + ": coordinate '" + name + "' is not strictly increasing (values " + std::to_string(k + 1) +

@@ -7,8 +7,15 @@
 #include <fmt/format.h>
 
 #include "../../backends/error.hpp"
+#include "input_checks.hpp"
 
 namespace scarp {
+
+namespace {
+// What a run holds per node, about: the grid, the initial, host and backend states, geometry, scratch, arrival
+// and output copies (32 doubles). A grid that needs more than the machine's memory is refused before it starts.
+constexpr size_t kBytesPerNode = 256;
+}  // namespace
 
 std::string nesting_problem(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
                             bool spherical, const Grid& parent) {
@@ -38,6 +45,9 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
     n.setup = std::move(grids[g]);
     const GridSetup& s = n.setup;
     if (!(s.dt > 0)) throw Error(fmt::format("grid '{}': its time step must be > 0, found {} s", s.name, s.dt));
+    checked_allocation_size(s.grid.size(), kBytesPerNode,
+                            fmt::format("{}: a grid of {} x {} nodes (about {} bytes per node in a run)", s.grid.path,
+                                        s.grid.nx, s.grid.ny, kBytesPerNode));
     if (g > 0) {
       if (s.parent < 0 || static_cast<size_t>(s.parent) >= g)
         throw Error("grid '" + s.name + "': its parent must be listed before it");

@@ -1,7 +1,16 @@
 // netcdf.cpp — checked netCDF-C calls.
 #include "netcdf.hpp"
 
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <optional>
 #include <utility>
+
+#include <fmt/format.h>
+
+#include "input_checks.hpp"
+#include "netcdf_classic.hpp"
 
 namespace scarp {
 
@@ -9,13 +18,54 @@ void nc_check(int status, const std::string& what, const std::string& file) {
   if (status != NC_NOERR) throw Error(file + ": " + what + ": " + nc_strerror(status));
 }
 
+namespace {
+
+// Throws Error("<path>: the file is truncated ...") if the classic file open as `id` is shorter than its header
+// says (netCDF-C would read the missing values as zeros). NetCDF-4 (HDF5) files report their own damage.
+void require_complete_classic_file(int id, const std::string& path) {
+  int format = 0;
+  if (nc_inq_format(id, &format) != NC_NOERR ||
+      (format != NC_FORMAT_CLASSIC && format != NC_FORMAT_64BIT_OFFSET && format != NC_FORMAT_CDF5))
+    return;
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::uint64_t size = static_cast<std::uint64_t>(in.tellg());
+  // The header is read in growing pieces until it is whole (most are a few hundred bytes).
+  for (std::uint64_t piece = 1 << 16;; piece *= 4) {
+    std::vector<unsigned char> bytes(static_cast<size_t>(std::min(piece, size)));
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!in) return;
+    const std::optional<std::uint64_t> end = classic_data_end(bytes.data(), bytes.size());
+    if (end && *end > size)
+      throw Error(fmt::format("{}: the file is truncated: its header places data up to byte {} but the file has {} "
+                              "bytes (an interrupted copy or download?)",
+                              path, *end, size));
+    if (end || piece >= size || piece >= (1u << 26)) return;
+  }
+}
+
+}  // namespace
+
 NcFile::NcFile(const std::string& path, Mode mode) : path_(path) {
   int id = -1;
   switch (mode) {
-    case Mode::read: check(nc_open(path.c_str(), NC_NOWRITE, &id), "cannot open for reading"); break;
+    case Mode::read:
+      input_file_exists(path);  // a FIFO, a device or a NUL byte in the name is refused (nc_open names a missing file)
+      check(nc_open(path.c_str(), NC_NOWRITE, &id), "cannot open for reading");
+      try {
+        require_complete_classic_file(id, path);
+      } catch (...) {
+        nc_close(id);
+        throw;
+      }
+      break;
     case Mode::write: check(nc_open(path.c_str(), NC_WRITE, &id), "cannot open for writing"); break;
-    case Mode::create_classic: check(nc_create(path.c_str(), NC_CLOBBER, &id), "cannot create"); break;
+    case Mode::create_classic:
+      require_replaceable_output(path);
+      check(nc_create(path.c_str(), NC_CLOBBER, &id), "cannot create");
+      break;
     case Mode::create_netcdf4:
+      require_replaceable_output(path);
       check(nc_create(path.c_str(), NC_CLOBBER | NC_NETCDF4, &id), "cannot create");
       break;
   }
@@ -114,12 +164,19 @@ std::string NcFile::att_text(int varid, const std::string& name) const {
 }
 
 namespace {
+// The number of values, saturated at SIZE_MAX (declared dimensions may multiply past it).
 size_t product(const std::vector<size_t>& c) {
   size_t n = 1;
-  for (size_t v : c) n *= v;
+  for (size_t v : c) n = (v != 0 && n > SIZE_MAX / v) ? SIZE_MAX : n * v;
   return n;
 }
 }  // namespace
+
+std::string NcFile::reading(int varid) const {
+  std::string shape;
+  for (int d : var_dims(varid)) shape += (shape.empty() ? "" : " x ") + std::to_string(dim_len(d));
+  return path_ + ": reading variable '" + var_name(varid) + "' (" + shape + " values)";
+}
 
 std::vector<double> NcFile::read_double(int varid) const {
   std::vector<size_t> count;
@@ -133,7 +190,7 @@ std::vector<float> NcFile::read_float(int varid) const {
 }
 std::vector<double> NcFile::read_double(int varid, const std::vector<size_t>& start,
                                         const std::vector<size_t>& count) const {
-  std::vector<double> v(product(count));
+  std::vector<double> v(checked_allocation_size(product(count), sizeof(double), reading(varid)));
   if (!v.empty())
     check(nc_get_vara_double(id_, varid, start.data(), count.data(), v.data()),
           "cannot read variable '" + var_name(varid) + "'");
@@ -141,7 +198,7 @@ std::vector<double> NcFile::read_double(int varid, const std::vector<size_t>& st
 }
 std::vector<float> NcFile::read_float(int varid, const std::vector<size_t>& start,
                                       const std::vector<size_t>& count) const {
-  std::vector<float> v(product(count));
+  std::vector<float> v(checked_allocation_size(product(count), sizeof(float), reading(varid)));
   if (!v.empty())
     check(nc_get_vara_float(id_, varid, start.data(), count.data(), v.data()),
           "cannot read variable '" + var_name(varid) + "'");
@@ -214,11 +271,17 @@ int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*
   return -1;
 }
 
+void require_coordinate_values(const std::vector<double>& values, const std::string& file, const std::string& name) {
+  if (values.empty())
+    throw Error(file + ": coordinate '" + name + "' has no values (its dimension has length 0): a grid needs a node");
+}
+
 std::vector<double> read_coordinate(const NcFile& f, std::initializer_list<const char*> prefixes, size_t n,
                                     const std::string& what) {
   int id = find_by_prefix(f, false, prefixes);
   if (id < 0) throw Error(f.path() + ": no " + what + " variable");
   auto v = f.read_double(id);
+  require_coordinate_values(v, f.path(), f.var_name(id));
   if (v.size() != n)
     throw Error(f.path() + ": " + what + " variable '" + f.var_name(id) + "' has " + std::to_string(v.size()) +
                 " values, expected " + std::to_string(n));

@@ -76,6 +76,8 @@ class NcFile {
   void write_strings(int varid, size_t start, const std::vector<std::string>& values);
 
  private:
+  // "<file>: reading variable '<name>' (<shape> values)", for the size check before a read.
+  std::string reading(int varid) const;
   int id_ = -1;
   std::string path_;
 };
@@ -83,6 +85,10 @@ class NcFile {
 // The id of the first dimension (dims) or variable whose name starts (first three characters) with one of the
 // prefixes, -1 if none: how Cliffs and its tools find coordinates in initial-condition and sea-state files.
 int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*> prefixes);
+
+// Throws Error("<file>: coordinate '<name>' has no values ...") if `values` is empty (a dimension of length 0,
+// such as an unlimited dimension without records): every coordinate reader calls it first.
+void require_coordinate_values(const std::vector<double>& values, const std::string& file, const std::string& name);
 
 // The coordinate variable found by prefix: n values, strictly increasing (`what` names it in the error).
 std::vector<double> read_coordinate(const NcFile& f, std::initializer_list<const char*> prefixes, size_t n,

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "../../backends/error.hpp"
+#include "input_checks.hpp"
 
 namespace scarp::native {
 
@@ -22,6 +23,7 @@ OutputFiles::OutputFiles(const std::string& directory) : directory_(directory) {
   } else if (!fs::is_directory(directory_, ec)) {
     throw Error(directory_ + ": the output directory is a file");
   }
+  require_writable_directory(directory_, directory_ + ": the output directory");
 }
 
 OutputFiles::~OutputFiles() {
@@ -32,6 +34,7 @@ OutputFiles::~OutputFiles() {
 }
 
 std::string OutputFiles::add(const std::string& name) {
+  require_replaceable_output((fs::path(directory_) / name).string());
   names_.push_back(name);
   return temporary(fs::path(directory_) / name);
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <ctime>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -42,6 +43,9 @@ std::vector<double> declared_fill_values(const NcFile& file, int varid);
 // declared fill value or of magnitude >= 1e30 (Cliffs' -1e32 marker, netCDF's default fill 9.97e36): such a node
 // has no depth, and running it would put a 1e32 m deep hole or mountain into the grid.
 void reject_fill_values_in_depth(const Grid& grid, const std::string& variable, const std::vector<double>& fills);
+// The same for the depths `dep` (x fastest, rows of `nx`) of the file `path`.
+void reject_fill_values_in_depth(const std::string& path, const std::vector<double>& dep, int nx,
+                                 const std::string& variable, const std::vector<double>& fills);
 
 // One initial field and the source lattice it is given on; I[q] of §4.3 adds it to the grid's nodes.
 struct InitialField {
@@ -71,6 +75,8 @@ struct CourantNumber {
   double value = 0;            // the largest Courant number found (0 if no wet node)
   int i = -1, j = -1;          // its node, 0-based (-1 if no wet node)
   double stable_dt = 0;        // the time step that would make it 1 there, s
+  double speed = 0;            // |u| + c there, m/s, along the direction that gives the number
+  double spacing = 0;          // the node spacing there in that direction, m
 };
 CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geometry, const State& state, double celmin);
 
@@ -112,16 +118,20 @@ inline std::vector<double> declared_fill_values(const NcFile& file, int varid) {
 }
 
 inline void reject_fill_values_in_depth(const Grid& grid, const std::string& variable, const std::vector<double>& fills) {
+  reject_fill_values_in_depth(grid.path, grid.dep, grid.nx, variable, fills);
+}
+
+inline void reject_fill_values_in_depth(const std::string& path, const std::vector<double>& dep, int nx,
+                                        const std::string& variable, const std::vector<double>& fills) {
   constexpr double kFillMagnitude = 1e30;  // no real depth or height comes near this
-  for (size_t k = 0; k < grid.dep.size(); ++k) {
-    const double d = grid.dep[k];
+  for (size_t k = 0; k < dep.size(); ++k) {
+    const double d = dep[k];
     const bool declared = std::find(fills.begin(), fills.end(), d) != fills.end() ||
                           std::find(fills.begin(), fills.end(), -d) != fills.end();  // depth may be negated
     if (declared || std::fabs(d) >= kFillMagnitude)
       throw Error(fmt::format("{}: depth variable '{}' has a fill value ({:g}) at node ({}, {}): every node needs a "
                               "depth",
-                              grid.path, variable, d, k % static_cast<size_t>(grid.nx) + 1,
-                              k / static_cast<size_t>(grid.nx) + 1));
+                              path, variable, d, k % static_cast<size_t>(nx) + 1, k / static_cast<size_t>(nx) + 1));
   }
 }
 
@@ -164,20 +174,21 @@ inline CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& g
     for (int i = 0; i < grid.nx; ++i) {
       const size_t k = grid.at(i, j);
       if (!(s.cel[k] > celmin)) continue;
-      double courant = 0;
-      if (geo.xrun()) {
-        const double dx = shortest(i, grid.nx, [&](int m) { return geo.s1[static_cast<size_t>(j) * (grid.nx - 1) + m]; });
-        courant = std::max(courant, (std::fabs(s.xvel[k]) + s.cel[k]) * geo.dt / dx);
-      }
-      if (geo.yrun()) {
-        const double dy = shortest(j, grid.ny, [&](int m) { return geo.s2[static_cast<size_t>(m)]; });
-        courant = std::max(courant, (std::fabs(s.yvel[k]) + s.cel[k]) * geo.dt / dy);
-      }
+      double courant = 0, speed = 0, spacing = 0;
+      auto consider = [&](double u, double d) {
+        const double c = (std::fabs(u) + s.cel[k]) * geo.dt / d;
+        if (c > courant) std::tie(courant, speed, spacing) = std::make_tuple(c, std::fabs(u) + s.cel[k], d);
+      };
+      if (geo.xrun())
+        consider(s.xvel[k], shortest(i, grid.nx, [&](int m) { return geo.s1[static_cast<size_t>(j) * (grid.nx - 1) + m]; }));
+      if (geo.yrun()) consider(s.yvel[k], shortest(j, grid.ny, [&](int m) { return geo.s2[static_cast<size_t>(m)]; }));
       if (courant > worst.value) {
         worst.value = courant;
         worst.i = i;
         worst.j = j;
-        worst.stable_dt = geo.dt / courant;
+        worst.stable_dt = spacing / speed;  // not dt / courant: that overflows for a huge dt
+        worst.speed = speed;
+        worst.spacing = spacing;
       }
     }
   }
@@ -187,10 +198,15 @@ inline CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& g
 inline void require_courant_at_most_one(const CourantNumber& c, const Grid& grid, double dt, const std::string& where_dt) {
   if (!(c.value > 1.0)) return;
   const size_t k = grid.at(c.i, c.j);
+  // The advice: a time step that is stable there, if a positive one is (a spacing of 0 m allows none).
+  const std::string advice = c.stable_dt > 0 && std::isfinite(c.stable_dt)
+                                 ? fmt::format("use a time step <= {:.3g} s", c.stable_dt)
+                                 : std::string("no positive time step is stable there");
   throw Error(fmt::format("{} {:g} s gives Courant number {:.3g} > 1 at wet node ({}, {}) (x = {:g}, y = {:g}, depth "
-                          "{:g} m) of {}: the scheme is unstable there; use a time step <= {:.3g} s",
+                          "{:g} m) of {}: the wave speed |u| + c = {:.4g} m/s over a node spacing of {:.4g} m is "
+                          "unstable; {}",
                           where_dt, dt, c.value, c.i + 1, c.j + 1, grid.x[static_cast<size_t>(c.i)],
-                          grid.y[static_cast<size_t>(c.j)], grid.dep[k], grid.path, c.stable_dt));
+                          grid.y[static_cast<size_t>(c.j)], grid.dep[k], grid.path, c.speed, c.spacing, advice));
 }
 
 }  // namespace scarp

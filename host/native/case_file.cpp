@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "../../backends/error.hpp"
+#include "../core/input_checks.hpp"
 
 namespace scarp::native {
 
@@ -25,6 +26,15 @@ std::string resolve(const std::string& dir, const std::string& path) {
   return (fs::path(dir) / path).lexically_normal().string();
 }
 
+// `n` time steps of `dt` s, for the key `key` = `seconds`: checked (checked_step_count) before it becomes a long.
+long steps_of(TableReader& t, const std::string& key, double seconds, double n, double dt) {
+  try {
+    return checked_step_count(n, fmt::format("= {} s in steps of {} s", seconds, dt));
+  } catch (const Error& e) {
+    t.fail(key, e.what());
+  }
+}
+
 // A cadence table's every_steps / every_s, in steps of dt; `fallback` when neither is given.
 long read_cadence(TableReader& t, double dt, long fallback) {
   const auto steps = t.integer("every_steps");
@@ -38,6 +48,7 @@ long read_cadence(TableReader& t, double dt, long fallback) {
     const double n = std::round(*seconds / dt);
     if (!(*seconds > 0) || n < 1)
       t.fail("every_s", fmt::format("must be at least one time step ({} s), found {}", dt, *seconds));
+    steps_of(t, "every_s", *seconds, n, dt);
     if (std::fabs(n * dt - *seconds) > kRelativeTolerance * *seconds)
       t.fail("every_s", fmt::format("= {} s is not a whole number of time steps of {} s", *seconds, dt));
     return static_cast<long>(n);
@@ -57,7 +68,8 @@ std::string utc_text(TableReader& t, const std::string& key, const toml::date_ti
   std::time_t epoch = timegm(&tm);
   if (d.offset) epoch -= static_cast<std::time_t>(d.offset->minutes) * 60;
   std::tm utc{};
-  if (!gmtime_r(&epoch, &utc)) t.fail(key, "is not a representable date-time");
+  if (!gmtime_r(&epoch, &utc) || utc.tm_year + 1900 < 1 || utc.tm_year + 1900 > 9999)
+    t.fail(key, "is not a date-time from year 1 to 9999 in UTC (the time units of the outputs hold four digits)");
   std::string text = fmt::format("{:04d}-{:02d}-{:02d} {:02d}:{:02d}:{:02d}", utc.tm_year + 1900, utc.tm_mon + 1,
                                  utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec);
   if (d.time.nanosecond != 0) text += fmt::format(".{:09d}", d.time.nanosecond);
@@ -267,10 +279,13 @@ void read_run(TableReader& top, double dt, Case& c) {
   if (!steps && !duration) run->fail("steps", "is missing: give 'steps' or 'duration_s'");
   if (steps) {
     if (*steps < 0) run->fail("steps", fmt::format("must be >= 0, found {}", *steps));
+    if (static_cast<double>(*steps) > kMaxSteps)
+      run->fail("steps", fmt::format("must be at most 2^53 = {:.0f}, found {}", kMaxSteps, *steps));
     c.steps = *steps;
   } else {
     if (!(*duration >= 0)) run->fail("duration_s", fmt::format("must be >= 0, found {}", *duration));
-    c.steps = static_cast<long>(std::ceil(*duration / dt - kRelativeTolerance));  // whole steps, rounded up
+    // whole steps, rounded up
+    c.steps = steps_of(*run, "duration_s", *duration, std::ceil(*duration / dt - kRelativeTolerance), dt);
   }
   c.event_start = "1970-01-01 00:00:00";
   if (auto d = run->date_time("event_start")) c.event_start = utc_text(*run, "event_start", *d);
@@ -355,6 +370,12 @@ Case read_case(const std::string& path) {
   const double dt = c.grids.front().time_step_s;  // the root's
 
   read_run(top, dt, c);
+  for (const GridSpec& g : c.grids)  // a nested grid's own steps must be countable too
+    if (!(static_cast<double>(c.steps) * g.steps_per_root_step <= kMaxSteps))
+      fail_at(c, g.key + ".time_step_s",
+              fmt::format("= {} s makes {:g} steps per root step: {} root steps would be more than 2^53 steps of "
+                          "this grid",
+                          g.time_step_s, g.steps_per_root_step, c.steps));
   read_physics(top, c);
   read_inputs(top, c);
   c.output = read_output(top.table("output"), c.dir, dt, c.steps);

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "../core/input_checks.hpp"
 #include "../core/start_up.hpp"
 #include "../core/netcdf.hpp"
 
@@ -85,7 +86,7 @@ class CaseInput {
  public:
   CaseInput(const Case& c, std::string key_prefix, const std::string& path)
       : case_(c), prefix_(std::move(key_prefix)), path_(path) {
-    if (!std::filesystem::is_regular_file(path)) throw in_file("cannot find the file");
+    if (!input_file_exists(path)) throw in_file("cannot find the file");
     file_ = NcFile(path, NcFile::Mode::read);
   }
   const NcFile& file() const { return file_; }
@@ -146,6 +147,7 @@ class CaseInput {
   // A coordinate's values, which must be finite and strictly increasing.
   std::vector<double> increasing_values(int id) const {
     std::vector<double> v = file_.read_double(id);
+    require_coordinate_values(v, path_, file_.var_name(id));
     for (size_t k = 0; k < v.size(); ++k) {
       if (!std::isfinite(v[k]))
         throw in_file(fmt::format("coordinate '{}' has a non-finite value at index {}", file_.var_name(id), k + 1));
@@ -336,6 +338,9 @@ InitialSource read_initial_source(const FieldSource& s, const Case& c, std::opti
       const float v = slab[k];
       if (std::isnan(v) && !nan_is_fill)
         throw in.in_file(fmt::format("variable '{}' has a NaN at point ({}, {}) and no _FillValue NaN", src.variable,
+                                     k % nx + 1, k / nx + 1));
+      if (std::isinf(v))
+        throw in.in_file(fmt::format("variable '{}' has a non-finite value ({}) at point ({}, {})", src.variable, v,
                                      k % nx + 1, k / nx + 1));
       const bool fill = std::isnan(v) || std::find(fills.begin(), fills.end(), v) != fills.end();
       const double value = static_cast<double>(v);

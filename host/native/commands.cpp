@@ -30,7 +30,7 @@ void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions
     run_options->profile = common.profile;
     const native::RunSummary s = native::run_case(*run_options);
     native::print_summary(s);
-    return s.interrupted ? 130 : 0;  // 128 + SIGINT, as a shell reports a program ended by Ctrl-C
+    return s.interrupted ? 128 + s.interrupt_signal : 0;  // 130 (SIGINT), 143 (SIGTERM), as a shell reports them
   });
 
   auto convert_options = std::make_shared<native::ConvertOptions>();

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "../core/input_checks.hpp"
 #include "../core/start_up.hpp"
 #include "../cliffs/cliffs_params.hpp"
 #include "../../backends/error.hpp"
@@ -260,7 +261,7 @@ std::string inputs_text(const ConvertArgs& r, const CliffsParams& P, const Relat
                  {"_v.nc", "v_velocity"}};
     for (const auto& f : files) {
       const std::string path = r.srcdir + r.aprefix + f.suffix;
-      if (!fs::is_regular_file(path)) {
+      if (!input_file_exists(path)) {
         section += "# " + f.key + ": " + path + " not found\n";
         continue;
       }

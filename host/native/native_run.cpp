@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "../../kernels/portable.h"
+#include "../core/input_checks.hpp"
 #include "../core/start_up.hpp"
 #include "../core/pass_dump.hpp"
 #include "../core/nest_tree.hpp"
@@ -48,7 +49,7 @@ std::shared_ptr<BoundaryInput> read_boundary(const Case& c, const Grid& grid) {
     if (!sweeps[s] && !file.empty())
       throw CaseError(fmt::format("{} is given, but the grid ({} x {} nodes) has no sweep across that side",
                                   c.where(key), grid.nx, grid.ny));
-    if (sweeps[s] && !fs::is_regular_file(file))
+    if (sweeps[s] && !input_file_exists(file))
       throw CaseError(fmt::format("{} {}: cannot find the file", c.where(key), file));
   }
   try {
@@ -500,7 +501,10 @@ double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, Nati
   loop.stop_when_input_ends = c.stop_when_input_ends;
   loop.stop_requested = [&] {
     if (!sink.blow_up.empty()) return true;
-    if (InterruptGuard::requested()) summary.interrupted = true;
+    if (InterruptGuard::requested()) {
+      summary.interrupted = true;
+      summary.interrupt_signal = InterruptGuard::signal_number();
+    }
     return summary.interrupted;
   };
   loop.after_root_step = [&](long istep) {
@@ -562,7 +566,8 @@ void log_end(std::ostream& log, const RunSummary& summary, const std::string& bl
   const bool nest = summary.grids.size() > 1;
   if (!blow_up.empty()) log << "error: " << blow_up << "\n";
   if (summary.interrupted)
-    log << fmt::format("interrupted (SIGINT) at t = {} s after {} steps\n", summary.t_end, summary.steps);
+    log << fmt::format("interrupted ({}) at t = {} s after {} steps\n",
+                       InterruptGuard::signal_name(summary.interrupt_signal), summary.t_end, summary.steps);
   log << fmt::format("end at t = {} s after {} steps; {:.3f} s in the time loop, {:.4g} node-steps/s\n", summary.t_end,
                      summary.steps, summary.wall_seconds, summary.node_steps_per_second);
   for (const GridSummary& s : summary.grids) {

@@ -43,7 +43,8 @@ struct RunSummary {
   std::vector<GridSummary> grids;       // the root first, every parent before its children
   long steps = 0;                       // steps of the root grid
   double t_end = 0;                     // the root's model time at the end, s
-  bool interrupted = false;             // stopped by SIGINT
+  bool interrupted = false;             // stopped by SIGINT or SIGTERM
+  int interrupt_signal = 0;             // which (SIGINT, SIGTERM), 0 if not interrupted
   double wall_seconds = 0;              // time spent in the time loop, s
   double node_steps_per_second = 0;     // of all grids together
   bool land_flooded = false;            // of the grid with the highest runup (below)

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "../../backends/error.hpp"
+#include "../core/input_checks.hpp"
 
 namespace scarp::native {
 
@@ -158,8 +159,7 @@ void TableReader::finish() const {
 }
 
 toml::table parse_toml_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": cannot find the case file");
+  if (!input_file_exists(path)) throw Error(path + ": cannot find the case file");
   std::ifstream probe(path);
   if (!probe) throw Error(path + ": cannot read the case file");
   try {

@@ -68,9 +68,9 @@ struct SeaStateFile {
     auto v = file.read_float(data_var, {static_cast<size_t>(rec), static_cast<size_t>(k0), static_cast<size_t>(i0)},
                              {1, static_cast<size_t>(nk), static_cast<size_t>(ni)});
     for (float& a : v) {
-      if (std::isnan(a))
-        throw Error(file.path() + ": data variable '" + file.var_name(data_var) + "' has NaN values in record " +
-                    std::to_string(rec + 1));
+      if (!std::isfinite(a))
+        throw Error(file.path() + ": data variable '" + file.var_name(data_var) + "' has non-finite values (NaN or "
+                    "Inf) in record " + std::to_string(rec + 1));
       if (static_cast<double>(a) < kMissingBelow) a = 0.0f;
     }
     return v;

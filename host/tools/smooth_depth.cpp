@@ -11,7 +11,9 @@
 
 #include "../../backends/error.hpp"
 #include "../core/grid.hpp"
+#include "../core/input_checks.hpp"
 #include "../core/netcdf.hpp"
+#include "../core/start_up.hpp"
 
 namespace scarp {
 
@@ -38,6 +40,7 @@ std::vector<double> read_depth(const NcFile& f, int nx) {
       throw Error(f.path() + ": depth variable '" + f.var_name(kDepthVar) + "' has a non-finite value at node (" +
                   std::to_string(k % static_cast<size_t>(nx) + 1) + ", " + std::to_string(k / static_cast<size_t>(nx) + 1) +
                   ")");
+  reject_fill_values_in_depth(f.path(), depth, nx, f.var_name(kDepthVar), declared_fill_values(f, kDepthVar));
   return depth;
 }
 
@@ -121,6 +124,8 @@ SmoothDepthResult run_smooth_depth(const SmoothDepthOptions& o) {
   if (!fs::is_directory(o.outdir, ec))
     throw Error("smooth-depth: output directory '" + o.outdir + "' does not exist");
   const std::string name = o.name.empty() ? default_output_name(o.input) : o.name;
+  if (name.find('/') != std::string::npos || name == "." || name == ".." || name.empty())
+    throw Error("smooth-depth: --name '" + printable(name) + "' must be a file name in OUTDIR (without '/')");
   const std::string output = (fs::path(o.outdir) / name).string();
 
   // Input, checked like a scarp cliffs master grid.
