@@ -38,6 +38,27 @@ target_compile_options(scarp_flags INTERFACE -Wall -Wextra -ffp-contract=off -fn
 if(SCARP_REAL STREQUAL "float")
   target_compile_definitions(scarp_flags INTERFACE SCARP_REAL_FLOAT=1)
 endif()
+# AddressSanitizer and UndefinedBehaviorSanitizer over every scarp target and test (docs/reliability.md); any
+# finding ends the program with an error. Build it in its own directory: -B build-sanitize -DSCARP_SANITIZE=ON.
+option(SCARP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(SCARP_SANITIZE)
+  set(scarp_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_compile_options(scarp_flags INTERFACE ${scarp_sanitize_flags})
+  target_link_options(scarp_flags INTERFACE ${scarp_sanitize_flags})
+  message(STATUS "scarp: ASan + UBSan build")
+endif()
+# libFuzzer targets (tests/fuzz, docs/reliability.md), clang only, in their own build directory: every scarp
+# target gets the fuzzer's coverage and ASan + UBSan; the targets are built by `--target scarp_fuzz`.
+option(SCARP_FUZZ "Build the libFuzzer targets (clang: CC=clang CXX=clang++)" OFF)
+if(SCARP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SCARP_FUZZ needs clang (configure with CC=clang CXX=clang++ in a new build directory)")
+  endif()
+  set(scarp_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+      -fno-omit-frame-pointer)
+  target_compile_options(scarp_flags INTERFACE ${scarp_fuzz_flags})
+  target_link_options(scarp_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 # The layers (docs/architecture.md), one library each, so that the direction of the includes is enforced by
 # the link: kernels/ (headers) <- scarp_backends <- scarp_host_core <- scarp_cliffs, scarp_native, scarp_tools
@@ -122,6 +143,9 @@ target_compile_definitions(scarp PRIVATE SCARP_DEFAULT_DATA_DIR="${PROJECT_SOURC
 if(SCARP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SCARP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Throughput benchmark runner (perf/README.md).

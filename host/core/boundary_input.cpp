@@ -24,6 +24,9 @@ BoundarySide read_side(const std::string& path, int expected_points) {
     throw Error(path + ": dimension '" + f.dim_name(0) + "' is " + std::to_string(s.points) + " but the grid side has " +
                 std::to_string(expected_points) + " nodes");
   if (ncomp != 3) throw Error(path + ": dimension '" + f.dim_name(1) + "' must be 3 (u, v, eta)");
+  if (nt < 2)
+    throw Error(path + ": dimension '" + f.dim_name(2) + "' has " + std::to_string(nt) +
+                " records: a boundary input needs 2 or more");
   auto dims = f.var_dims(0);
   if (dims.size() != 3 || dims[0] != 2 || dims[1] != 1 || dims[2] != 0)
     throw Error(path + ": variable '" + f.var_name(0) + "' must be stored as (tim, uvq, pnt)");

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include <fmt/format.h>
@@ -60,16 +62,21 @@ void require_replaceable_output(const std::string& path) {
 }
 
 namespace {
-double physical_memory_bytes() {
+// The physical memory, or less where SCARP_MEMORY_LIMIT_MB says so (a batch job's share, the fuzz targets).
+double memory_limit_bytes() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page <= 0) return 1e15;  // cannot tell: only overflow is refused
-  return static_cast<double>(pages) * static_cast<double>(page);
+  double limit = (pages <= 0 || page <= 0) ? 1e15 : static_cast<double>(pages) * static_cast<double>(page);
+  if (const char* mb = std::getenv("SCARP_MEMORY_LIMIT_MB")) {
+    const double m = std::strtod(mb, nullptr);
+    if (m > 0) limit = std::min(limit, m * 1048576.0);
+  }
+  return limit;
 }
 }  // namespace
 
 std::size_t checked_allocation_size(std::size_t count, std::size_t element_bytes, const std::string& what) {
   const double bytes = static_cast<double>(count) * static_cast<double>(element_bytes);
-  const double memory = physical_memory_bytes();
+  const double memory = memory_limit_bytes();
   const bool overflows = element_bytes != 0 && count > std::numeric_limits<std::size_t>::max() / element_bytes;
   if (overflows || bytes > memory)
     throw Error(fmt::format("{} needs {:.0f} bytes ({:.3g} GiB), more than this machine's memory ({:.3g} GiB)", what,

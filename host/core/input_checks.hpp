@@ -27,7 +27,8 @@ void require_writable_directory(const std::string& dir, const std::string& what)
 void require_replaceable_output(const std::string& path);
 
 // `count` elements of `element_bytes` each, checked before they are allocated: throws Error("<what> needs N bytes
-// (X GiB), more than this machine's memory (Y GiB)") if the product overflows or exceeds the physical memory.
+// (X GiB), more than this machine's memory (Y GiB)") if the product overflows or exceeds the physical memory (or
+// the environment's SCARP_MEMORY_LIMIT_MB, if smaller).
 std::size_t checked_allocation_size(std::size_t count, std::size_t element_bytes, const std::string& what);
 
 // `steps` (a count of time steps computed in double, e.g. duration / dt) as a long; throws Error("<what> ...")

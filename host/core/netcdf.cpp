@@ -2,6 +2,7 @@
 #include "netcdf.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <fstream>
 #include <optional>
@@ -20,14 +21,12 @@ void nc_check(int status, const std::string& what, const std::string& file) {
 
 namespace {
 
-// Throws Error("<path>: the file is truncated ...") if the classic file open as `id` is shorter than its header
-// says (netCDF-C would read the missing values as zeros). NetCDF-4 (HDF5) files report their own damage.
-void require_complete_classic_file(int id, const std::string& path) {
-  int format = 0;
-  if (nc_inq_format(id, &format) != NC_NOERR ||
-      (format != NC_FORMAT_CLASSIC && format != NC_FORMAT_64BIT_OFFSET && format != NC_FORMAT_CDF5))
-    return;
+// Before nc_open: throws Error("<path>: ...") if the file is a classic NetCDF file whose header is damaged
+// (netCDF-C would allocate what a damaged count says) or that is shorter than its header says (netCDF-C would
+// read the missing values as zeros). Other formats are left to netCDF-C (HDF5 reports its own damage).
+void require_sound_classic_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return;  // nc_open says why
   const std::uint64_t size = static_cast<std::uint64_t>(in.tellg());
   // The header is read in growing pieces until it is whole (most are a few hundred bytes).
   for (std::uint64_t piece = 1 << 16;; piece *= 4) {
@@ -35,12 +34,17 @@ void require_complete_classic_file(int id, const std::string& path) {
     in.seekg(0);
     in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     if (!in) return;
-    const std::optional<std::uint64_t> end = classic_data_end(bytes.data(), bytes.size());
-    if (end && *end > size)
+    const ClassicHeader h = read_classic_header(bytes.data(), bytes.size(), size);
+    using Status = ClassicHeader::Status;
+    if (h.status == Status::incomplete && bytes.size() < size) continue;
+    if (h.status == Status::damaged || h.status == Status::incomplete)
+      throw Error(fmt::format("{}: the classic NetCDF header is damaged{} (the file has {} bytes)", path,
+                              h.status == Status::incomplete ? " or cut short" : "", size));
+    if (h.status == Status::complete && h.data_end > size)
       throw Error(fmt::format("{}: the file is truncated: its header places data up to byte {} but the file has {} "
                               "bytes (an interrupted copy or download?)",
-                              path, *end, size));
-    if (end || piece >= size || piece >= (1u << 26)) return;
+                              path, h.data_end, size));
+    return;
   }
 }
 
@@ -50,14 +54,9 @@ NcFile::NcFile(const std::string& path, Mode mode) : path_(path) {
   int id = -1;
   switch (mode) {
     case Mode::read:
-      input_file_exists(path);  // a FIFO, a device or a NUL byte in the name is refused (nc_open names a missing file)
+      // A FIFO, a device or a NUL byte in the name is refused (nc_open names a missing file).
+      if (input_file_exists(path)) require_sound_classic_file(path);
       check(nc_open(path.c_str(), NC_NOWRITE, &id), "cannot open for reading");
-      try {
-        require_complete_classic_file(id, path);
-      } catch (...) {
-        nc_close(id);
-        throw;
-      }
       break;
     case Mode::write: check(nc_open(path.c_str(), NC_WRITE, &id), "cannot open for writing"); break;
     case Mode::create_classic:
@@ -163,14 +162,11 @@ std::string NcFile::att_text(int varid, const std::string& name) const {
   return s;
 }
 
-namespace {
-// The number of values, saturated at SIZE_MAX (declared dimensions may multiply past it).
-size_t product(const std::vector<size_t>& c) {
+size_t value_count(const std::vector<size_t>& shape) {
   size_t n = 1;
-  for (size_t v : c) n = (v != 0 && n > SIZE_MAX / v) ? SIZE_MAX : n * v;
+  for (size_t v : shape) n = (v != 0 && n > SIZE_MAX / v) ? SIZE_MAX : n * v;
   return n;
 }
-}  // namespace
 
 std::string NcFile::reading(int varid) const {
   std::string shape;
@@ -190,7 +186,7 @@ std::vector<float> NcFile::read_float(int varid) const {
 }
 std::vector<double> NcFile::read_double(int varid, const std::vector<size_t>& start,
                                         const std::vector<size_t>& count) const {
-  std::vector<double> v(checked_allocation_size(product(count), sizeof(double), reading(varid)));
+  std::vector<double> v(checked_allocation_size(value_count(count), sizeof(double), reading(varid)));
   if (!v.empty())
     check(nc_get_vara_double(id_, varid, start.data(), count.data(), v.data()),
           "cannot read variable '" + var_name(varid) + "'");
@@ -198,7 +194,7 @@ std::vector<double> NcFile::read_double(int varid, const std::vector<size_t>& st
 }
 std::vector<float> NcFile::read_float(int varid, const std::vector<size_t>& start,
                                       const std::vector<size_t>& count) const {
-  std::vector<float> v(checked_allocation_size(product(count), sizeof(float), reading(varid)));
+  std::vector<float> v(checked_allocation_size(value_count(count), sizeof(float), reading(varid)));
   if (!v.empty())
     check(nc_get_vara_float(id_, varid, start.data(), count.data(), v.data()),
           "cannot read variable '" + var_name(varid) + "'");
@@ -274,6 +270,9 @@ int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*
 void require_coordinate_values(const std::vector<double>& values, const std::string& file, const std::string& name) {
   if (values.empty())
     throw Error(file + ": coordinate '" + name + "' has no values (its dimension has length 0): a grid needs a node");
+  if (values.size() > static_cast<size_t>(INT_MAX))
+    throw Error(file + ": coordinate '" + name + "' has " + std::to_string(values.size()) +
+                " values: a grid has at most 2^31 - 1 nodes along an axis");
 }
 
 std::vector<double> read_coordinate(const NcFile& f, std::initializer_list<const char*> prefixes, size_t n,

@@ -82,12 +82,17 @@ class NcFile {
   std::string path_;
 };
 
+// The number of values of a variable of this shape, saturated at SIZE_MAX (declared dimensions may multiply past
+// it; checked_allocation_size then refuses it).
+size_t value_count(const std::vector<size_t>& shape);
+
 // The id of the first dimension (dims) or variable whose name starts (first three characters) with one of the
 // prefixes, -1 if none: how Cliffs and its tools find coordinates in initial-condition and sea-state files.
 int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*> prefixes);
 
 // Throws Error("<file>: coordinate '<name>' has no values ...") if `values` is empty (a dimension of length 0,
-// such as an unlimited dimension without records): every coordinate reader calls it first.
+// such as an unlimited dimension without records) or holds more than INT_MAX values (node indices are int):
+// every coordinate reader calls it first.
 void require_coordinate_values(const std::vector<double>& values, const std::string& file, const std::string& name);
 
 // The coordinate variable found by prefix: n values, strictly increasing (`what` names it in the error).

@@ -88,11 +88,13 @@ void write_copy(const NcFile& in, NcFile& out, const std::vector<double>& depth)
       out.write_double(v, start, shape, depth.data());
       continue;
     }
-    size_t bytes = 0;
-    in.check(nc_inq_type(in.id(), in.var_type(v), nullptr, &bytes), "cannot read the size of a type");
-    for (size_t n : shape) bytes *= n;
-    if (bytes == 0) continue;
-    std::vector<unsigned char> raw(bytes);  // the values in the variable's own type, bit for bit
+    size_t type_bytes = 0;
+    in.check(nc_inq_type(in.id(), in.var_type(v), nullptr, &type_bytes), "cannot read the size of a type");
+    const size_t count = value_count(shape);
+    if (count == 0 || type_bytes == 0) continue;
+    // the values in the variable's own type, bit for bit
+    const std::string what = in.path() + ": copying variable '" + in.var_name(v) + "'";
+    std::vector<unsigned char> raw(checked_allocation_size(count, type_bytes, what) * type_bytes);
     in.check(nc_get_vara(in.id(), v, start.data(), shape.data(), raw.data()), "cannot read variable '" + in.var_name(v) + "'");
     out.check(nc_put_vara(out.id(), v, start.data(), shape.data(), raw.data()), "cannot write variable '" + in.var_name(v) + "'");
   }

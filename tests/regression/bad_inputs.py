@@ -259,6 +259,27 @@ def truncated_classic_initial_field(d):
 
 
 @case
+def damaged_classic_header(d):
+    path = os.path.join(d, "slpbeach1D.nc")
+    with open(path, "r+b") as f:
+        f.seek(16)  # the length of the first dimension's name (after magic, numrecs, tag, count)
+        f.write(b"\x7f\xff\xff\xff")
+    return CLIFFS_ARGS, ["slpbeach1D.nc", "header is damaged"]
+
+
+@case
+def name_longer_than_nc_max_name(d):
+    """netCDF-C opens it and copies the 300-character name into a 257-byte buffer (found by fuzz_cliffs_netcdf)."""
+    path = os.path.join(d, "slpbeach1D.nc")
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[16:20] == b"\x00\x00\x00\x03" and data[20:23] == b"xxx"  # the first name: "xxx", padded to 4
+    with open(path, "wb") as f:
+        f.write(data[:16] + (300).to_bytes(4, "big") + b"x" * 300 + data[24:])
+    return CLIFFS_ARGS, ["slpbeach1D.nc", "header is damaged"]
+
+
+@case
 def truncated_record_variable(d):
     sea_state(d, 1.0)
     truncate(os.path.join(d, "sea_h.nc"), 8)
