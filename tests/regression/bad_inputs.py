@@ -280,6 +280,14 @@ def name_longer_than_nc_max_name(d):
 
 
 @case
+def fuzz_finding_long_dimension_name(d):
+    """A name past NC_MAX_NAME that netCDF-C opened and nc_inq_dimname copied past the buffer (a stack overflow)."""
+    shutil.copy(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fuzz", "regressions",
+                             "long_dimension_name.nc"), os.path.join(d, "solitary.0185_h.nc"))
+    return CLIFFS_ARGS, ["solitary.0185_h.nc", "header is damaged"]
+
+
+@case
 def truncated_record_variable(d):
     sea_state(d, 1.0)
     truncate(os.path.join(d, "sea_h.nc"), 8)
