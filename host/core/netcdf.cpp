@@ -1,7 +1,17 @@
 // netcdf.cpp — checked netCDF-C calls.
 #include "netcdf.hpp"
 
+#include <algorithm>
+#include <climits>
+#include <cstdint>
+#include <fstream>
+#include <optional>
 #include <utility>
+
+#include <fmt/format.h>
+
+#include "input_checks.hpp"
+#include "netcdf_classic.hpp"
 
 namespace scarp {
 
@@ -9,13 +19,52 @@ void nc_check(int status, const std::string& what, const std::string& file) {
   if (status != NC_NOERR) throw Error(file + ": " + what + ": " + nc_strerror(status));
 }
 
+namespace {
+
+// Before nc_open: throws Error("<path>: ...") if the file is a classic NetCDF file whose header is damaged
+// (netCDF-C would allocate what a damaged count says) or that is shorter than its header says (netCDF-C would
+// read the missing values as zeros). Other formats are left to netCDF-C (HDF5 reports its own damage).
+void require_sound_classic_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return;  // nc_open says why
+  const std::uint64_t size = static_cast<std::uint64_t>(in.tellg());
+  // The header is read in growing pieces until it is whole (most are a few hundred bytes).
+  for (std::uint64_t piece = 1 << 16;; piece *= 4) {
+    std::vector<unsigned char> bytes(static_cast<size_t>(std::min(piece, size)));
+    in.seekg(0);
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!in) return;
+    const ClassicHeader h = read_classic_header(bytes.data(), bytes.size(), size);
+    using Status = ClassicHeader::Status;
+    if (h.status == Status::incomplete && bytes.size() < size) continue;
+    if (h.status == Status::damaged || h.status == Status::incomplete)
+      throw Error(fmt::format("{}: the classic NetCDF header is damaged{} (the file has {} bytes)", path,
+                              h.status == Status::incomplete ? " or cut short" : "", size));
+    if (h.status == Status::complete && h.data_end > size)
+      throw Error(fmt::format("{}: the file is truncated: its header places data up to byte {} but the file has {} "
+                              "bytes (an interrupted copy or download?)",
+                              path, h.data_end, size));
+    return;
+  }
+}
+
+}  // namespace
+
 NcFile::NcFile(const std::string& path, Mode mode) : path_(path) {
   int id = -1;
   switch (mode) {
-    case Mode::read: check(nc_open(path.c_str(), NC_NOWRITE, &id), "cannot open for reading"); break;
+    case Mode::read:
+      // A FIFO, a device or a NUL byte in the name is refused (nc_open names a missing file).
+      if (input_file_exists(path)) require_sound_classic_file(path);
+      check(nc_open(path.c_str(), NC_NOWRITE, &id), "cannot open for reading");
+      break;
     case Mode::write: check(nc_open(path.c_str(), NC_WRITE, &id), "cannot open for writing"); break;
-    case Mode::create_classic: check(nc_create(path.c_str(), NC_CLOBBER, &id), "cannot create"); break;
+    case Mode::create_classic:
+      require_replaceable_output(path);
+      check(nc_create(path.c_str(), NC_CLOBBER, &id), "cannot create");
+      break;
     case Mode::create_netcdf4:
+      require_replaceable_output(path);
       check(nc_create(path.c_str(), NC_CLOBBER | NC_NETCDF4, &id), "cannot create");
       break;
   }
@@ -113,13 +162,17 @@ std::string NcFile::att_text(int varid, const std::string& name) const {
   return s;
 }
 
-namespace {
-size_t product(const std::vector<size_t>& c) {
+size_t value_count(const std::vector<size_t>& shape) {
   size_t n = 1;
-  for (size_t v : c) n *= v;
+  for (size_t v : shape) n = (v != 0 && n > SIZE_MAX / v) ? SIZE_MAX : n * v;
   return n;
 }
-}  // namespace
+
+std::string NcFile::reading(int varid) const {
+  std::string shape;
+  for (int d : var_dims(varid)) shape += (shape.empty() ? "" : " x ") + std::to_string(dim_len(d));
+  return path_ + ": reading variable '" + var_name(varid) + "' (" + shape + " values)";
+}
 
 std::vector<double> NcFile::read_double(int varid) const {
   std::vector<size_t> count;
@@ -133,7 +186,7 @@ std::vector<float> NcFile::read_float(int varid) const {
 }
 std::vector<double> NcFile::read_double(int varid, const std::vector<size_t>& start,
                                         const std::vector<size_t>& count) const {
-  std::vector<double> v(product(count));
+  std::vector<double> v(checked_allocation_size(value_count(count), sizeof(double), reading(varid)));
   if (!v.empty())
     check(nc_get_vara_double(id_, varid, start.data(), count.data(), v.data()),
           "cannot read variable '" + var_name(varid) + "'");
@@ -141,7 +194,7 @@ std::vector<double> NcFile::read_double(int varid, const std::vector<size_t>& st
 }
 std::vector<float> NcFile::read_float(int varid, const std::vector<size_t>& start,
                                       const std::vector<size_t>& count) const {
-  std::vector<float> v(product(count));
+  std::vector<float> v(checked_allocation_size(value_count(count), sizeof(float), reading(varid)));
   if (!v.empty())
     check(nc_get_vara_float(id_, varid, start.data(), count.data(), v.data()),
           "cannot read variable '" + var_name(varid) + "'");
@@ -214,11 +267,20 @@ int find_by_prefix(const NcFile& f, bool dims, std::initializer_list<const char*
   return -1;
 }
 
+void require_coordinate_values(const std::vector<double>& values, const std::string& file, const std::string& name) {
+  if (values.empty())
+    throw Error(file + ": coordinate '" + name + "' has no values (its dimension has length 0): a grid needs a node");
+  if (values.size() > static_cast<size_t>(INT_MAX))
+    throw Error(file + ": coordinate '" + name + "' has " + std::to_string(values.size()) +
+                " values: a grid has at most 2^31 - 1 nodes along an axis");
+}
+
 std::vector<double> read_coordinate(const NcFile& f, std::initializer_list<const char*> prefixes, size_t n,
                                     const std::string& what) {
   int id = find_by_prefix(f, false, prefixes);
   if (id < 0) throw Error(f.path() + ": no " + what + " variable");
   auto v = f.read_double(id);
+  require_coordinate_values(v, f.path(), f.var_name(id));
   if (v.size() != n)
     throw Error(f.path() + ": " + what + " variable '" + f.var_name(id) + "' has " + std::to_string(v.size()) +
                 " values, expected " + std::to_string(n));

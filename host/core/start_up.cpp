@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -21,16 +22,20 @@ std::vector<double> declared_fill_values(const NcFile& file, int varid) {
 }
 
 void reject_fill_values_in_depth(const Grid& grid, const std::string& variable, const std::vector<double>& fills) {
+  reject_fill_values_in_depth(grid.path, grid.dep, grid.nx, variable, fills);
+}
+
+void reject_fill_values_in_depth(const std::string& path, const std::vector<double>& dep, int nx,
+                                 const std::string& variable, const std::vector<double>& fills) {
   constexpr double kFillMagnitude = 1e30;  // no real depth or height comes near this
-  for (size_t k = 0; k < grid.dep.size(); ++k) {
-    const double d = grid.dep[k];
+  for (size_t k = 0; k < dep.size(); ++k) {
+    const double d = dep[k];
     const bool declared = std::find(fills.begin(), fills.end(), d) != fills.end() ||
                           std::find(fills.begin(), fills.end(), -d) != fills.end();  // depth may be negated
     if (declared || std::fabs(d) >= kFillMagnitude)
       throw Error(fmt::format("{}: depth variable '{}' has a fill value ({:g}) at node ({}, {}): every node needs a "
                               "depth",
-                              grid.path, variable, d, k % static_cast<size_t>(grid.nx) + 1,
-                              k / static_cast<size_t>(grid.nx) + 1));
+                              path, variable, d, k % static_cast<size_t>(nx) + 1, k / static_cast<size_t>(nx) + 1));
   }
 }
 
@@ -78,20 +83,21 @@ CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geo, con
     for (int i = 0; i < grid.nx; ++i) {
       const size_t k = grid.at(i, j);
       if (!(s.cel[k] > celmin)) continue;
-      double courant = 0;
-      if (geo.xrun()) {
-        const double dx = shortest(i, grid.nx, [&](int m) { return geo.s1[static_cast<size_t>(j) * (grid.nx - 1) + m]; });
-        courant = std::max(courant, (std::fabs(s.xvel[k]) + s.cel[k]) * geo.dt / dx);
-      }
-      if (geo.yrun()) {
-        const double dy = shortest(j, grid.ny, [&](int m) { return geo.s2[static_cast<size_t>(m)]; });
-        courant = std::max(courant, (std::fabs(s.yvel[k]) + s.cel[k]) * geo.dt / dy);
-      }
+      double courant = 0, speed = 0, spacing = 0;
+      auto consider = [&](double u, double d) {
+        const double c = (std::fabs(u) + s.cel[k]) * geo.dt / d;
+        if (c > courant) std::tie(courant, speed, spacing) = std::make_tuple(c, std::fabs(u) + s.cel[k], d);
+      };
+      if (geo.xrun())
+        consider(s.xvel[k], shortest(i, grid.nx, [&](int m) { return geo.s1[static_cast<size_t>(j) * (grid.nx - 1) + m]; }));
+      if (geo.yrun()) consider(s.yvel[k], shortest(j, grid.ny, [&](int m) { return geo.s2[static_cast<size_t>(m)]; }));
       if (courant > worst.value) {
         worst.value = courant;
         worst.i = i;
         worst.j = j;
-        worst.stable_dt = geo.dt / courant;
+        worst.stable_dt = spacing / speed;  // not dt / courant: that overflows for a huge dt
+        worst.speed = speed;
+        worst.spacing = spacing;
       }
     }
   }
@@ -101,10 +107,15 @@ CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geo, con
 void require_courant_at_most_one(const CourantNumber& c, const Grid& grid, double dt, const std::string& where_dt) {
   if (!(c.value > 1.0)) return;
   const size_t k = grid.at(c.i, c.j);
+  // The advice: a time step that is stable there, if a positive one is (a spacing of 0 m allows none).
+  const std::string advice = c.stable_dt > 0 && std::isfinite(c.stable_dt)
+                                 ? fmt::format("use a time step <= {:.3g} s", c.stable_dt)
+                                 : std::string("no positive time step is stable there");
   throw Error(fmt::format("{} {:g} s gives Courant number {:.3g} > 1 at wet node ({}, {}) (x = {:g}, y = {:g}, depth "
-                          "{:g} m) of {}: the scheme is unstable there; use a time step <= {:.3g} s",
+                          "{:g} m) of {}: the wave speed |u| + c = {:.4g} m/s over a node spacing of {:.4g} m is "
+                          "unstable; {}",
                           where_dt, dt, c.value, c.i + 1, c.j + 1, grid.x[static_cast<size_t>(c.i)],
-                          grid.y[static_cast<size_t>(c.j)], grid.dep[k], grid.path, c.stable_dt));
+                          grid.y[static_cast<size_t>(c.j)], grid.dep[k], grid.path, c.speed, c.spacing, advice));
 }
 
 }  // namespace scarp

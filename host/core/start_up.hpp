@@ -26,6 +26,9 @@ std::vector<double> declared_fill_values(const NcFile& file, int varid);
 // declared fill value or of magnitude >= 1e30 (Cliffs' -1e32 marker, netCDF's default fill 9.97e36): such a node
 // has no depth, and running it would put a 1e32 m deep hole or mountain into the grid.
 void reject_fill_values_in_depth(const Grid& grid, const std::string& variable, const std::vector<double>& fills);
+// The same for the depths `dep` (x fastest, rows of `nx`) of the file `path`.
+void reject_fill_values_in_depth(const std::string& path, const std::vector<double>& dep, int nx,
+                                 const std::string& variable, const std::vector<double>& fills);
 
 // One initial field and the source lattice it is given on; I[q] of §4.3 adds it to the grid's nodes.
 struct InitialField {
@@ -59,6 +62,8 @@ struct CourantNumber {
   double value = 0;            // the largest Courant number found (0 if no wet node)
   int i = -1, j = -1;          // its node, 0-based (-1 if no wet node)
   double stable_dt = 0;        // the time step that would make it 1 there, s
+  double speed = 0;            // |u| + c there, m/s, along the direction that gives the number
+  double spacing = 0;          // the node spacing there in that direction, m
 };
 CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geometry, const State& state, double celmin);
 

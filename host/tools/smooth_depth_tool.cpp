@@ -11,7 +11,9 @@
 
 #include "../../backends/error.hpp"
 #include "../core/grid.hpp"
+#include "../core/input_checks.hpp"
 #include "../core/netcdf.hpp"
+#include "../core/start_up.hpp"
 
 namespace scarp {
 
@@ -38,6 +40,7 @@ std::vector<double> read_depth(const NcFile& f, int nx) {
       throw Error(f.path() + ": depth variable '" + f.var_name(kDepthVar) + "' has a non-finite value at node (" +
                   std::to_string(k % static_cast<size_t>(nx) + 1) + ", " + std::to_string(k / static_cast<size_t>(nx) + 1) +
                   ")");
+  reject_fill_values_in_depth(f.path(), depth, nx, f.var_name(kDepthVar), declared_fill_values(f, kDepthVar));
   return depth;
 }
 
@@ -85,11 +88,13 @@ void write_copy(const NcFile& in, NcFile& out, const std::vector<double>& depth)
       out.write_double(v, start, shape, depth.data());
       continue;
     }
-    size_t bytes = 0;
-    in.check(nc_inq_type(in.id(), in.var_type(v), nullptr, &bytes), "cannot read the size of a type");
-    for (size_t n : shape) bytes *= n;
-    if (bytes == 0) continue;
-    std::vector<unsigned char> raw(bytes);  // the values in the variable's own type, bit for bit
+    size_t type_bytes = 0;
+    in.check(nc_inq_type(in.id(), in.var_type(v), nullptr, &type_bytes), "cannot read the size of a type");
+    const size_t count = value_count(shape);
+    if (count == 0 || type_bytes == 0) continue;
+    // the values in the variable's own type, bit for bit
+    const std::string what = in.path() + ": copying variable '" + in.var_name(v) + "'";
+    std::vector<unsigned char> raw(checked_allocation_size(count, type_bytes, what) * type_bytes);
     in.check(nc_get_vara(in.id(), v, start.data(), shape.data(), raw.data()), "cannot read variable '" + in.var_name(v) + "'");
     out.check(nc_put_vara(out.id(), v, start.data(), shape.data(), raw.data()), "cannot write variable '" + in.var_name(v) + "'");
   }
@@ -121,6 +126,8 @@ SmoothDepthResult run_smooth_depth(const SmoothDepthOptions& o) {
   if (!fs::is_directory(o.outdir, ec))
     throw Error("smooth-depth: output directory '" + o.outdir + "' does not exist");
   const std::string name = o.name.empty() ? default_output_name(o.input) : o.name;
+  if (name.find('/') != std::string::npos || name == "." || name == ".." || name.empty())
+    throw Error("smooth-depth: --name '" + printable(name) + "' must be a file name in OUTDIR (without '/')");
   const std::string output = (fs::path(o.outdir) / name).string();
 
   // Input, checked like a scarp cliffs master grid.
