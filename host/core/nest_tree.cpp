@@ -12,9 +12,11 @@
 namespace scarp {
 
 namespace {
-// What a run holds per node, about: the grid, the initial, host and backend states, geometry, scratch, arrival
-// and output copies (32 doubles). A grid that needs more than the machine's memory is refused before it starts.
-constexpr size_t kBytesPerNode = 256;
+// What a run holds per node, about: the state (6 doubles), the grid's depth, the initial-condition field while it
+// is applied, arrival times and output buffers (perf/RESULTS.md measures about 61 B per node at peak in Cliffs
+// mode; native mode adds the arrival times). A grid that needs more than the machine's memory is refused before
+// it starts.
+constexpr size_t kBytesPerNode = 96;
 }  // namespace
 
 std::string nesting_problem(const std::string& name, const std::vector<double>& x, const std::vector<double>& y,
