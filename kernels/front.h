@@ -31,6 +31,17 @@ typedef struct {
   unsigned int flags; /* SCARP_FLAG_* bits */
 } scarp_front_state;
 
+/* The post-front state of a node that is wet at the start of the sweep: its own state (the front changes only
+ * dry nodes). A vectorised caller that finds a run of nodes all wet stores this without evaluating the rule. */
+SCARP_FN scarp_front_state scarp_front_of_wet(scarp_real c, scarp_real u, scarp_real v) {
+  scarp_front_state s;
+  s.c = c;
+  s.u = u;
+  s.v = v;
+  s.flags = SCARP_FLAG_WET;
+  return s;
+}
+
 /* The front decision of node k of a line of n nodes (0-based k), from the pre-sweep values of the node and
  * its neighbours (the *_l values are ignored when k == 0, the *_r values when k == n-1).
  * Flood-from-left (FR) has priority over flood-from-right (FL). */
@@ -38,11 +49,8 @@ SCARP_FN scarp_front_state scarp_front_rule(int k, int n, scarp_real celmin, sca
                                             scarp_real c_l, scarp_real u_l, scarp_real v_l, scarp_real d_l,
                                             scarp_real c, scarp_real u, scarp_real v, scarp_real d,
                                             scarp_real c_r, scarp_real u_r, scarp_real v_r, scarp_real d_r) {
-  scarp_front_state s;
   int land = scarp_is_land(c, celmin);
-  s.c = c;
-  s.u = u;
-  s.v = v;
+  scarp_front_state s = scarp_front_of_wet(c, u, v);
   s.flags = land ? (SCARP_FLAG_LAND) : (SCARP_FLAG_WET);
   if (land) {
     int flood_from_left = (k >= 1) && !scarp_is_land(c_l, celmin) &&

@@ -283,14 +283,15 @@ SCARP_FN void scarp_edge_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL co
 }
 
 /* Maximum-wave tracking after both sweeps (§8): hmax holds the running maximum of the celerity and velmax
- * that of u*u + v*v, both from 0, over all nodes. */
+ * that of u*u + v*v, both from 0, over all nodes. Both are stored unconditionally (the old value where it stays):
+ * a vectorised loop then needs no masked store, which is slow on some CPUs (AMD Zen). */
 SCARP_FN void scarp_max_node(SCARP_GLOBAL const scarp_real* cel, SCARP_GLOBAL const scarp_real* xvel,
                              SCARP_GLOBAL const scarp_real* yvel, SCARP_GLOBAL scarp_real* hmax,
                              SCARP_GLOBAL scarp_real* velmax, scarp_index i) {
-  scarp_real a;
-  if (cel[i] > hmax[i]) hmax[i] = cel[i];
-  a = xvel[i] * xvel[i] + yvel[i] * yvel[i];
-  if (a > velmax[i]) velmax[i] = a;
+  scarp_real c = cel[i], h = hmax[i], m = velmax[i];
+  scarp_real a = xvel[i] * xvel[i] + yvel[i] * yvel[i];
+  hmax[i] = (c > h) ? c : h;
+  velmax[i] = (a > m) ? a : m;
 }
 
 /* First arrival (the maxima file of native mode, docs/case-file.md [output.maxima]): arrival[i] is the model

@@ -211,6 +211,46 @@ __attribute__((always_inline)) inline void store_front(scarp_real* fc, scarp_rea
   wf[o] = static_cast<scarp_index>(st.flags);
 }
 
+// Whether some node o0..o1-1 of the scratch is wet after the front (flag bits wf).
+__attribute__((always_inline)) inline bool any_wet(const scarp_index* wf, scarp_index o0, scarp_index o1) {
+  scarp_index bits = 0;
+#pragma omp simd reduction(| : bits)
+  for (scarp_index o = o0; o < o1; ++o) bits |= wf[o];
+  return (bits & SCARP_FLAG_WET) != 0;
+}
+
+// The update of nodes that are all dry after the front: their post-front state carried forward (what
+// scarp_update_interior_at selects for them), scratch nodes o0.. to state nodes i0.. with stride st.
+__attribute__((always_inline)) inline void carry_front(const scarp_real* fc, const scarp_real* fu, const scarp_real* fv,
+                                                       scarp_real* cel, scarp_real* un, scarp_real* ut, scarp_index o0,
+                                                       scarp_index i0, int count) {
+  for (int w = 0; w < count; ++w) {
+    cel[i0 + w] = fc[o0 + w];
+    un[i0 + w] = fu[o0 + w];
+    ut[i0 + w] = fv[o0 + w];
+  }
+}
+
+// Nodes of a row taken together in the x-sweep: a chunk with no wet node after the front (land) is carried, not
+// updated; a chunk wet before the front is its own post-front state, the front rule not evaluated.
+constexpr int kUpdateChunk = 32;
+
+// Whether the `count` nodes from cel on are all wet at the start of the sweep.
+__attribute__((always_inline)) inline bool all_wet(const scarp_real* cel, int count, scarp_real celmin) {
+  int land = 0;
+#pragma omp simd reduction(| : land)
+  for (int w = 0; w < count; ++w) land |= scarp_is_land(cel[w], celmin);
+  return land == 0;
+}
+
+// The front pass of `count` nodes that are all wet (all_wet): scratch nodes o0.. get their own state.
+__attribute__((always_inline)) inline void front_of_wet_run(const scarp_real* cel, const scarp_real* un,
+                                                            const scarp_real* ut, scarp_real* fc, scarp_real* fu,
+                                                            scarp_real* fv, scarp_index* wf, scarp_index o0, int count) {
+#pragma omp simd
+  for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_of_wet(cel[w], un[w], ut[w]));
+}
+
 // The vectorised update of a row's interior nodes (x-sweep). kTwoCell = false: no node of the row takes the
 // two-cell branch (its roots and divisions are then not computed). kUniform: the row has one spacing, ds[0].
 template <bool kNoFriction, bool kTwoCell, bool kUniform>
@@ -218,17 +258,24 @@ __attribute__((always_inline)) inline void update_x(const scarp_real* fc, const 
                                                     const scarp_index* wf, const scarp_real* dep, scarp_real* cel,
                                                     scarp_real* un, scarp_real* ut, const scarp_real* ds, int n,
                                                     scarp_sweep_params sp) {
-  if (kUniform) {
-    const scarp_real f = ds[0];
+  for (int k0 = 1; k0 < n - 1; k0 += kUpdateChunk) {
+    const int k1 = std::min(k0 + kUpdateChunk, n - 1);
+    if (!any_wet(wf, k0, k1)) {
+      carry_front(fc, fu, fv, cel, un, ut, k0, k0, k1 - k0);
+      continue;
+    }
+    if (kUniform) {
+      const scarp_real f = ds[0];
 #pragma omp simd
-    for (int k = 1; k < n - 1; ++k)
-      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k, 1,
-                               k, 1, f, f, SCARP_C(0.0), sp);
-  } else {
+      for (int k = k0; k < k1; ++k)
+        scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k,
+                                 1, k, 1, f, f, SCARP_C(0.0), sp);
+    } else {
 #pragma omp simd
-    for (int k = 1; k < n - 1; ++k)
-      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k, 1,
-                               k, 1, ds[k - 1], ds[k], SCARP_C(0.0), sp);
+      for (int k = k0; k < k1; ++k)
+        scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k,
+                                 1, k, 1, ds[k - 1], ds[k], SCARP_C(0.0), sp);
+    }
   }
 }
 
@@ -242,6 +289,85 @@ __attribute__((always_inline)) inline void update_y(const scarp_real* kc, const 
   for (int w = 0; w < count; ++w)
     scarp_update_interior_at(kNoFriction, kTwoCell, kc, ku, kv, dep, cel, un, ut, kf[w], kf[w - count], kf[w + count],
                              w, count, w, nx, fm, fp, s, sp);
+}
+
+// The y-sweep of `count` adjacent wet columns (lanes across the columns), row by row. Row k's update needs the
+// post-front state of rows k-1..k+1 and overwrites row k, whose pre-sweep values the front of row k+1 has already
+// read; the shore limiter of row k-1 needs the updated rows k-2 and k. So the passes roll down the block: front of
+// row k+1, update of row k, shore of row k-1: the same operations
+// on the same values as pass after pass (kernels/sweep.h), with every row's data touched while it is in cache.
+// The scratch holds row k of column w at k*count + w.
+template <bool kSimdFront>
+__attribute__((always_inline)) inline void front_row_y(const SweepSetup& S, scarp_index line0, int count, int nx,
+                                                       int n, int k, scarp_real* fc, scarp_real* fu, scarp_real* fv,
+                                                       unsigned char* flg, scarp_index* wf) {
+  const scarp_sweep_params sp = S.sp;
+  const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
+  const scarp_index o0 = static_cast<scarp_index>(k) * count;
+  const scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row, *dep = S.dep + row;
+  if (k == 0) {
+    for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w, w + nx, 0, n, sp));
+  } else if (k == n - 1) {
+    for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w, k, n, sp));
+  } else if (kSimdFront) {
+    if (all_wet(cel, count, sp.celmin)) {
+      front_of_wet_run(cel, un, ut, fc, fu, fv, wf, o0, count);
+    } else {
+#pragma omp simd
+      for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
+    }
+  } else {
+    for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
+  }
+  for (int w = 0; w < count; ++w) flg[o0 + w] = static_cast<unsigned char>(wf[o0 + w]);
+}
+
+// The update of interior row k (1 <= k <= n-2) of the block, from the scratch rows k-1..k+1.
+template <bool kNoFriction>
+__attribute__((always_inline)) inline void update_row_y(const SweepSetup& S, scarp_index line0, int count, int nx,
+                                                        int k, const scarp_real* fc, const scarp_real* fu,
+                                                        const scarp_real* fv, const scarp_index* wf) {
+  const scarp_sweep_params sp = S.sp;
+  const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
+  const scarp_real* dep = S.dep + row;
+  scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row;
+  const scarp_real fm = S.ds[k - 1], fp = S.ds[k], s = S.curv[k];
+  const scarp_index o0 = static_cast<scarp_index>(k) * count;
+  const scarp_real *kc = fc + o0, *ku = fu + o0, *kv = fv + o0;
+  const scarp_index* kf = wf + o0;
+  if (!any_wet(kf, 0, count)) return carry_front(kc, ku, kv, cel, un, ut, 0, 0, count);
+  // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test)
+  int two_cell = 0;
+#pragma omp simd reduction(| : two_cell)
+  for (int w = 0; w < count; ++w)
+    two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.min_flow_depth_m);
+  if (two_cell)
+    update_y<kNoFriction, true>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+  else
+    update_y<kNoFriction, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+}
+
+template <bool kNoFriction, bool kSimdFront>
+__attribute__((always_inline)) inline void sweep_columns_y(const SweepSetup& S, const scarp_line* L, int count, int nx,
+                                                           scarp_real* fc, scarp_real* fu, scarp_real* fv,
+                                                           unsigned char* flg, scarp_index* wf) {
+  const scarp_sweep_params sp = S.sp;
+  const int n = L[0].n;
+  const scarp_index line0 = L[0].base;
+  front_row_y<kSimdFront>(S, line0, count, nx, n, 0, fc, fu, fv, flg, wf);
+  front_row_y<kSimdFront>(S, line0, count, nx, n, 1, fc, fu, fv, flg, wf);
+  for (int w = 0; w < count; ++w) scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0);
+  for (int k = 1; k <= n - 2; ++k) {
+    front_row_y<kSimdFront>(S, line0, count, nx, n, k + 1, fc, fu, fv, flg, wf);
+    update_row_y<kNoFriction>(S, line0, count, nx, k, fc, fu, fv, wf);
+    if (k == n - 2)
+      for (int w = 0; w < count; ++w)
+        scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1);
+    if (k >= 2) {
+      for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k - 1);
+    }
+  }
+  for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], n - 2);
 }
 
 template <bool kNoFriction, bool kSimdFront>
@@ -259,8 +385,15 @@ __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S
     const scarp_real* ds = S.ds + l.dsbase;
     store_front(fc, fu, fv, wf, 0, scarp_front_at(cel, un, ut, dep, 0, 0, 1, 0, n, sp));
     if (kSimdFront) {
+      for (int k0 = 1; k0 < n - 1; k0 += kUpdateChunk) {
+        const int k1 = std::min(k0 + kUpdateChunk, n - 1);
+        if (all_wet(cel + k0, k1 - k0, sp.celmin)) {
+          front_of_wet_run(cel + k0, un + k0, ut + k0, fc, fu, fv, wf, k0, k1 - k0);
+          continue;
+        }
 #pragma omp simd
-      for (int k = 1; k < n - 1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
+        for (int k = k0; k < k1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
+      }
     } else {
       for (int k = 1; k < n - 1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
     }
@@ -286,51 +419,7 @@ __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, n - 1);
     return;
   }
-  const scarp_index line0 = L[0].base;
-  for (int w = 0; w < count; ++w) {
-    const scarp_index i = line0 + w;
-    store_front(fc, fu, fv, wf, w, scarp_front_at(S.cel, S.un, S.ut, S.dep, i, i, i + nx, 0, n, sp));
-  }
-  for (int k = 1; k < n - 1; ++k) {
-    const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
-    const scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row, *dep = S.dep + row;
-    const scarp_index o0 = static_cast<scarp_index>(k) * count;
-    if (kSimdFront) {
-#pragma omp simd
-      for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
-    } else {
-      for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
-    }
-  }
-  {
-    const scarp_index row = static_cast<scarp_index>(n - 1) * nx + line0;
-    for (int w = 0; w < count; ++w)
-      store_front(fc, fu, fv, wf, static_cast<scarp_index>(n - 1) * count + w,
-            scarp_front_at(S.cel, S.un, S.ut, S.dep, row + w, row + w - nx, row + w, n - 1, n, sp));
-  }
-  const scarp_index all = static_cast<scarp_index>(n) * count;
-  for (scarp_index o = 0; o < all; ++o) flg[o] = static_cast<unsigned char>(wf[o]);
-  for (int w = 0; w < count; ++w)
-    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0);
-  for (int k = 1; k < n - 1; ++k) {
-    const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
-    const scarp_real* dep = S.dep + row;
-    scarp_real *cel = S.cel + row, *un = S.un + row, *ut = S.ut + row;
-    const scarp_real fm = S.ds[k - 1], fp = S.ds[k], s = S.curv[k];
-    const scarp_index o0 = static_cast<scarp_index>(k) * count;
-    const scarp_real *kc = fc + o0, *ku = fu + o0, *kv = fv + o0;
-    const scarp_index* kf = wf + o0;
-    int two_cell = 0;
-#pragma omp simd reduction(| : two_cell)
-    for (int w = 0; w < count; ++w)
-      two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.min_flow_depth_m);
-    if (two_cell)
-      update_y<kNoFriction, true>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
-    else
-      update_y<kNoFriction, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
-  }
-  for (int w = 0; w < count; ++w)
-    scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1);
+  sweep_columns_y<kNoFriction, kSimdFront>(S, L, count, nx, fc, fu, fv, flg, wf);
 }
 
 // The instruction sets of front_update_simd: the baseline (x86-64: SSE2, 2 doubles per vector; there the
@@ -368,47 +457,79 @@ FrontUpdateFn pick_front_update() {
 }
 const FrontUpdateFn front_update = pick_front_update();
 
+// The shore and edge passes of the block's wet lines L[0..count-1] (at lines line_of[]), after its front and
+// update passes.
+void shore_and_edges(const SweepSetup& S, const scarp_line* L, const int* line_of, int count, bool with_shore,
+                     const scarp_real* fc, const scarp_real* fu, const scarp_real* fv, const unsigned char* flg) {
+  const int n = L[0].n;
+  if (with_shore)
+    for (int k = 1; k < n - 1; ++k)
+      for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k);
+  for (int w = 0; w < count; ++w) {
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], S.sp, 0,
+                    end_forcing(S.force_low, line_of[w], S.along));
+    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], S.sp, n - 1,
+                    end_forcing(S.force_high, line_of[w], S.along));
+  }
+}
+
 }  // namespace
 
-// All passes of a block of `count` adjacent lines (count <= kLineBlock), node index outermost: in the y-sweep
-// the block's columns are then read as contiguous runs of the rows. The scratch interleaves the block's
-// lines (node k of the block's c-th wet line at k*count + c). Dry lines are skipped (§14.1). The front and
-// update passes are vectorised where every line of the block is wet (front_update_simd), else node by node.
+// All passes of a block of `count` adjacent lines (count <= kLineBlock; one row in the x-sweep), node index
+// outermost: in the y-sweep the block's columns are then read as contiguous runs of the rows. Dry lines are
+// skipped (§14.1): the y-sweep runs each run of adjacent wet columns as one block of lanes (front_update), its
+// scratch interleaving the run's columns (node k of its c-th column at k*count + c).
 void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScratch& b) {
   const SweepSetup& S = *static_cast<const SweepSetup*>(setup);
   const scarp_sweep_params sp = S.sp;
-  scarp_line L[kLineBlock];
-  int line_of[kLineBlock];
-  int nwet = 0;
-  for (int c = 0; c < count; ++c) {
-    scarp_line l = S.grid_line(line0 + c, geo_);
-    if (!scarp_line_is_wet(S.cel, l, sp.celmin)) continue;
-    l.sbase = nwet;
-    l.sstride = count;
-    line_of[nwet] = line0 + c;
-    L[nwet++] = l;
-  }
-  if (nwet == 0) return;
   scarp_real *fc = b.c.data(), *fu = b.u.data(), *fv = b.v.data();
   unsigned char* flg = b.flags.data();
-  const int n = L[0].n;
-  if (nwet == count) {
-    const bool uniform = S.along_x && uniform_row_[static_cast<size_t>(line0)];
-    front_update(scarp_frictionless(sp.manning_n_squared), S, L, count, geo_.nx, uniform, fc, fu, fv, flg, b.wide_flags.data());
-  } else {
-    for (int k = 0; k < n; ++k)
-      for (int w = 0; w < nwet; ++w) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L[w], sp, k);
-    for (int k = 0; k < n; ++k)
-      for (int w = 0; w < nwet; ++w)
-        scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, k);
+  const bool frictionless = scarp_frictionless(sp.manning_n_squared);
+  if (S.along_x) {
+    scarp_line l = S.grid_line(line0, geo_);
+    if (!scarp_line_is_wet(S.cel, l, sp.celmin)) return;
+    l.sbase = 0;
+    l.sstride = 1;
+    front_update(frictionless, S, &l, 1, geo_.nx, uniform_row_[static_cast<size_t>(line0)] != 0, fc, fu, fv, flg,
+                 b.wide_flags.data());
+    shore_and_edges(S, &l, &line0, 1, true, fc, fu, fv, flg);
+    return;
   }
-  for (int k = 1; k < n - 1; ++k)
-    for (int w = 0; w < nwet; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k);
-  for (int w = 0; w < nwet; ++w) {
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0,
-                    end_forcing(S.force_low, line_of[w], S.along));
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1,
-                    end_forcing(S.force_high, line_of[w], S.along));
+  const int nx = geo_.nx;
+  unsigned char wet[kLineBlock];
+  columns_wet(S.cel, line0, count, wet);
+  for (int c = 0; c < count;) {
+    if (!wet[c]) {
+      ++c;
+      continue;
+    }
+    int end = c + 1;
+    while (end < count && wet[end]) ++end;
+    const int run = end - c;
+    scarp_line L[kLineBlock];
+    int line_of[kLineBlock];
+    for (int w = 0; w < run; ++w) {
+      line_of[w] = line0 + c + w;
+      L[w] = S.grid_line(line_of[w], geo_);
+      L[w].sbase = w;
+      L[w].sstride = run;
+    }
+    front_update(frictionless, S, L, run, nx, false, fc, fu, fv, flg, b.wide_flags.data());
+    shore_and_edges(S, L, line_of, run, false, fc, fu, fv, flg);
+    c = end;
+  }
+}
+
+// Pass 0 of `count` adjacent columns from column `line0`: wet[c] = 1 if column line0+c has a wet node
+// (scarp_line_is_wet's answer, found row by row: the columns' nodes of one row are adjacent in memory).
+void OpenMPBackend::columns_wet(const scarp_real* cel, int line0, int count, unsigned char* wet) const {
+  const scarp_real celmin = static_cast<scarp_real>(geo_.celmin());
+  int found = 0;
+  for (int c = 0; c < count; ++c) wet[c] = 0;
+  for (int k = 0; k < geo_.ny && found < count; ++k) {
+    const scarp_real* row = cel + static_cast<scarp_index>(k) * geo_.nx + line0;
+    for (int c = 0; c < count; ++c)
+      if (!wet[c] && !scarp_is_land(row[c], celmin)) wet[c] = 1, ++found;
   }
 }
 
@@ -425,7 +546,11 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
   // Small grids run on one thread: waking a team costs more than the work (and far more when the cores are
   // oversubscribed, as under a parallel ctest).
   const bool parallel = static_cast<long>(geo_.nx) * geo_.ny >= kMinNodesForThreads;
-#pragma omp parallel for schedule(static) if (parallel)
+  // Rows are dealt round-robin, 8 at a time: dry rows cost nothing, and land lies in a few parts of a grid, so
+  // contiguous halves would leave one thread idle. Column blocks stay in contiguous ranges: neighbouring blocks
+  // share a cache line in every row, which two threads would write at the same time.
+  const int chunk = S.along_x ? 8 : std::max(1, nblocks / std::max(1, max_threads()));
+#pragma omp parallel for schedule(static, chunk) if (parallel)
   for (int blk = 0; blk < nblocks; ++blk) {
     const int line0 = S.first + blk * block;
     sweep_block(&S, line0, std::min(block, S.last - line0 + 1), scratch_[static_cast<size_t>(thread_id())]);
@@ -534,7 +659,7 @@ void OpenMPBackend::update_max() {
   scarp_real* hmax = s_.hmax.data();
   scarp_real* vmax = s_.velmax.data();
   const auto t0 = std::chrono::steady_clock::now();
-#pragma omp parallel for schedule(static) if (n >= kMinNodesForThreads)
+#pragma omp parallel for simd schedule(static) if (n >= kMinNodesForThreads)
   for (scarp_index i = 0; i < n; ++i) scarp_max_node(cel, xv, yv, hmax, vmax, i);
   if (timer_) timer_->seconds[PassTimes::max] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (observer_) report(Direction::y, "max");

@@ -1,5 +1,7 @@
-// openmp_backend.hpp — the reference backend: the kernels/ passes run line by line, one line per OpenMP
-// iteration, with the line's scratch in a per-thread buffer (cache-resident).
+// openmp_backend.hpp — the reference backend: the kernels/ passes run line by line (a row of the x-sweep, or a
+// block of up to kLineBlock adjacent columns of the y-sweep, per OpenMP iteration), vectorised, with the lines'
+// scratch in a per-thread buffer. In a y block the passes roll down the rows (front of row k+1, update of row k,
+// shore of row k-1) so that each row is read from memory once; runs of land are carried, not computed.
 #pragma once
 
 #include "../backend.hpp"
@@ -58,6 +60,7 @@ class OpenMPBackend final : public Backend {
   void report(Direction dir, const char* pass);  // observer mode: the fields, as double, to observer_
   void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing);
   void sweep_block(const void* setup, int line0, int count, LineScratch& scratch);
+  void columns_wet(const scarp_real* cel, int line0, int count, unsigned char* wet) const;
 };
 
 }  // namespace scarp
