@@ -33,7 +33,9 @@ struct Bp1Result {
   int runup_node = -1;
 };
 
-Bp1Result run_bp1(double min_flow_depth_m) {
+// export_tag non-empty: the compared series and the figures go to SCARP_VALIDATION_EXPORT (metrics.hpp) as
+// <tag>_profile_t<t/tau>.csv, <tag>_gauge_<x/d>.csv and <tag>_figures.csv.
+Bp1Result run_bp1(double min_flow_depth_m, const std::string& export_tag = "") {
   const scarp::Grid g = slope_grid();
   const Solitary w = solitary(0.019);
   Run1D run(g, kDt, min_flow_depth_m, 0.0, solitary_state(g, w, min_flow_depth_m));
@@ -75,6 +77,25 @@ Bp1Result run_bp1(double min_flow_depth_m) {
   r.runup_maxe = ru.second;
   r.runup_ground = run.max_wet_ground();
   r.runup_ground_t = run.max_wet_ground_time() / kTau;
+  if (!export_tag.empty()) {
+    std::vector<std::pair<std::string, double>> fig;
+    for (int c = 0; c < 8; ++c) {
+      const size_t k = static_cast<size_t>(c);
+      const std::string t = std::to_string(35 + 5 * c);
+      export_columns(export_tag + "_profile_t" + t, {"x_over_d", "model", "analytic"},
+                     {pref[k].x, run.result(pid[k]), pref[k].v});
+      auto e = error_values("profile_t" + t + "_", r.profiles[k]);
+      fig.insert(fig.end(), e.begin(), e.end());
+    }
+    export_columns(export_tag + "_gauge_0.25", {"t_over_tau", "model", "analytic"}, {g1.x, run.result(id1), g1.v});
+    export_columns(export_tag + "_gauge_9.95", {"t_over_tau", "model", "analytic"}, {g2.x, run.result(id2), g2.v});
+    for (auto e : {error_values("gauge_0.25_", r.ts025), error_values("gauge_9.95_", r.ts995)})
+      fig.insert(fig.end(), e.begin(), e.end());
+    fig.insert(fig.end(), {{"dry_from_t_over_tau", r.dry_from}, {"dry_to_t_over_tau", r.dry_to},
+                           {"runup_maxe", r.runup_maxe}, {"runup_ground", r.runup_ground},
+                           {"min_flow_depth_m", min_flow_depth_m}});
+    export_values(export_tag + "_figures", fig);
+  }
   return r;
 }
 
@@ -99,7 +120,7 @@ void report(const Bp1Result& r, double min_flow_depth_m) {
 TEST(Bp1AnalyticBeach, ProfilesGaugesRunup_H0190) {
   Stopwatch sw;
   const double min_flow_depth_m = 0.002;  // Cliffs' BP1 set-up (2 mm); the example parameter file's 3 mm is reported below
-  Bp1Result r = run_bp1(min_flow_depth_m);
+  Bp1Result r = run_bp1(min_flow_depth_m, "bp01");
   report(r, min_flow_depth_m);
   for (int c = 0; c < 8; ++c) {
     const Errors& e = r.profiles[static_cast<size_t>(c)];

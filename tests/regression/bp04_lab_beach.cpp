@@ -56,7 +56,10 @@ struct Bp4Result {
   bool finite = true;
 };
 
-Bp4Result run_bp4(const scarp::State& s0, const std::string& stem, const std::vector<int>& times) {
+// The compared series and the figures also go to SCARP_VALIDATION_EXPORT (metrics.hpp) as
+// <export_tag>_profile_t<t/T>.csv and <export_tag>_figures.csv.
+Bp4Result run_bp4(const scarp::State& s0, const std::string& stem, const std::vector<int>& times,
+                  const std::string& export_tag) {
   const scarp::Grid g = slope_grid();
   Run1D run(g, kDt, kGround, kCrough, s0);
   std::vector<Series> ref;
@@ -78,6 +81,15 @@ Bp4Result run_bp4(const scarp::State& s0, const std::string& stem, const std::ve
     if (!std::isfinite(s.cel[k]) || !std::isfinite(s.xvel[k]) || !std::isfinite(s.hmax[k])) r.finite = false;
   r.runup_maxe = runup_maxe(g, s, run.solver().celmin()).second;
   r.runup_ground = run.max_wet_ground();
+  std::vector<std::pair<std::string, double>> fig;
+  for (size_t k = 0; k < times.size(); ++k) {
+    const std::string t = std::to_string(times[k]);
+    export_columns(export_tag + "_profile_t" + t, {"x_over_d", "model", "lab"}, {ref[k].x, run.result(ids[k]), ref[k].v});
+    auto e = error_values("profile_t" + t + "_", r.prof[k]);
+    fig.insert(fig.end(), e.begin(), e.end());
+  }
+  fig.insert(fig.end(), {{"runup_maxe", r.runup_maxe}, {"runup_ground", r.runup_ground}});
+  export_values(export_tag + "_figures", fig);
   return r;
 }
 
@@ -86,13 +98,13 @@ const std::vector<int> kTimes30{15, 20, 25, 30};
 
 Bp4Result run_0185() {
   const scarp::Grid g = slope_grid();
-  return run_bp4(solitary_state(g, solitary(0.0185), kGround), "Case0_0185", kTimes0185);
+  return run_bp4(solitary_state(g, solitary(0.0185), kGround), "Case0_0185", kTimes0185, "bp04_0185");
 }
 
 Bp4Result run_30() {
   const scarp::Grid g = slope_grid();
   return run_bp4(cliffs_ic_state(g, data_path("bp04_lab_beach/cliffs_inputs/solitary.30"), kGround), "Case0_3",
-                 kTimes30);
+                 kTimes30, "bp04_30");
 }
 
 }  // namespace
@@ -103,6 +115,7 @@ Bp4Result run_30() {
 TEST(Bp4LabBeach, NonBreaking_H0185) {
   const Bp4Result r = run_0185();
   const double lab = lab_runup(0.0185);
+  export_values("bp04_0185_lab", {{"lab_runup", lab}});
   std::cout << "BP4 H/d = 0.0185, n = 0.015, h_min = 2 mm, IC crest at X1 = " << solitary(0.0185).X1 << "\n";
   for (size_t k = 0; k < kTimes0185.size(); ++k)
     std::cout << "  profile t/T = " << kTimes0185[k] << ": " << describe(r.prof[k]) << "\n";
@@ -172,6 +185,7 @@ TEST(Bp4LabBeach, Breaking_H030) {
 TEST(Bp4LabBeach, Breaking_H030_Runup) {
   const Bp4Result r = run_30();
   const double lab = lab_runup(0.3);
+  export_values("bp04_30_lab", {{"lab_runup", lab}});
   std::cout << std::setprecision(5) << "BP4 H/d = 0.3 run-up: MaxE at leftmost ever-wet node " << r.runup_maxe
             << ", lab " << lab << " (E_R " << pct(rel_err(r.runup_maxe, lab)) << "), highest wet ground "
             << r.runup_ground << " (E_R " << pct(rel_err(r.runup_ground, lab)) << ")\n";

@@ -63,6 +63,16 @@ double depth(const DamBreak& d, size_t k) {
   return d.state.cel[k] > d.celmin ? (d.state.cel[k] * d.state.cel[k]) / kG : 0.0;
 }
 
+// The depth profile at t = 36 s against the exact solution, to SCARP_VALIDATION_EXPORT as <name>.csv (metrics.hpp).
+void export_profile(const std::string& name, const DamBreak& d, const std::function<double(double)>& exact) {
+  std::vector<double> h(d.grid.x.size()), e(d.grid.x.size());
+  for (size_t k = 0; k < h.size(); ++k) {
+    h[k] = d.grid.dep[k] < 0 ? kNaN : depth(d, k);  // NaN: the wall node of the Stoker case
+    e[k] = exact(d.grid.x[k]);
+  }
+  export_columns(name, {"x_m", "model_h_m", "exact_h_m"}, {d.grid.x, h, e});
+}
+
 double l1_error(const DamBreak& d, const std::function<double(double)>& exact, double xa, double xb) {
   double s = 0;
   for (int i = 0; i < d.grid.nx; ++i) {
@@ -117,6 +127,11 @@ RitterErrors ritter_errors(double dx) {
   // Depth at the dam site: Ritter gives h = 4/9 h0 for all t > 0.
   e.hdam = depth(d, static_cast<size_t>(std::lround(-kX0 / dx)));
   e.dam = rel_err(e.hdam, 4 * kH0 / 9);
+  if (dx == 1.0) {
+    export_profile("dambreak_ritter", d, ritter);
+    export_values("dambreak_ritter_figures", {{"l1", e.l1}, {"front", e.front}, {"x_front", e.xf},
+                                              {"at_0.1h0", e.at10}, {"at_1cm", e.at1cm}, {"dam_depth", e.dam}});
+  }
   return e;
 }
 
@@ -188,6 +203,12 @@ TEST(DamBreak, StokerWetBed) {
     const size_t kp = static_cast<size_t>(std::lround((e.xp - kX0) / dx));
     e.hp = depth(d, kp);
     e.up = d.state.xvel[kp];
+    if (dx == 1.0) {
+      export_profile("dambreak_stoker", d, stoker);
+      export_values("dambreak_stoker_figures",
+                    {{"l1", e.l1}, {"shock", e.es}, {"x_shock", e.xs}, {"S_t", S * t}, {"plateau_h", e.hp},
+                     {"plateau_u", e.up}, {"h_m", hm}, {"u_m", um}, {"h_star", hi_}, {"u_star", ui}});
+    }
     return e;
   };
   const E a = measure(1.0), b = measure(0.5);

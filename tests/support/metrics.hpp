@@ -348,6 +348,47 @@ inline scarp::State cliffs_ic_state(const scarp::Grid& g, const std::string& pre
 }
 
 // ------------------------------------------------------------------------------------------------------------
+// Export for the validation report: when the environment variable SCARP_VALIDATION_EXPORT names a directory, a
+// test writes the series it compares and the figures it asserts there (validation/analytic.py runs the test and
+// plots them); otherwise nothing is written. Values with 17 significant digits, NaN as "nan".
+
+inline bool exporting() { return std::getenv("SCARP_VALIDATION_EXPORT") != nullptr; }
+
+inline std::ofstream export_file(const std::string& name) {
+  const std::string path = std::string(std::getenv("SCARP_VALIDATION_EXPORT")) + "/" + name + ".csv";
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f << std::setprecision(17);
+  return f;
+}
+
+// Columns of equal length under a header line: `<name>.csv`.
+inline void export_columns(const std::string& name, const std::vector<std::string>& header,
+                           const std::vector<std::vector<double>>& cols) {
+  if (!exporting()) return;
+  std::ofstream f = export_file(name);
+  for (size_t c = 0; c < header.size(); ++c) f << (c ? "," : "") << header[c];
+  f << "\n";
+  for (size_t r = 0; r < cols.front().size(); ++r) {
+    for (size_t c = 0; c < cols.size(); ++c) f << (c ? "," : "") << cols[c][r];
+    f << "\n";
+  }
+}
+
+// Named figures, one "key,value" line each: `<name>.csv`.
+inline void export_values(const std::string& name, const std::vector<std::pair<std::string, double>>& values) {
+  if (!exporting()) return;
+  std::ofstream f = export_file(name);
+  f << "key,value\n";
+  for (const auto& [k, v] : values) f << k << "," << v << "\n";
+}
+
+// The Errors of one comparison as named figures, keys prefixed by `tag`.
+inline std::vector<std::pair<std::string, double>> error_values(const std::string& tag, const Errors& e) {
+  return {{tag + "n", e.n}, {tag + "nrmsd", e.nrmsd}, {tag + "nrmsd_max", e.nrmsd_max}, {tag + "max_err", e.max_err}};
+}
+
+// ------------------------------------------------------------------------------------------------------------
 
 struct Stopwatch {
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
