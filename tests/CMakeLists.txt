@@ -112,12 +112,17 @@ else()
 endif()
 
 # NTHMP validation suite (validation/run_suite.py; numpy, netCDF4, matplotlib from Debian's python3).
-#   validation  the full suite: BP6 A/B/C, BP7, BP9 -> docs/validation/REPORT.md and PNGs
+#   validation  the full suite: BP1, BP4, dam break (the regression tests' runs), BP6 A/B/C, BP7, BP9
+#               -> docs/validation/REPORT.md and PNGs
 #   regression  the smoke check: BP6 case C to 40 s and BP7 gauge 7 to 20 s, thresholds asserted
 add_test(NAME validation_nthmp_suite
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/run_suite.py --scarp $<TARGET_FILE:scarp>
-                 --work ${CMAKE_BINARY_DIR}/validation-work --out ${PROJECT_SOURCE_DIR}/docs/validation)
+                 --tests ${CMAKE_CURRENT_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/validation-work
+                 --out ${PROJECT_SOURCE_DIR}/docs/validation)
 set_tests_properties(validation_nthmp_suite PROPERTIES LABELS validation TIMEOUT 7200)
+#   unit        the BP9 box scoring of the suite on a synthetic coast with a known answer (validation/bp09_boxes.py)
+add_test(NAME python_bp09_boxes COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bp09_boxes.py)
+set_tests_properties(python_bp09_boxes PROPERTIES LABELS unit)
 add_test(NAME regression_validation_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/run_suite.py --scarp $<TARGET_FILE:scarp>
                  --smoke --work ${CMAKE_BINARY_DIR}/validation-smoke)

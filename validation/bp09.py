@@ -162,6 +162,13 @@ def read_field_all_rows():
 
 # ------------------------------------------------------------------ model fields
 
+def east_north(lon, lat, lon0, lat0):
+    """(east, north) offsets (m) of the points (lon, lat) (deg, arrays of any shape) from (lon0, lat0): the
+    local equirectangular projection at lat0, good to 0.1% over the few km of one grid."""
+    return (np.radians(np.asarray(lon, np.float64) - lon0) * EARTH_R * math.cos(math.radians(lat0)),
+            np.radians(np.asarray(lat, np.float64) - lat0) * EARTH_R)
+
+
 class Grid:
     """One grid's maxima: lon (deg E, index i), lat (deg N, index j), dep(j, i) still-water depth after the
     deformation (m, negative on land), maxe(j, i) maximum water level (m; on land ground + flow depth;
@@ -197,14 +204,12 @@ class Grid:
 
     def dist(self, lon, lat):
         """Distance (m) of every node from (lon, lat)."""
-        dx = np.radians(self.lon - lon)[None, :] * EARTH_R * math.cos(math.radians(lat))
-        dy = np.radians(self.lat - lat)[:, None] * EARTH_R
-        return np.hypot(dx, dy)
+        dx, dy = east_north(self.lon, self.lat, lon, lat)
+        return np.hypot(dx[None, :], dy[:, None])
 
     def shore_dist(self, lon, lat):
         """Distance (m) from (lon, lat) to the nearest point of the still-water shoreline (depth = 0)."""
-        dx = np.radians(self.shore[:, 0] - lon) * EARTH_R * math.cos(math.radians(lat))
-        dy = np.radians(self.shore[:, 1] - lat) * EARTH_R
+        dx, dy = east_north(self.shore[:, 0], self.shore[:, 1], lon, lat)
         return float(np.hypot(dx, dy).min()) if self.shore.size else np.inf
 
     def node(self, lon, lat):
@@ -608,6 +613,8 @@ def analyze(src, figdir, tag="bp09", figures=True):
         res["by_height"].append(dict(lo=lo, hi=hi, n=len(e), mean_abs=float(np.mean(e)) if e else np.nan))
     res["aida"] = aida([q for q in per if q["err"] is not None])
     res["sensitivity"] = runup_sensitivity(grids, pts)
+    import bp09_boxes           # here, not at the top: bp09_boxes builds on this module
+    res["boxes"] = bp09_boxes.score(grids, pts)
     res["survey_scatter"] = survey_scatter(pts)
     # named sites
     ts_aonae = _find(pts, "Tsuji", "Aonae")
@@ -653,6 +660,9 @@ def analyze(src, figdir, tag="bp09", figures=True):
                                   (ok, f"{tag}_map_okushiri.png", "BP9 Okushiri (OK03): flooded land and survey points", 30)):
         ptsg = [(q["lon_reg"], q["lat_reg"], q["hi"]) for q in per if g.contains(q["lon_reg"], q["lat_reg"])]
         res["figures"].append(P.bp09_map(figdir, fname, g.lon, g.lat, g.dep, g.maxe, ptsg, title, vmax=vmax))
+    res["figures"].append(P.bp09_boxes(figdir, f"{tag}_boxes.png", grids, res["boxes"]["boxes"],
+                                       [(q["lon_reg"], q["lat_reg"]) for q in per]))
+    write_boxes_csv(os.path.join(figdir, f"{tag}_runup_boxes.csv"), res["boxes"]["boxes"])
     used = [q for q in per if q["model"] is not None]
     res["figures"].append(P.bp09_scatter(figdir, tag, [0.5 * (q["lo"] + q["hi"]) for q in used],
                                          [q["model"] for q in used], [q["set"] for q in used]))
@@ -678,6 +688,19 @@ def analyze(src, figdir, tag="bp09", figures=True):
     return res
 
 
+def write_boxes_csv(path, boxes):
+    """One row per box of the box score (bp09_boxes.py): where, what it holds, the box error."""
+    keys = ["grid", "side_m", "lon", "lat", "n_members", "n_obs", "sets", "obs_min", "obs_max", "obs_mean",
+            "model_how", "model_n", "model_min", "model_max", "model_mean", "error", "overlap"]
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(keys)
+        for b in boxes:
+            w.writerow([" ".join(b[k]) if k == "sets" else "" if b[k] is None else
+                        f"{b[k]:.6f}" if k in ("lon", "lat") else f"{b[k]:.3f}" if isinstance(b[k], float) else b[k]
+                        for k in keys])
+
+
 def _m(v):
     return "—" if v is None else f"{v:.1f}"
 
@@ -688,16 +711,22 @@ def rows(res):
     out = []
     s = res["stats"]
     a = s["all"]
-    cliffs = f"{pa(CLIFFS['runup'])} (measure not stated)"
-    out.append(("BP9", f"field runup, all sets: mean |e_k| ({a['used']} points incl. {a['not_flooded']} not flooded "
-                f"(e_k = -100%); {a['dropped']} dropped: {a['far']} > 300 m from the shoreline, "
+    bx = res["boxes"]["main"]
+    out.append(("BP9", f"field runup, box score (docs/validation/bp09_box_score.md): E_box = mean over {bx['n_boxes']} "
+                f"boxes of |mean model - mean obs| / mean obs ({bx['n_points']} survey points in OK03, SWALS "
+                f"offsets; 1.5 km boxes on OK03, 120 m on AO15m and MB06m; {bx['n_not_flooded']} boxes not flooded; "
+                f"{bx['n_no_land']} boxes without land left out); share of boxes whose ranges overlap "
+                f"{pa(bx['overlap'])}", pa(bx["error"]), "<= 20%",
+                "PASS" if bx["error"] <= RUNUP_THRESHOLD else "FAIL", f"{pa(CLIFFS['runup'])} (box scoring)"))
+    out.append(("BP9", f"field runup, all sets: per-point mean |e_k| ({a['used']} points incl. {a['not_flooded']} not "
+                f"flooded (e_k = -100%); {a['dropped']} dropped: {a['far']} > 300 m from the shoreline, "
                 f"{a['outside']} outside OK03; {a['no_coords']} rows without coordinates or height not counted)",
-                pa(a["mean_abs"]), "<= 20%", "PASS" if a["mean_abs"] <= RUNUP_THRESHOLD else "FAIL", cliffs))
+                pa(a["mean_abs"]), "reported (the 20% level is for the box score)", "—", "—"))
     out.append(("BP9", f"field runup, all sets: NRMSD over the same {a['used']} points (METRICS.md 2, Cliffs' "
                 "N.St.D.: RMS of the e_k numerators / range of the observations), in brackets NRMSD_max; baseline: "
                 f"the NRMSD of a constant {a['mean_obs']:.1f} m (the observations' mean) at every point",
                 f"{pa(a['nrmsd'])} ({pa(a['nrmsd_max'])}); baseline {pa(a['nrmsd_constant'])}",
-                "reported (no better than the baseline: not a test)", "—", cliffs))
+                "reported (no better than the baseline: not a test)", "—", "—"))
     for ds in ("Tohoku", "UJNR", "Tsuji"):
         d = s[ds]
         out.append(("BP9", f"field runup, {ds}: mean |e_k|, mean e_k, share |e_k| <= 20%, NRMSD ({d['used']}/{d['n']} "
@@ -746,6 +775,10 @@ def cross_check_rows(a, b):
     (quantity, a, b)."""
     pa = lambda v: f"{100 * v:.1f}%"           # noqa: E731
     out = []
+    for key, what in (("main", "1x"), ("no_offsets", "1x, survey coordinates as surveyed")):
+        x, y = a["boxes"][key], b["boxes"][key]
+        out.append((f"field runup box score E_box / overlap share ({what}; {x['n_boxes']} / {y['n_boxes']} boxes)",
+                    f"{pa(x['error'])} / {pa(x['overlap'])}", f"{pa(y['error'])} / {pa(y['overlap'])}"))
     for ds in ("all", "Tohoku", "UJNR", "Tsuji"):
         x, y = a["stats"][ds], b["stats"][ds]
         out.append((f"field runup mean \|e_k\|, {ds} ({x['used']} / {y['used']} points)", pa(x["mean_abs"]),
