@@ -247,3 +247,110 @@ def bp09_aonae_arrival(figdir, tag, t_min, west, east, arr_w, arr_e, lon, lat, d
     ax.set_aspect(1.0 / np.cos(np.radians(lat.mean())))
     ax.set_title("arrival time (rise of 0.5 m above the initial level)", fontsize=9)
     return _save(fig, figdir, f"{tag}_aonae_arrival.png")
+
+
+# ------------------------------------------------------------------ BP1, BP4, dam break (analytic.py)
+
+def _profile_panels(figdir, name, prof, unit, ref_label, title, xlim):
+    """One panel per profile: model and reference eta/d against x/d (x positive seaward)."""
+    ncol = 4 if len(prof) > 4 else len(prof)
+    nrow = -(-len(prof) // ncol)
+    fig, axs = plt.subplots(nrow, ncol, figsize=(3.2 * ncol, 2.6 * nrow), squeeze=False)
+    for ax, (t, e) in zip(axs.ravel(), prof.items()):
+        ax.plot(e["x"], e["ref"], "k.", ms=3, label=ref_label)
+        ax.plot(e["x"], e["model"], "r-", lw=1, label="scarp")
+        vals = np.concatenate([e["ref"], e["model"]])
+        lo, hi = np.nanmin(vals), np.nanmax(vals)
+        xb = np.linspace(*xlim, 200)
+        ax.plot(xb, np.maximum(-xb / 19.85, -1.0), color="0.5", lw=0.8)      # the beach, z = -x / cot(beta)
+        ax.set_ylim(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo))
+        ax.set_xlim(*xlim)
+        ax.set_title(f"t/{unit} = {t}: NRMSD {100 * e['nrmsd']:.1f}%, MAX {100 * e['max']:+.1f}%", fontsize=8)
+        ax.grid(alpha=0.3)
+    for ax in axs.ravel()[len(prof):]:
+        ax.set_visible(False)
+    for ax in axs[-1]:
+        ax.set_xlabel("x/d (seaward of the initial shoreline)")
+    for ax in axs[:, 0]:
+        ax.set_ylabel("eta/d")
+    axs[0, 0].legend(fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    return _save(fig, figdir, name)
+
+
+def bp01_profiles(figdir, prof):
+    return _profile_panels(figdir, "bp01_profiles.png", prof, "tau", "analytic (canonical_profiles.txt)",
+                           "BP1: solitary wave H/d = 0.019 on a 1:19.85 beach, profiles", (-3, 25))
+
+
+def bp01_gauges(figdir, gauges):
+    fig, axs = plt.subplots(1, 2, figsize=(11, 3.2))
+    for ax, (x, e) in zip(axs, gauges.items()):
+        ax.plot(e["x"], e["ref"], "k-", lw=1.5, label="analytic (canonical_ts.txt)")
+        ax.plot(e["x"], e["model"], "r--", lw=1, label="scarp (gaps: model dry)")
+        ax.set_xlabel("t/tau")
+        ax.set_ylabel("eta/d")
+        ax.set_title(f"x/d = {x}: NRMSD {100 * e['nrmsd']:.1f}%, MAX {100 * e['max']:+.1f}%", fontsize=9)
+        ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=7)
+    fig.suptitle("BP1: water level at the two gauges", fontsize=10)
+    return _save(fig, figdir, "bp01_gauges.png")
+
+
+def bp04_profiles(figdir, case, prof):
+    hd = {"0185": "0.0185", "30": "0.3"}[case]
+    return _profile_panels(figdir, f"bp04_{case}_profiles.png", prof, "T", "lab (profs/)",
+                           f"BP4: solitary wave H/d = {hd} on the 1:19.85 lab beach, profiles", (-3, 25 if case == "0185" else 15))
+
+
+def dambreak(figdir, res):
+    fig, axs = plt.subplots(1, 2, figsize=(11, 3.4))
+    for ax, (k, title) in zip(axs, (("ritter", "dry bed (Ritter)"), ("stoker", "wet bed h_r = 0.5 m (Stoker)"))):
+        p = res[k]["profile"]
+        ax.plot(p["x_m"], p["exact_h_m"], "k-", lw=1.5, label="exact")
+        ax.plot(p["x_m"], p["model_h_m"], "r--", lw=1, label="scarp (dx = 1 m)")
+        if k == "stoker":
+            f = res[k]["figs"]
+            ax.axhline(f["h_star"], color="b", lw=0.8, ls=":", label="invariant-continuous state h*")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("depth (m)")
+        ax.set_title(f"dam break h0 = 2.5 m, t = 36 s: {title}", fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return _save(fig, figdir, "dambreak.png")
+
+
+# ------------------------------------------------------------------ BP9 boxes (bp09_boxes.py)
+
+def bp09_boxes(figdir, name, grids, boxes, pts):
+    """The boxes on the Okushiri grid (OK03) and on the Aonae (AO15m) and Monai (MB06m) grids, coloured by
+    their error; survey points as dots."""
+    import matplotlib.patches as mpatches
+    mb, ao, ok = grids
+    fig, axs = plt.subplots(1, 3, figsize=(15, 7.5), gridspec_kw=dict(width_ratios=[1.2, 1, 1]))
+    cmap, norm = plt.get_cmap("RdYlGn_r"), matplotlib.colors.Normalize(0, 1)
+    for ax, g, title in ((axs[0], ok, "Okushiri (OK03), 1.5 km boxes"), (axs[1], ao, "Aonae (AO15m), 120 m boxes"),
+                         (axs[2], mb, "Monai (MB06m), 120 m boxes")):
+        flooded = np.where(g.flooded, 1.0, np.nan)
+        ax.contourf(g.lon, g.lat, (g.dep < 0).astype(float), levels=[0.5, 1.5], colors=["0.85"])
+        ax.pcolormesh(g.lon, g.lat, flooded, cmap="Blues", vmin=0, vmax=1.5, shading="auto")
+        ax.contour(g.lon, g.lat, g.dep, levels=[0.0], colors="k", linewidths=0.4)
+        for b in boxes:
+            if not g.contains(b["lon"], b["lat"]) or b["error"] is None:
+                continue
+            ax.add_patch(mpatches.Rectangle((b["lon"] - b["half_lon"], b["lat"] - b["half_lat"]), 2 * b["half_lon"],
+                                            2 * b["half_lat"], fill=False, lw=1.2 if b["grid"] == "OK03" else 0.8,
+                                            ec=cmap(norm(min(b["error"], 1.0))), zorder=4))
+        sel = [q for q in pts if g.contains(q[0], q[1])]
+        ax.plot([q[0] for q in sel], [q[1] for q in sel], "k.", ms=2, zorder=5)
+        ax.set_aspect(1.0 / np.cos(np.radians(g.lat.mean())))
+        ax.set_xlim(g.lon[0], g.lon[-1])
+        ax.set_ylim(g.lat[0], g.lat[-1])
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("lon (deg E)")
+    axs[0].set_ylabel("lat (deg N)")
+    sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(sm, ax=axs.tolist(), shrink=0.6, label="box error |mean model - mean obs| / mean obs (1 = 100% or more)")
+    fig.suptitle("BP9: runup boxes around the reference points (survey points registered with the SWALS offsets, "
+                 "blue: flooded land)", fontsize=10)
+    return _save(fig, figdir, name)
