@@ -154,7 +154,8 @@ def combine(boxes):
     out = dict(n_boxes=len(used), n_no_land=len(boxes) - len(used), n_points=sum(b["n_members"] for b in used),
                error=float(np.mean([b["error"] for b in used])) if used else float("nan"),
                overlap=float(np.mean([b["overlap"] for b in used])) if used else float("nan"),
-               n_not_flooded=sum(b["model_how"] == "not flooded" for b in used))
+               n_not_flooded=sum(b["model_how"] == "not flooded" for b in used),
+               n_limit_outside=sum(b["model_how"] == "flooded, limit outside" for b in used))
     for title in BOX_SIDE:
         sel = [b["error"] for b in used if b["grid"] == title]
         out[f"error_{title}"] = float(np.mean(sel)) if sel else float("nan")

@@ -274,7 +274,7 @@ def _profile_panels(figdir, name, prof, unit, ref_label, title, xlim):
     for ax in axs[:, 0]:
         ax.set_ylabel("eta/d")
     axs[0, 0].legend(fontsize=7)
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(title, fontsize=10, y=1.02)
     return _save(fig, figdir, name)
 
 
@@ -331,9 +331,9 @@ def bp09_boxes(figdir, name, grids, boxes, pts):
     cmap, norm = plt.get_cmap("RdYlGn_r"), matplotlib.colors.Normalize(0, 1)
     for ax, g, title in ((axs[0], ok, "Okushiri (OK03), 1.5 km boxes"), (axs[1], ao, "Aonae (AO15m), 120 m boxes"),
                          (axs[2], mb, "Monai (MB06m), 120 m boxes")):
-        flooded = np.where(g.flooded, 1.0, np.nan)
-        ax.contourf(g.lon, g.lat, (g.dep < 0).astype(float), levels=[0.5, 1.5], colors=["0.85"])
-        ax.pcolormesh(g.lon, g.lat, flooded, cmap="Blues", vmin=0, vmax=1.5, shading="auto")
+        # land grey, flooded land blue, sea white
+        shade = np.where(g.flooded, 0.75, np.where(g.dep < 0, 0.15, np.nan))
+        ax.pcolormesh(g.lon, g.lat, shade, cmap="Blues", vmin=0, vmax=1, shading="auto")
         ax.contour(g.lon, g.lat, g.dep, levels=[0.0], colors="k", linewidths=0.4)
         for b in boxes:
             if not g.contains(b["lon"], b["lat"]) or b["error"] is None:
@@ -348,9 +348,12 @@ def bp09_boxes(figdir, name, grids, boxes, pts):
         ax.set_ylim(g.lat[0], g.lat[-1])
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("lon (deg E)")
+        ax.ticklabel_format(useOffset=False)
+        ax.tick_params(labelsize=7)
+        ax.locator_params(axis="x", nbins=4)
     axs[0].set_ylabel("lat (deg N)")
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=axs.tolist(), shrink=0.6, label="box error |mean model - mean obs| / mean obs (1 = 100% or more)")
     fig.suptitle("BP9: runup boxes around the reference points (survey points registered with the SWALS offsets, "
-                 "blue: flooded land)", fontsize=10)
+                 "land light, flooded land dark blue)", fontsize=10)
     return _save(fig, figdir, name)

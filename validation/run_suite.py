@@ -237,6 +237,14 @@ def _figs(res):
     return "\n".join(f"![{f}]({f})" for f in res["figures"]) + "\n"
 
 
+def _table_and_figures(L, rows, res, summary):
+    """Appends one benchmark's error table and figures to the report lines L; its PASS/FAIL rows go to the
+    summary."""
+    L.append(table(rows) + "\n")
+    summary += [r for r in rows if r[4] in ("PASS", "FAIL")]
+    L.append(_figs(res))
+
+
 def beach1d_section(res, summary):
     f1 = res["bp01"]["figs"]
     st = res["dambreak"]["stoker"]["figs"]
@@ -258,10 +266,7 @@ def beach1d_section(res, summary):
         "friction, compared at t = 36 s with Ritter's (dry bed) and Stoker's (wet bed, h_r = 0.5 m) solutions. "
         "PASS/FAIL levels: METRICS.md 6 (BP1 5% each, BP4 H/d = 0.0185 10% each, the breaking case and the dam "
         "break reported).\n")
-    rows = beach1d.rows(res)
-    L.append(table(rows) + "\n")
-    summary += [r for r in rows if r[4] in ("PASS", "FAIL")]
-    L.append(_figs(res))
+    _table_and_figures(L, beach1d.rows(res), res, summary)
     L.append(
         "Notes. BP4 H/d = 0.0185 at t/T = 70 (the backwash) is the one profile above 10% (the test holds it to "
         "15% and explains why: the measured profile is noisy, and the model's reflected crest lags the measured "
@@ -347,10 +352,7 @@ def bp07_section(res, summary):
     r = res["runup"]
     L.append(f"Highest flooded ground in the valley: {100 * r['model']:.2f} cm at ({r['at'][0]:.3f}, {r['at'][1]:.3f}) m; "
              f"highest MaxE on flooded land there {100 * r['model_maxe']:.2f} cm ({100 * r['err_maxe']:+.1f}%).\n")
-    rows = bp07.rows(res)
-    L.append(table(rows) + "\n")
-    summary += [x for x in rows if x[4] in ("PASS", "FAIL")]
-    L.append(_figs(res))
+    _table_and_figures(L, bp07.rows(res), res, summary)
     L.append(
         "Notes. Gauges 5, 7 and 9 stand in 1.2, 0.3 and 0.6 cm of still water in the bathymetry file; in the "
         "model they fall dry during the drawdown before the main wave (about 10-15 s), and those samples are "
@@ -559,7 +561,12 @@ def bp09_box_text(res, cross):
              f"{m['n_not_flooded']} boxes with land but nothing flooded; {m['n_no_land']} without land left out), "
              f"{pa(m['overlap'])} of the boxes overlap; by grid: OK03 {pa(m['error_OK03'])} ({m['n_OK03']} boxes), "
              f"AO15m {pa(m['error_AO15'])} ({m['n_AO15']}), MB06m {pa(m['error_MB06'])} ({m['n_MB06']}). "
-             f"Cliffs reported 15%. The boxes: `bp09_runup_boxes.csv` and the map below.\n")
+             f"Cliffs reported 15%. The boxes: `bp09_runup_boxes.csv` and the map below. In "
+             f"{m['n_limit_outside']} boxes (mostly the 120 m boxes of AO15m, 6 x 6 nodes) all the land is flooded: "
+             "the model's limit of inundation lies outside the box, and where the survey height exceeds the box's "
+             "highest flooded ground it is either a water mark on flooded ground (flow depth included) or a point "
+             "registered seaward of its true place; the water-level variant below compares the model's water "
+             "level instead.\n")
     L.append("| variant | one command: E_box, overlap share (boxes) | two-stage Cliffs workflow: E_box, overlap share (boxes) |"
              "\n|---|---|---|")
     variants = [(f"box sides {s:g}x ({1500 * s:g} m / {120 * s:g} m)" + (" (the score above)" if s == 1.0 else ""),
@@ -576,7 +583,12 @@ def bp09_box_text(res, cross):
         b = get(cross) if cross else None
         cell = lambda v: f"{pa(v['error'])}, {pa(v['overlap'])} ({v['n_boxes']})"   # noqa: E731
         L.append(f"| {name} | {cell(a)} | {cell(b) if b else '—'} |")
-    L.append("")
+    no, sc = bx["no_offsets"], bx["scales"]
+    changes = abs(no["error"] - m["error"]) >= 0.005
+    L.append(f"\nThe SWALS registration offsets {'change' if changes else 'do not change'} the score: E_box = "
+             f"{pa(m['error'])} with them, {pa(no['error'])} without ({no['n_boxes']} boxes, {no['n_not_flooded']} "
+             f"not flooded; the registration check above shows where the points fall without them). Box sides 0.5x / 1x / 2x give "
+             f"{' / '.join(pa(sc[k]['error']) for k in sorted(sc))}: larger boxes average over more coast.\n")
     L.append("| box | grid, side | centre (lon, lat) | survey points (sets) | observed min / max / mean (m) | "
              "model min / max / mean (m; limit nodes) | e_b | overlap |\n|---|---|---|---|---|---|---|---|")
     for k, b in enumerate(bx["boxes"]):
