@@ -211,7 +211,22 @@ std::optional<FieldSource> read_field(TableReader& initial, const std::string& k
   return f;
 }
 
-GaugeSpec read_gauge(TableReader& t, int number) {
+// [[gauge]] observations: an observed series for the gauge plots (python/scarp/observations.py reads it); checked
+// here with the rest of the case, unused by the run.
+std::string read_observations(TableReader& gauge, const std::string& dir) {
+  auto t = gauge.table("observations");
+  if (!t) return "";
+  const std::string file = resolve(dir, t->required_text("file"));
+  if (!input_file_exists(file)) t->fail("file", fmt::format("= \"{}\": cannot find the file", file));
+  at_least_one(*t, "time_column", 1);
+  at_least_one(*t, "value_column", 2);
+  t->number("time_scale_s");
+  t->number("value_scale_m");
+  t->finish();
+  return file;
+}
+
+GaugeSpec read_gauge(TableReader& t, int number, const std::string& dir) {
   GaugeSpec g;
   g.key = t.prefix();
   g.name = t.text("name").value_or(fmt::format("gauge{}", number));
@@ -220,6 +235,7 @@ GaugeSpec read_gauge(TableReader& t, int number) {
   g.i = t.integer("i");
   g.j = t.integer("j");
   g.grid = t.text("grid").value_or("");
+  g.observations = read_observations(t, dir);
   if ((g.x || g.y) && (g.i || g.j))
     t.fail(g.x ? "x" : "y", "and node indices i, j are both given: place a gauge by coordinates or by indices");
   if (!g.x && !g.i) t.fail("x", "is missing: a gauge needs coordinates x (and y) or node indices i (and j)");
@@ -338,7 +354,7 @@ void read_gauges(TableReader& top, Case& c) {
   std::vector<TableReader> gauge_tables = top.tables("gauge");
   std::set<std::string> names;
   for (size_t k = 0; k < gauge_tables.size(); ++k) {
-    c.gauges.push_back(read_gauge(gauge_tables[k], static_cast<int>(k + 1)));
+    c.gauges.push_back(read_gauge(gauge_tables[k], static_cast<int>(k + 1), c.dir));
     if (!names.insert(c.gauges.back().name).second)
       gauge_tables[k].fail("name", fmt::format("= \"{}\" is the name of an earlier gauge too", c.gauges.back().name));
     GaugeSpec& g = c.gauges.back();
@@ -352,12 +368,52 @@ void read_gauges(TableReader& top, Case& c) {
 
 }  // namespace
 
-Case read_case(const std::string& path) {
+namespace {
+
+// Two keys that give the same quantity: an override of one takes the other out of the case.
+const std::array<std::pair<const char*, const char*>, 2> kAlternativeKeys = {
+    {{"steps", "duration_s"}, {"every_steps", "every_s"}}};
+// The keys of [run], which an override may give at the top level.
+const std::array<const char*, 3> kRunKeys = {"steps", "duration_s", "event_start"};
+
+void merge_table(toml::table& into, const toml::table& from) {
+  for (auto&& [k, node] : from) {
+    const std::string key(k.str());
+    for (const auto& [a, b] : kAlternativeKeys) {
+      if (key == a) into.erase(b);
+      if (key == b) into.erase(a);
+    }
+    toml::table* sub = into.get_as<toml::table>(key);
+    if (sub && node.is_table())
+      merge_table(*sub, *node.as_table());
+    else
+      node.visit([&](const auto& value) { into.insert_or_assign(key, value); });  // a copy
+  }
+}
+
+}  // namespace
+
+void merge_overrides(toml::table& doc, const toml::table& overrides) {
+  toml::table top, run;
+  for (auto&& [k, node] : overrides) {
+    const bool run_key = std::find(kRunKeys.begin(), kRunKeys.end(), k.str()) != kRunKeys.end();
+    node.visit([&](const auto& value) { (run_key ? run : top).insert_or_assign(k, value); });
+  }
+  if (!run.empty()) {
+    toml::table* existing = top.get_as<toml::table>("run");
+    if (existing) merge_table(*existing, run);
+    else top.insert_or_assign("run", std::move(run));
+  }
+  merge_table(doc, top);
+}
+
+Case read_case(const std::string& path, const toml::table* given, const toml::table* overrides) {
   Case c;
   c.path = path;
   c.dir = fs::path(path).parent_path().string();
   c.keys = KeyIndex(path);
-  const toml::table doc = parse_toml_file(path);
+  toml::table doc = given ? *given : parse_toml_file(path);
+  if (overrides) merge_overrides(doc, *overrides);
   TableReader top(doc, "", c.keys, 1);
   c.title = top.text("title").value_or("");
 

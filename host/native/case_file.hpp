@@ -70,6 +70,8 @@ struct GaugeSpec {
   std::optional<long> i, j;    // 1-based node indices; j may be left out on a grid of one row
   std::string grid;            // the name of the grid it records; "" = the root grid
   int grid_index = 0;          // that grid's index in Case::grids (resolved by read_case)
+  std::string observations;    // observations.file, resolved ("" = none): an observed series the gauge plots
+                               // overlay (scarp plot, python/scarp/observations.py); the run does not read it
 };
 
 // The cadences are in steps of the root grid: N root steps are an interval of N x the root's time step seconds,
@@ -125,8 +127,16 @@ std::string resolve(const std::string& dir, const std::string& path);
 // [source] (case_source.cpp): its options, [[source.fault]] tables and subfaults file, into c.faults.
 void read_source(TableReader& top, Case& c);
 
-// Reads and validates a case file. Throws Error naming the file, the line and the key.
-Case read_case(const std::string& path);
+// Reads and validates a case: the file `path`, or `doc` when given (a case made in memory, e.g. a Python dict:
+// `path` then only names it in messages, and its relative paths are relative to path's directory), with the keys of
+// `overrides` put over the case's (merge_overrides). Throws Error naming the file, the line and the key; a key
+// that came from the overrides has no line.
+Case read_case(const std::string& path, const toml::table* doc = nullptr, const toml::table* overrides = nullptr);
+
+// Puts the keys of `overrides` over those of `doc`: a table merges into the table of the same name, any other
+// value replaces the case's. A key that has an alternative (steps / duration_s, every_steps / every_s) removes
+// it, and the keys of [run] may be given at the top level (steps = 200 is run.steps = 200).
+void merge_overrides(toml::table& doc, const toml::table& overrides);
 
 // Side names in the order of Case::boundary_files.
 extern const std::array<const char*, 4> kBoundarySides;

@@ -136,7 +136,7 @@ void check_nesting(const Case& c, const GridInputs& child, const GridInputs& par
 
 RunInputs read_inputs(const RunOptions& opt) {
   RunInputs in;
-  in.c = read_case(opt.case_path);
+  in.c = read_case(opt.case_path, opt.case_table, opt.overrides);
   const Case& c = in.c;
   in.grids.resize(c.grids.size());
   for (size_t n = 0; n < c.grids.size(); ++n) {
@@ -531,6 +531,7 @@ double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, Nati
       if (tree.started(g))
         nodes += static_cast<double>(tree.grid(g).size()) * in.grids[static_cast<size_t>(g)].spec->steps_per_root_step;
     progress.update(istep, tree.time(0), nodes);
+    if (opt.on_root_step) opt.on_root_step(istep, c.steps, tree.time(0));
   };
   const auto loop_start = std::chrono::steady_clock::now();
   tree.run(loop);

@@ -2,8 +2,11 @@
 // (docs/scheme.md §15), CF-1.8 NetCDF-4 outputs, a progress line, a mass balance and a summary.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
+
+#include <toml++/toml.h>
 
 #include "../../backends/backend.hpp"
 
@@ -18,6 +21,12 @@ struct RunOptions {
   std::string dump_steps;          // --dump-steps FIRST:LAST: only these time steps are dumped ("" = all)
   bool quiet = false;              // no progress line
   bool profile = false;            // per-phase timer table (front, update, shore, edge, max, nesting, I/O)
+  // In-process callers (the Python package, python/): the case as a table instead of case_path's file (case_path
+  // then only names it in messages), keys put over the case's (read_case), and a call after each root step
+  // (step 1..steps, the case's steps, the root's model time t in s).
+  const toml::table* case_table = nullptr;
+  const toml::table* overrides = nullptr;
+  std::function<void(long step, long steps, double t)> on_root_step;
 };
 
 // What one grid of the run did.

@@ -29,13 +29,17 @@ const char* type_name(toml::node_type t) {
   }
 }
 
+// The line of a node in its file; 0 for a node that was not read from a file (a case's overrides, read_case).
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+// "FILE:LINE", or "FILE" for line 0.
+std::string at_line(const std::string& file, int line) { return line > 0 ? fmt::format("{}:{}", file, line) : file; }
 
 }  // namespace
 
 std::string KeyIndex::location(const std::string& key) const {
   auto it = line_.find(key);
-  return it == line_.end() ? file_ : fmt::format("{}:{}", file_, it->second);
+  return it == line_.end() ? file_ : at_line(file_, it->second);
 }
 
 std::string KeyIndex::where(const std::string& key) const { return location(key) + ": '" + key + "'"; }
@@ -152,7 +156,7 @@ void TableReader::finish() const {
     if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
     std::string list;
     for (const auto& known : known_) list += (list.empty() ? "" : ", ") + known;
-    const std::string where = fmt::format("{}:{}", index_->file(), line_of(node));
+    const std::string where = at_line(index_->file(), line_of(node));
     const std::string table = prefix_.empty() ? "the top level" : "[" + prefix_ + "]";
     throw Error(fmt::format("{}: unknown key '{}' (the keys of {} are: {})", where, name(key), table, list));
   }

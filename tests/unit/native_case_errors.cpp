@@ -253,6 +253,19 @@ TEST_F(NativeErrors, BoundarySideMissing) {
   expect_clean_error(run(), {"case.toml: 'boundary.east' is missing"});
 }
 
+// [[gauge]] observations (for scarp plot): the file must be there, the columns 1-based, the keys known.
+TEST_F(NativeErrors, GaugeObservations) {
+  edit_case("x = 0.25", "x = 0.25\nobservations = { file = \"nosuch.csv\" }");
+  expect_clean_error(run(), {"case.toml:", "'gauge[1].observations.file' = \"nosuch.csv\": cannot find the file"});
+  write_text(dir_ / "obs.csv", "0,0\n1,0.01\n");
+  edit_case("x = 0.25", "x = 0.25\nobservations = { file = \"obs.csv\", time_column = 0 }");
+  expect_clean_error(run(), {"'gauge[1].observations.time_column' must be >= 1, found 0"});
+  edit_case("x = 0.25", "x = 0.25\nobservations = { file = \"obs.csv\", scale = 60 }");
+  expect_clean_error(run(), {"unknown key 'gauge[1].observations.scale'", "time_scale_s, value_scale_m"});
+  edit_case("x = 0.25", "x = 0.25\nobservations = { file = \"obs.csv\", time_scale_s = 60 }");
+  EXPECT_EQ(run().exit_code, 0);
+}
+
 TEST_F(NativeErrors, OutputDirectoryIsAFile) {
   write_text(dir_ / "out", "a file\n");
   expect_clean_error(run(), {"out: the output directory is a file"});
