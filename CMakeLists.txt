@@ -140,6 +140,30 @@ add_executable(scarp host/main.cpp)
 target_link_libraries(scarp PRIVATE scarp_lib CLI11::CLI11)
 target_compile_definitions(scarp PRIVATE SCARP_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
+# The Python package (python/, docs/python.md): the engine as the module scarp._engine, for Debian's python3,
+# placed with the package's sources in build/python/scarp (PYTHONPATH=build/python imports it). The libraries are
+# then compiled as position-independent code, to link into the module; -fno-semantic-interposition keeps the calls
+# between their functions as direct (and inlinable) as in the program.
+option(SCARP_WITH_PYTHON "Build the Python package scarp (pybind11)" ON)
+if(SCARP_WITH_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(scarp_python_dir ${CMAKE_BINARY_DIR}/python)
+    set_target_properties(scarp_backends scarp_host_core scarp_cliffs scarp_native scarp_tools PROPERTIES
+                          POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(scarp_flags INTERFACE -fno-semantic-interposition)
+    add_subdirectory(python)
+    target_compile_definitions(scarp PRIVATE SCARP_PYTHON_DIR="${scarp_python_dir}")
+  else()
+    message(WARNING "scarp: pybind11 not found (scripts/setup installs pybind11-dev): the Python package and its "
+                    "tests (label python) are left out")
+  endif()
+endif()
+
 if(SCARP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
