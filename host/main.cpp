@@ -4,8 +4,13 @@
 //   scarp run [...] CASE.toml, scarp convert-cliffs [...]                          (host/native/commands.cpp)
 //   scarp smooth-depth [...], scarp boundary-from-sea [...]                        (host/tools/commands.cpp)
 //   scarp demo [--data DIR] [--out DIR], scarp dump-diff DIR_A DIR_B, scarp info   (here)
+//   scarp plot OUTDIR [...]                                                       (here: python/scarp/plot.py)
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -44,6 +49,27 @@ void add_dump_options(CLI::App* sub, CommonOptions& common) {
 }
 
 namespace {
+
+// `scarp plot OUTDIR [...]`: the pictures of the Python package (python/scarp/plot.py, docs/python.md), drawn by
+// Debian's python3 with the package this build made (build/python) first on its path; the arguments go to it.
+int run_plot(const std::vector<std::string>& args) {
+  std::string path;
+#ifdef SCARP_PYTHON_DIR
+  path = SCARP_PYTHON_DIR;
+#endif
+  if (const char* old = std::getenv("PYTHONPATH"); old && *old) path += (path.empty() ? "" : ":") + std::string(old);
+  if (!path.empty()) setenv("PYTHONPATH", path.c_str(), 1);
+  const char* python = access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
+  std::vector<std::string> words = {python, "-m", "scarp", "plot"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  execvp(python, argv.data());
+  throw Error(fmt::format("plot: cannot run {} (the pictures need Python 3 and the scarp package, docs/python.md): {}",
+                          python, std::strerror(errno)));
+}
 
 int print_info() {
   fmt::print("scarp {} — a portable implementation of the Cliffs tsunami model\n", SCARP_VERSION);
@@ -119,6 +145,12 @@ int main(int argc, char** argv) {
     fmt::print("{}\n", d.empty() ? "identical: every field after every pass is bitwise equal" : d);
     return d.empty() ? 0 : 2;
   });
+
+  auto* plot = app.add_subcommand("plot", "Draw the maps, gauge plots and animation of a run's outputs (the Python "
+                                          "package: scarp plot OUTDIR [--out DIR] [--frames A:B] [--fps N]; --help)");
+  plot->prefix_command();  // every argument, --help included, goes to the Python command
+  plot->set_help_flag();
+  reg.add(plot, [plot] { return run_plot(plot->remaining()); });
 
   register_native_commands(app, reg, common);
   register_tool_commands(app, reg, common);
