@@ -65,6 +65,18 @@ add_test(NAME python_native_outputs
                  ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(python_native_outputs PROPERTIES LABELS regression ENVIRONMENT SCARP_REAL=${SCARP_REAL})
 
+# The Python package (python/, docs/python.md; built when pybind11 is found): scarp.run against `scarp run` bit for
+# bit, overrides and their errors, Ctrl-C, open_outputs; and scarp plot's pictures (tests/python/test_python_package.py).
+if(TARGET scarp_python_engine)
+  foreach(part Run Pictures)
+    string(TOLOWER ${part} name)
+    add_test(NAME python_package_${name}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_package.py $<TARGET_FILE:scarp>
+                     ${scarp_python_dir} ${PROJECT_SOURCE_DIR} ${part})
+    set_tests_properties(python_package_${name} PROPERTIES LABELS python TIMEOUT 600)
+  endforeach()
+endif()
+
 # Okada's surface displacement (host/core/okada.cpp) against Okada 1985 at 50 digits (mpmath) and Okada's DC3D (PyPI
 # okada-wrapper, in a venv the test makes in the build tree on its first run; left out, and said so, if it cannot be).
 add_executable(okada_points tools/okada_points.cpp)
