@@ -51,7 +51,7 @@ def make_basin(directory):
     X, Y = np.meshgrid(x, y)
     depth = 40.0 - 40.0 * np.clip((X - 4000.0) / 3000.0, 0, None)  # flat, then a beach: land from x = 7000 m
     depth -= 45.0 * np.exp(-((X - 3000.0) ** 2 + (Y - 4200.0) ** 2) / (2 * 500.0 ** 2))  # an island
-    hump = 3.0 * np.exp(-((X - 2000.0) ** 2 + (Y - 2500.0) ** 2) / (2 * 500.0 ** 2))
+    hump = 2.0 * np.exp(-((X - 2000.0) ** 2 + (Y - 2500.0) ** 2) / (2 * 500.0 ** 2))
     for name, var, values, attrs in (("basin.nc", "depth", depth, {"standard_name": "sea_floor_depth_below_geoid"}),
                                      ("hump.nc", "eta", hump, {"standard_name": "sea_surface_height_above_geoid"})):
         with netCDF4.Dataset(os.path.join(directory, name), "w") as nc:
@@ -157,9 +157,11 @@ class Run(unittest.TestCase):
         self.assertEqual(g["volume_start"], float(r.frames["basin"].water_volume[0]))
         self.assertEqual(g["volume_end"], float(r.frames["basin"].water_volume[-1]))
         # the runup is the highest maximum elevation on flooded land
+        # the runup is the highest maximum elevation on flooded land, else the highest water level
         flooded = r.maxima["basin"].max_inundation_depth.notnull() & (r.maxima["basin"].depth <= 0)
-        self.assertTrue(g["land_flooded"] == bool(flooded.any()))
-        self.assertAlmostEqual(s["max_runup_m"], float(r.maxima["basin"].max_elevation.where(flooded).max()), 6)
+        self.assertEqual(g["land_flooded"], bool(flooded.any()))
+        highest = r.maxima["basin"].max_elevation.where(flooded if g["land_flooded"] else True).max()
+        self.assertAlmostEqual(s["max_runup_m"], float(highest), 6)
         self.assertIn("manning_n_squared 0", r.log)
         self.assertIn("grid 'basin'", repr(r))
 
@@ -210,12 +212,12 @@ class Run(unittest.TestCase):
         # Ctrl-C (SIGINT) in the process that runs scarp.run: the run stops after its step and returns.
         out = self.dir("interrupted")
         code = (f"import sys, warnings; sys.path.insert(0, {PYTHON_DIR!r}); import scarp\n"
-                f"r = scarp.run({self.basin!r}, out={out!r}, progress=False, steps=10**9,"
+                f"r = scarp.run({self.bp01!r}, out={out!r}, progress=False, steps=10**9,"
                 " output={'frames': {'every_steps': 100}, 'maxima': {'every_steps': 1000}})\n"
                 "print('interrupted', r.summary['interrupted'], r.summary['steps'], flush=True)\n")
         p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         deadline = time.time() + 60
-        while not os.path.exists(os.path.join(out, "basin_frames.nc.part")) and time.time() < deadline:
+        while not os.path.exists(os.path.join(out, "beach_frames.nc.part")) and time.time() < deadline:
             time.sleep(0.1)
         time.sleep(1.0)
         p.send_signal(signal.SIGINT)
@@ -227,8 +229,8 @@ class Run(unittest.TestCase):
         r = scarp.open_outputs(out)
         self.assertTrue(r.summary["interrupted"])
         self.assertEqual(r.summary["steps"], steps)
-        self.assertEqual(r.frames["basin"].sizes["time"], steps // 100 + 1)
-        self.assertTrue(np.isfinite(r.maxima["basin"].max_elevation).any())
+        self.assertEqual(r.frames["beach"].sizes["time"], steps // 100 + 1)
+        self.assertTrue(np.isfinite(r.maxima["beach"].max_elevation).any())
         r.close()
 
     def test_progress_bar(self):
