@@ -3,7 +3,9 @@
 #include "boundary_input.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <initializer_list>
 
 #include "../../backends/error.hpp"
 #include "netcdf.hpp"
@@ -12,33 +14,117 @@ namespace scarp {
 
 namespace {
 
-BoundarySide read_side(const std::string& path, int expected_points) {
-  NcFile f(path, NcFile::Mode::read);
+// Where a boundary file's data are: the variables vals and time, and which dimension of vals is which.
+struct SideLayout {
+  int vals = -1, time = -1;                                // variable ids
+  int point_dim = -1, component_dim = -1, record_dim = -1;  // dimension ids
+};
+
+// Cliffs' reading: dimensions and variables by their place in the file.
+SideLayout layout_by_position(const NcFile& f) {
   if (f.ndims() < 3 || f.nvars() < 2)
-    throw Error(path + ": a boundary file needs dimensions (pnt, uvq, tim) and variables (vals, time)");
+    throw Error(f.path() + ": a boundary file needs dimensions (pnt, uvq, tim) and variables (vals, time)");
+  return {0, 1, 0, 1, 2};
+}
+
+bool named_like(const std::string& name, std::initializer_list<const char*> names) {
+  std::string low = name;
+  for (char& ch : low) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  for (const char* n : names)
+    if (low == n) return true;
+  return false;
+}
+
+// scarp run's reading: vals (or the only 3-D variable) and time (or the 1-D variable with standard_name time or
+// axis T); the record dimension is time's, the component dimension the other one named uvq/component (else the
+// one of 3 values), the point dimension the last.
+SideLayout layout_by_name(const NcFile& f) {
+  const std::string& path = f.path();
+  SideLayout L;
+  L.vals = f.find_var("vals");
+  for (int v = 0; v < f.nvars() && L.vals < 0; ++v)
+    if (f.var_dims(v).size() == 3) L.vals = v;
+  if (L.vals < 0)
+    throw Error(path + ": no variable 'vals' (nor any 3-D variable): a boundary file holds vals(time, component, "
+                       "point) and time(time)");
+  const std::vector<int> dims = f.var_dims(L.vals);
+  const std::string vals = f.var_name(L.vals);
+  if (dims.size() != 3 || dims[0] == dims[1] || dims[1] == dims[2] || dims[0] == dims[2])
+    throw Error(path + ": variable '" + vals + "' must have 3 different dimensions (time, component, point)");
+  L.time = f.find_var("time");
+  for (int v = 0; v < f.nvars() && L.time < 0; ++v)
+    if (f.var_dims(v).size() == 1 && (f.att_text(v, "standard_name") == "time" || f.att_text(v, "axis") == "T"))
+      L.time = v;
+  if (L.time < 0) throw Error(path + ": no variable 'time' (the record times, s, with standard_name time or axis T)");
+  const std::vector<int> td = f.var_dims(L.time);
+  if (td.size() != 1 || std::find(dims.begin(), dims.end(), td[0]) == dims.end())
+    throw Error(path + ": variable '" + f.var_name(L.time) + "' must be 1-D along a dimension of '" + vals + "'");
+  L.record_dim = td[0];
+  std::vector<int> rest;
+  for (int d : dims)
+    if (d != L.record_dim) rest.push_back(d);
+  auto component = [&](int d) {
+    return named_like(f.dim_name(d), {"uvq", "uvh", "comp", "component", "components", "uveta"});
+  };
+  auto point = [&](int d) { return named_like(f.dim_name(d), {"pnt", "point", "points", "node", "nodes"}); };
+  int c = -1;
+  if (component(rest[0]) != component(rest[1]))
+    c = component(rest[0]) ? 0 : 1;
+  else if (point(rest[0]) != point(rest[1]))
+    c = point(rest[0]) ? 1 : 0;
+  else if ((f.dim_len(rest[0]) == 3) != (f.dim_len(rest[1]) == 3))
+    c = f.dim_len(rest[0]) == 3 ? 0 : 1;
+  if (c < 0)
+    throw Error(path + ": cannot tell which dimension of '" + vals + "' ('" + f.dim_name(rest[0]) + "' or '" +
+                f.dim_name(rest[1]) + "') holds the components (u, v, eta) and which the points: name them 'uvq' and "
+                "'pnt'");
+  L.component_dim = rest[static_cast<size_t>(c)];
+  L.point_dim = rest[static_cast<size_t>(1 - c)];
+  return L;
+}
+
+// vals as [record][component][point] from the file's own order of its dimensions.
+std::vector<double> read_vals(const NcFile& f, const SideLayout& L) {
+  const std::vector<double> raw = f.read_double(L.vals);
+  const std::vector<int> dims = f.var_dims(L.vals);
+  size_t stride[3] = {f.dim_len(dims[1]) * f.dim_len(dims[2]), f.dim_len(dims[2]), 1};  // of each place in the file
+  auto stride_of = [&](int dim) { return stride[std::find(dims.begin(), dims.end(), dim) - dims.begin()]; };
+  const size_t sr = stride_of(L.record_dim), sc = stride_of(L.component_dim), sp = stride_of(L.point_dim);
+  const size_t nr = f.dim_len(L.record_dim), np = f.dim_len(L.point_dim);
+  std::vector<double> out(raw.size());
+  for (size_t r = 0; r < nr; ++r)
+    for (size_t c = 0; c < 3; ++c)
+      for (size_t p = 0; p < np; ++p) out[(r * 3 + c) * np + p] = raw[r * sr + c * sc + p * sp];
+  return out;
+}
+
+BoundarySide read_side(const std::string& path, int expected_points, BoundaryLayout layout) {
+  NcFile f(path, NcFile::Mode::read);
+  const SideLayout L = layout == BoundaryLayout::by_position ? layout_by_position(f) : layout_by_name(f);
   BoundarySide s;
   s.path = path;
-  s.points = static_cast<int>(f.dim_len(0));
-  const size_t ncomp = f.dim_len(1), nt = f.dim_len(2);
+  s.points = static_cast<int>(f.dim_len(L.point_dim));
+  const size_t ncomp = f.dim_len(L.component_dim), nt = f.dim_len(L.record_dim);
   if (s.points != expected_points)
-    throw Error(path + ": dimension '" + f.dim_name(0) + "' is " + std::to_string(s.points) + " but the grid side has " +
-                std::to_string(expected_points) + " nodes");
-  if (ncomp != 3) throw Error(path + ": dimension '" + f.dim_name(1) + "' must be 3 (u, v, eta)");
+    throw Error(path + ": dimension '" + f.dim_name(L.point_dim) + "' is " + std::to_string(s.points) +
+                " but the grid side has " + std::to_string(expected_points) + " nodes");
+  if (ncomp != 3) throw Error(path + ": dimension '" + f.dim_name(L.component_dim) + "' must be 3 (u, v, eta)");
   if (nt < 2)
-    throw Error(path + ": dimension '" + f.dim_name(2) + "' has " + std::to_string(nt) +
+    throw Error(path + ": dimension '" + f.dim_name(L.record_dim) + "' has " + std::to_string(nt) +
                 " records: a boundary input needs 2 or more");
-  auto dims = f.var_dims(0);
-  if (dims.size() != 3 || dims[0] != 2 || dims[1] != 1 || dims[2] != 0)
-    throw Error(path + ": variable '" + f.var_name(0) + "' must be stored as (tim, uvq, pnt)");
-  s.vals = f.read_double(0);
-  s.time = f.read_double(1);
-  if (s.time.size() != nt) throw Error(path + ": variable '" + f.var_name(1) + "' must have one value per record");
+  const auto dims = f.var_dims(L.vals);  // by name, any order of the three is read
+  if (layout == BoundaryLayout::by_position &&
+      (dims.size() != 3 || dims[0] != L.record_dim || dims[1] != L.component_dim || dims[2] != L.point_dim))
+    throw Error(path + ": variable '" + f.var_name(L.vals) + "' must be stored as (tim, uvq, pnt)");
+  s.vals = read_vals(f, L);
+  s.time = f.read_double(L.time);
+  if (s.time.size() != nt) throw Error(path + ": variable '" + f.var_name(L.time) + "' must have one value per record");
   for (double v : s.vals)
-    if (!std::isfinite(v)) throw Error(path + ": variable '" + f.var_name(0) + "' has non-finite values");
+    if (!std::isfinite(v)) throw Error(path + ": variable '" + f.var_name(L.vals) + "' has non-finite values");
   for (size_t k = 0; k + 1 < s.time.size(); ++k)
-    if (!(s.time[k + 1] > s.time[k])) throw Error(path + ": variable '" + f.var_name(1) + "' is not increasing");
+    if (!(s.time[k + 1] > s.time[k])) throw Error(path + ": variable '" + f.var_name(L.time) + "' is not increasing");
   for (double t : s.time)
-    if (!std::isfinite(t)) throw Error(path + ": variable '" + f.var_name(1) + "' has non-finite values");
+    if (!std::isfinite(t)) throw Error(path + ": variable '" + f.var_name(L.time) + "' has non-finite values");
   return s;
 }
 
@@ -50,30 +136,31 @@ BoundaryInput::BoundaryInput(const std::string& base, const std::string& stem, c
                     grid, still_sea_threshold_m, base + "_" + stem + "_*.nc") {}
 
 BoundaryInput::BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double still_sea_threshold_m,
-                             const std::string& label) {
+                             const std::string& label, BoundaryLayout layout) {
   const bool xrun = grid.nx > 2, yrun = grid.ny > 2;
-  auto load = [&](int side, int points) {
-    files_.push_back(side_files[static_cast<size_t>(side)]);
-    return read_side(files_.back(), points);
-  };
-  if (xrun) {
-    west_ = load(0, grid.ny);
-    east_ = load(1, grid.ny);
-    if (west_->time.size() != east_->time.size())
-      throw Error(east_->path + ": has " + std::to_string(east_->time.size()) + " records but the west file has " +
-                  std::to_string(west_->time.size()));
-    time_ = west_->time;
-  }
-  if (yrun) {
-    south_ = load(2, grid.nx);
-    north_ = load(3, grid.nx);
-    if (south_->time.size() != north_->time.size())
-      throw Error(north_->path + ": record count differs from the south file's");
-    if (xrun && south_->time.size() != time_.size())
-      throw Error(south_->path + ": record count differs from the west file's");
-    if (!xrun) time_ = south_->time;
+  std::optional<BoundarySide>* sides[4] = {&west_, &east_, &south_, &north_};
+  const bool swept[4] = {xrun, xrun, yrun, yrun};
+  const char* names[4] = {"west", "east", "south", "north"};
+  int first = -1;  // the first side with a file: its records are the input's
+  for (int k = 0; k < 4; ++k) {
+    const std::string& file = side_files[static_cast<size_t>(k)];
+    if (!swept[k] || file.empty()) continue;  // not swept, or still water outside
+    try {
+      *sides[k] = read_side(file, k < 2 ? grid.ny : grid.nx, layout);
+    } catch (const Error& e) {
+      throw BoundarySideError(k, e.what());
+    }
+    files_.push_back(file);
+    if (first < 0) {
+      first = k;
+      time_ = (*sides[k])->time;
+    } else if ((*sides[k])->time.size() != time_.size()) {
+      throw BoundarySideError(k, file + ": has " + std::to_string((*sides[k])->time.size()) + " records but the " +
+                                     names[first] + " file has " + std::to_string(time_.size()));
+    }
   }
   if (!xrun && !yrun) throw Error("boundary input: the grid has no open side to force (nx and ny <= 2)");
+  if (first < 0) throw Error(label + ": no side of the grid has a boundary file");
   records_ = static_cast<int>(time_.size());
   // Start record: the first one whose max |eta| over all active sides reaches the still-sea threshold.
   int start = -1;
@@ -179,7 +266,10 @@ void BoundaryInput::fill(double t, std::vector<double>& west, std::vector<double
   const int r = irec_;
   const double w = (time_[static_cast<size_t>(r)] - t) / (time_[static_cast<size_t>(r)] - time_[static_cast<size_t>(r - 1)]);
   auto side = [&](const std::optional<BoundarySide>& s, std::vector<double>& out) {
-    if (!s) return;
+    if (!s) {  // a side without input (or not swept): still water outside
+      std::fill(out.begin(), out.end(), 0.0);
+      return;
+    }
     for (int p = 0; p < s->points; ++p)
       for (int c = 0; c < 3; ++c)
         out[static_cast<size_t>(p) * 3 + c] = s->at(r - 1, c, p) * w + s->at(r, c, p) * (1.0 - w);

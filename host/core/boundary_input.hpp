@@ -7,9 +7,22 @@
 #include <string>
 #include <vector>
 
+#include "../../backends/error.hpp"
 #include "grid.hpp"
 
 namespace scarp {
+
+// How a boundary file's dimensions and variables are found (docs/scheme.md §5.1).
+enum class BoundaryLayout {
+  by_position,  // Cliffs': dimensions 1, 2, 3 are pnt, uvq, tim; variables 1, 2 are vals(tim, uvq, pnt) and time(tim)
+  by_name,      // scarp run: the variable `vals` (or the only 3-D one) and `time`, its dimensions told apart by name
+};
+
+// A problem with one side's file (`side`: 0 west, 1 east, 2 south, 3 north), so that a caller can name its key.
+struct BoundarySideError : Error {
+  BoundarySideError(int side_index, const std::string& message) : Error(message), side(side_index) {}
+  int side;
+};
 
 // One side's boundary series: vals(tim, uvq, pnt) with components (u east, v north, eta).
 struct BoundarySide {
@@ -29,9 +42,12 @@ class BoundaryInput {
   // still-sea threshold (m). Throws Error on a missing file, a layout mismatch or a signal below threshold.
   BoundaryInput(const std::string& base, const std::string& stem, const Grid& grid, double still_sea_threshold_m);
   // The same from the files named one by one, in the order west, east, south, north: west/east are read if
-  // the grid has an x-sweep, south/north if it has a y-sweep (the others are not looked at). `label` names the
-  // set in the below-threshold error.
-  BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double still_sea_threshold_m, const std::string& label);
+  // the grid has an x-sweep, south/north if it has a y-sweep (the others are not looked at). An empty name is a
+  // side without input (still water outside: an open or wall side of `scarp run`); at least one side needs a
+  // file. `label` names the set in the below-threshold error. A problem with one side's file throws
+  // BoundarySideError.
+  BoundaryInput(const std::array<std::string, 4>& side_files, const Grid& grid, double still_sea_threshold_m,
+                const std::string& label, BoundaryLayout layout = BoundaryLayout::by_position);
 
   // In-memory input fed record by record: a nested grid's boundary from its parent in the same run
   // (docs/scheme.md §15). The start record is found as the records arrive; records older than needed are dropped.

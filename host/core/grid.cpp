@@ -87,6 +87,20 @@ void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::v
   read_lattice_by_id(f, x, y, nx, ny);
 }
 
+double x_spacing_on_equator(const Grid& g, int i) {
+  const double dx = g.x[static_cast<size_t>(i) + 1] - g.x[static_cast<size_t>(i)];
+  return g.spherical ? ((SCARP_PI * SCARP_EARTH_R) / 180.0) * dx : dx;
+}
+
+double y_spacing(const Grid& g, int j) {
+  const double dy = g.y[static_cast<size_t>(j) + 1] - g.y[static_cast<size_t>(j)];
+  return g.spherical ? ((SCARP_PI * SCARP_EARTH_R) / 180.0) * dy : dy;
+}
+
+double x_spacing_row_factor(const Grid& g, int j) {
+  return g.spherical ? std::cos((SCARP_PI / 180.0) * g.y[static_cast<size_t>(j)]) : 1.0;
+}
+
 SweepGeometry make_geometry(const Grid& g, double dt, double min_flow_depth_m, double manning_n_squared) {
   SweepGeometry s;
   s.nx = g.nx;
@@ -95,23 +109,17 @@ SweepGeometry make_geometry(const Grid& g, double dt, double min_flow_depth_m, d
   s.min_flow_depth_m = min_flow_depth_m;
   s.manning_n_squared = manning_n_squared;
   const double pi = SCARP_PI, R = SCARP_EARTH_R;
-  const double beta = (pi * R) / 180.0;
   if (g.nx > 2) {
     s.s1.resize(static_cast<size_t>(g.nx - 1) * g.ny);
     for (int j = 0; j < g.ny; ++j) {
-      const double a = g.spherical ? std::cos((pi / 180.0) * g.y[j]) : 0.0;
-      for (int i = 0; i < g.nx - 1; ++i) {
-        const double dx = g.x[i + 1] - g.x[i];
-        s.s1[static_cast<size_t>(j) * (g.nx - 1) + i] = g.spherical ? a * (beta * dx) : dx;
-      }
+      const double a = x_spacing_row_factor(g, j);
+      for (int i = 0; i < g.nx - 1; ++i)
+        s.s1[static_cast<size_t>(j) * (g.nx - 1) + i] = g.spherical ? a * x_spacing_on_equator(g, i) : x_spacing_on_equator(g, i);
     }
   }
   if (g.ny > 2) {
     s.s2.resize(static_cast<size_t>(g.ny - 1));
-    for (int j = 0; j < g.ny - 1; ++j) {
-      const double dy = g.y[j + 1] - g.y[j];
-      s.s2[j] = g.spherical ? beta * dy : dy;
-    }
+    for (int j = 0; j < g.ny - 1; ++j) s.s2[j] = y_spacing(g, j);
     s.zeta.assign(static_cast<size_t>(g.ny), 0.0);
     if (g.spherical) {
       const double f = 0.125 / R;

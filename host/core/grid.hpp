@@ -30,6 +30,13 @@ Grid read_cliffs_grid(const std::string& path, bool spherical);
 // Reads only the lattice (x, y) of a grid file by ID (child grids, docs/scheme.md §10.2).
 void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::vector<double>& y);
 
+// The x spacing of §3.2 is x_spacing_row_factor(j) * x_spacing_on_equator(i) on spherical grids (cos(lat) times
+// beta dlon), x_spacing_on_equator(i) (dx) on Cartesian ones, m: from column i to i+1 (0 <= i < nx-1), row j.
+double x_spacing_on_equator(const Grid& grid, int i);
+double x_spacing_row_factor(const Grid& grid, int j);
+// The y spacing of §3.2 from row j to j+1 (0 <= j < ny-1), m.
+double y_spacing(const Grid& grid, int j);
+
 // The metric arrays of §3.2 (s1, s2, zeta) for the sweeps, with the run parameters.
 SweepGeometry make_geometry(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared);
 

@@ -11,7 +11,18 @@ namespace scarp {
 
 void apply_walls(Grid& grid, double wall_depth) {
   for (double& d : grid.dep)
-    if (d <= wall_depth) d = -999.0;
+    if (d <= wall_depth) d = kWallDepth;
+}
+
+void apply_wall_sides(Grid& grid, const std::array<bool, 4>& walls) {
+  for (int j = 0; j < grid.ny; ++j) {
+    if (walls[0]) grid.dep[grid.at(0, j)] = kWallDepth;
+    if (walls[1]) grid.dep[grid.at(grid.nx - 1, j)] = kWallDepth;
+  }
+  for (int i = 0; i < grid.nx; ++i) {
+    if (walls[2]) grid.dep[grid.at(i, 0)] = kWallDepth;
+    if (walls[3]) grid.dep[grid.at(i, grid.ny - 1)] = kWallDepth;
+  }
 }
 
 std::vector<double> declared_fill_values(const NcFile& file, int varid) {
@@ -70,27 +81,36 @@ State initial_state(Grid& grid, const InitialFields& f, double min_flow_depth_m)
   return s;
 }
 
-CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geo, const State& s, double celmin) {
-  CourantNumber worst;
-  // Shorter spacing on either side of index k of a line of n nodes; spacing(m) = distance from node m to m+1.
+ShortestSpacing::ShortestSpacing(const Grid& g) : spherical_(g.spherical) {
+  // The shorter of the spacings on either side of node k of a line of n nodes; spacing(m): node m to m+1.
   auto shortest = [](int k, int n, auto spacing) {
     double dx = INFINITY;
     if (k > 0) dx = std::min(dx, spacing(k - 1));
     if (k < n - 1) dx = std::min(dx, spacing(k));
     return dx;
   };
+  if (g.nx > 2) {
+    for (int i = 0; i < g.nx; ++i) x_.push_back(shortest(i, g.nx, [&](int m) { return x_spacing_on_equator(g, m); }));
+    for (int j = 0; j < g.ny; ++j) x_row_factor_.push_back(x_spacing_row_factor(g, j));
+  }
+  if (g.ny > 2) {
+    for (int j = 0; j < g.ny; ++j) y_.push_back(shortest(j, g.ny, [&](int m) { return y_spacing(g, m); }));
+  }
+}
+
+CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& dx, double dt, const State& s, double celmin) {
+  CourantNumber worst;
   for (int j = 0; j < grid.ny; ++j) {
     for (int i = 0; i < grid.nx; ++i) {
       const size_t k = grid.at(i, j);
       if (!(s.cel[k] > celmin)) continue;
       double courant = 0, speed = 0, spacing = 0;
       auto consider = [&](double u, double d) {
-        const double c = (std::fabs(u) + s.cel[k]) * geo.dt / d;
+        const double c = (std::fabs(u) + s.cel[k]) * dt / d;
         if (c > courant) std::tie(courant, speed, spacing) = std::make_tuple(c, std::fabs(u) + s.cel[k], d);
       };
-      if (geo.xrun())
-        consider(s.xvel[k], shortest(i, grid.nx, [&](int m) { return geo.s1[static_cast<size_t>(j) * (grid.nx - 1) + m]; }));
-      if (geo.yrun()) consider(s.yvel[k], shortest(j, grid.ny, [&](int m) { return geo.s2[static_cast<size_t>(m)]; }));
+      if (dx.along_x()) consider(s.xvel[k], dx.x(i, j));
+      if (dx.along_y()) consider(s.yvel[k], dx.y(j));
       if (courant > worst.value) {
         worst.value = courant;
         worst.i = i;

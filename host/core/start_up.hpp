@@ -3,6 +3,7 @@
 // depth and of the time step, and the initial state (§4.2). The time loop is the engine's (nest_tree.hpp).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,14 @@
 namespace scarp {
 
 // ---- Start-up -----------------------------------------------------------------------------------------
-// §3.3 (Cliffs' itopo = 0): every node with dep <= wall_depth becomes dep = -999 m, land that never floods.
+// The depth of a wall node (§3.3), m: land that never floods (no water surface reaches 999 m above the datum).
+constexpr double kWallDepth = -999.0;
+// §3.3 (Cliffs' itopo = 0): every node with dep <= wall_depth becomes dep = kWallDepth, land that never floods.
 void apply_walls(Grid& grid, double wall_depth);
+// The outermost nodes of each side marked in `walls` (west, east, south, north: column 0, column nx-1, row 0,
+// row ny-1) become walls (dep = kWallDepth), as apply_walls makes them: the side reflects as a land wall does
+// (the last wet node's mirror ghost, §7.3), half a spacing inside the outermost nodes. `scarp run`'s "wall" sides.
+void apply_wall_sides(Grid& grid, const std::array<bool, 4>& walls);
 
 // The fill markers a depth variable declares (_FillValue, missing_value), as doubles; empty if none.
 std::vector<double> declared_fill_values(const NcFile& file, int varid);
@@ -65,7 +72,28 @@ struct CourantNumber {
   double speed = 0;            // |u| + c there, m/s, along the direction that gives the number
   double spacing = 0;          // the node spacing there in that direction, m
 };
-CourantNumber max_courant_number(const Grid& grid, const SweepGeometry& geometry, const State& state, double celmin);
+// The shorter of each node's two spacings along each sweep, m (the dx of a Courant number), from nx + 2 ny values
+// rather than a grid-sized array: x(i, j) is the shorter x spacing of node (i, j) (a column factor times a row
+// factor, as the metric of §3.2), y(j) the shorter y spacing of row j.
+class ShortestSpacing {
+ public:
+  explicit ShortestSpacing(const Grid& grid);
+  bool along_x() const { return !x_.empty(); }  // the grid has an x-sweep
+  bool along_y() const { return !y_.empty(); }  // and a y-sweep
+  double x(int i, int j) const {
+    return spherical_ ? x_row_factor_[static_cast<size_t>(j)] * x_[static_cast<size_t>(i)] : x_[static_cast<size_t>(i)];
+  }
+  double y(int j) const { return y_[static_cast<size_t>(j)]; }
+
+ private:
+  bool spherical_;
+  std::vector<double> x_;             // per column: the shorter x_spacing_on_equator on either side, m
+  std::vector<double> x_row_factor_;  // per row: x_spacing_row_factor (cos(lat); 1 on Cartesian grids)
+  std::vector<double> y_;             // per row: the shorter y spacing on either side, m
+};
+// `dt` is the time step, s; `celmin` the celerity of h_min.
+CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& spacing, double dt, const State& state,
+                                 double celmin);
 
 // Throws Error("<where_dt> <dt> s gives Courant number ... > 1 at wet node (i, j) ...") when the number is > 1.
 // `where_dt` names the time-step field, e.g. "params.txt: 'time step'".

@@ -285,6 +285,7 @@ void read_run(TableReader& top, double dt, Case& c) {
     // whole steps, rounded up
     c.steps = steps_of(*run, "duration_s", *duration, std::ceil(*duration / dt - kRelativeTolerance), dt);
   }
+  c.check_every_steps = at_least_one(*run, "check_every_steps", c.check_every_steps);
   c.event_start = "1970-01-01 00:00:00";
   if (auto d = run->date_time("event_start")) c.event_start = utc_text(*run, "event_start", *d);
   run->finish();
@@ -318,8 +319,13 @@ void read_inputs(TableReader& top, Case& c) {
   }
   if (auto b = top.table("boundary")) {
     c.has_boundary = true;
-    for (size_t s = 0; s < kBoundarySides.size(); ++s)
-      c.boundary_files[s] = resolve(c.dir, b->text(kBoundarySides[s]).value_or(""));
+    for (size_t s = 0; s < kBoundarySides.size(); ++s) {
+      const std::string value = b->text(kBoundarySides[s]).value_or("open");  // a side not named is open
+      if (value.empty())
+        b->fail(kBoundarySides[s], "is empty: give \"open\", \"wall\" or a boundary file");
+      c.boundary_kinds[s] = value == "open" ? SideKind::open : value == "wall" ? SideKind::wall : SideKind::forced;
+      if (c.boundary_kinds[s] == SideKind::forced) c.boundary_files[s] = resolve(c.dir, value);
+    }
     c.stop_when_input_ends = b->flag("stop_when_input_ends").value_or(false);
     b->finish();
   }
@@ -327,7 +333,7 @@ void read_inputs(TableReader& top, Case& c) {
   if (!c.faults.empty() && (c.surface_deformation || c.bottom_deformation))
     throw Error(c.where(c.surface_deformation ? "initial.surface_deformation" : "initial.bottom_deformation") +
                 " and [source] faults are both given: the faults make the deformation; give one of them");
-  if (!c.has_boundary && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity &&
+  if (!c.has_boundary_file() && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity &&
       c.faults.empty())
     throw Error(c.path + ": the case has no input: give [initial] fields, [source] faults or [boundary] files "
                          "(docs/case-file.md)");

@@ -2,6 +2,7 @@
 // read with every key validated, paths resolved against the case file's directory, cadences turned into steps.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <string>
@@ -20,6 +21,13 @@ constexpr double kRelativeTolerance = 1e-9;
 
 struct CaseError : Error {
   using Error::Error;
+};
+
+// What is outside one side of the root grid ([boundary] west = ...; docs/case-file.md).
+enum class SideKind {
+  open,    // still water outside (the edge's incoming invariant from eta = u = v = 0): no forcing
+  wall,    // a vertical wall: the side's outermost nodes are walls (depth kWallDepth), as walls_at_depth_m makes them
+  forced,  // the boundary file of that side
 };
 
 // A field read from a NetCDF file: an initial condition.
@@ -92,6 +100,7 @@ struct Case {
   KeyIndex keys;                    // where each key is, for messages
   std::string title;                // free text (NetCDF global attribute, log)
   long steps = 0;                   // time steps of the root grid
+  long check_every_steps = 10;      // the stability diagnostics sample every N steps of each grid (state_monitor)
   std::string event_start;          // model time 0 as "YYYY-MM-DD hh:mm:ss" (UTC), the "seconds since" of outputs
   double min_flow_depth_m = 0;      // [physics]: the defaults of every grid's GridPhysics
   double manning_n_squared = 0;
@@ -109,7 +118,12 @@ struct Case {
   std::vector<bool> fault_in_degrees;              // per fault: given as longitude_deg/latitude_deg (else x_m/y_m)
   SourceOptions source;
   bool has_boundary = false;                       // [boundary] given
-  std::array<std::string, 4> boundary_files;       // west, east, south, north (resolved; "" = not given)
+  // Per side of the root grid (west, east, south, north): its kind, and its file where it is forced.
+  std::array<SideKind, 4> boundary_kinds{SideKind::open, SideKind::open, SideKind::open, SideKind::open};
+  std::array<std::string, 4> boundary_files;       // resolved; "" = not forced
+  bool has_boundary_file() const {
+    return std::any_of(boundary_files.begin(), boundary_files.end(), [](const std::string& f) { return !f.empty(); });
+  }
   bool stop_when_input_ends = false;               // end the run when the boundary input ends
   OutputSpec output;
   std::vector<GaugeSpec> gauges;                   // [[gauge]]

@@ -39,7 +39,7 @@ std::string lower(std::string s) {
 // What a coordinate variable's attributes say about it.
 struct AxisFacts {
   std::optional<bool> degrees;  // true: longitude/latitude in degrees; false: metres; unset: cannot tell
-  char axis = 0;                // 'X', 'Y' or 0 when the attributes do not say
+  char axis = 0;                // 'X', 'Y', 'T' (time) or 0 when the attributes and the name do not say
 };
 
 AxisFacts axis_facts(const NcFile& f, int var) {
@@ -57,13 +57,16 @@ AxisFacts axis_facts(const NcFile& f, int var) {
   if (units == "degrees" || units == "degree") a.degrees = true;
   for (const char* u : {"m", "meter", "meters", "metre", "metres"})
     if (units == u) a.degrees = false;
-  if (axis == "X" || axis == "Y") a.axis = axis[0];
+  if (sn == "time" || units.find(" since ") != std::string::npos) a.axis = 'T';
+  if (axis == "X" || axis == "Y" || axis == "T") a.axis = axis[0];
   if (a.axis == 0) {  // the attributes do not say: the usual names do
     const std::string name = lower(f.var_name(var));
     for (const char* x : {"x", "xxx", "lon", "longitude"})
       if (name == x) a.axis = 'X';
     for (const char* y : {"y", "yyy", "lat", "latitude"})
       if (name == y) a.axis = 'Y';
+    for (const char* t : {"t", "tim", "time"})
+      if (name == t) a.axis = 'T';
   }
   return a;
 }
@@ -202,6 +205,49 @@ int find_depth_variable(const CaseInput& in, const GridSpec& g, GridReport& r, b
   return id;
 }
 
+// The places, among a field's dimensions `dims`, of its x, y and (3-D) time axes: a dimension is the one a coordinate
+// named in the case runs along, else what its coordinate variable (named like it) says it is (AxisFacts: axis,
+// standard_name, units, name); where that does not tell every axis apart, the CF order ((time,) y, x).
+struct FieldAxes {
+  int x = -1, y = -1, t = -1;  // -1: none (t of a 2-D field)
+};
+FieldAxes field_axes(const NcFile& f, const FieldSource& s, const std::vector<int>& dims) {
+  const int rank = static_cast<int>(dims.size());
+  const FieldAxes cf_order{rank - 1, rank - 2, rank == 3 ? 0 : -1};
+  FieldAxes found;
+  for (int p = 0; p < rank; ++p) {
+    const std::vector<int> along = {dims[static_cast<size_t>(p)]};
+    auto named_along = [&](const std::string& var) {
+      const int id = var.empty() ? -1 : f.find_var(var);
+      return id >= 0 && f.var_dims(id) == along;
+    };
+    char role = 0;
+    if (named_along(s.x_variable)) role = 'X';
+    else if (named_along(s.y_variable)) role = 'Y';
+    else if (named_along(s.time_variable)) role = 'T';
+    else if (const int id = f.find_var(f.dim_name(along[0])); id >= 0 && f.var_dims(id) == along)
+      role = axis_facts(f, id).axis;
+    int* slot = role == 'X' ? &found.x : role == 'Y' ? &found.y : role == 'T' ? &found.t : nullptr;
+    if (!slot || *slot >= 0) return cf_order;  // a dimension that says nothing, or two that say the same
+    *slot = p;
+  }
+  if (found.x < 0 || found.y < 0 || (rank == 3) != (found.t >= 0)) return cf_order;
+  return found;
+}
+
+// A slab read in the file's order of the dimensions (counts `count`, 1 along time) as (y, x), x fastest.
+std::vector<float> in_y_x_order(const std::vector<float>& slab, const std::vector<size_t>& count, const FieldAxes& ax) {
+  const size_t rank = count.size();
+  std::vector<size_t> stride(rank, 1);
+  for (size_t p = rank - 1; p > 0; --p) stride[p - 1] = stride[p] * count[p];
+  const size_t nx = count[static_cast<size_t>(ax.x)], ny = count[static_cast<size_t>(ax.y)];
+  const size_t sx = stride[static_cast<size_t>(ax.x)], sy = stride[static_cast<size_t>(ax.y)];
+  std::vector<float> out(nx * ny);
+  for (size_t j = 0; j < ny; ++j)
+    for (size_t i = 0; i < nx; ++i) out[j * nx + i] = slab[j * sy + i * sx];
+  return out;
+}
+
 }  // namespace
 
 Grid read_grid_file(const GridSpec& g, const Case& c, GridReport& r) {
@@ -304,8 +350,9 @@ InitialSource read_initial_source(const FieldSource& s, const Case& c, std::opti
       throw in.in_file(fmt::format("variable '{}' must be stored as (y, x) or (time, y, x); it has dimensions {}",
                                    src.variable, dims_text(f, dims)));
     const size_t rank = dims.size();
-    const int x_id = in.coordinate(dims[rank - 1], "x_variable", s.x_variable, "x (last)", src.variable);
-    const int y_id = in.coordinate(dims[rank - 2], "y_variable", s.y_variable, "y (second-to-last)", src.variable);
+    const FieldAxes ax = field_axes(f, s, dims);
+    const int x_id = in.coordinate(dims[ax.x], "x_variable", s.x_variable, "x", src.variable);
+    const int y_id = in.coordinate(dims[ax.y], "y_variable", s.y_variable, "y", src.variable);
     src.lattice.xs = in.increasing_values(x_id);
     src.lattice.ys = in.increasing_values(y_id);
     const size_t nx = src.lattice.xs.size(), ny = src.lattice.ys.size();
@@ -317,19 +364,20 @@ InitialSource read_initial_source(const FieldSource& s, const Case& c, std::opti
     if (xf.degrees && *xf.degrees != grid_spherical)
       throw in.in_file(fmt::format("coordinate '{}' is in {} but the grid's are in {}", f.var_name(x_id),
                                    *xf.degrees ? "degrees" : "metres", grid_spherical ? "degrees" : "metres"));
-    std::vector<size_t> start(rank, 0), count = {ny, nx};
+    std::vector<size_t> start(rank, 0), count(rank, 1);  // in the file's order of the dimensions
+    count[static_cast<size_t>(ax.x)] = nx;
+    count[static_cast<size_t>(ax.y)] = ny;
     if (rank == 3) {
-      const int t_id = in.coordinate(dims[0], "time_variable", s.time_variable, "time (first)", src.variable);
+      const int t_id = in.coordinate(dims[ax.t], "time_variable", s.time_variable, "time", src.variable);
       src.times = in.increasing_values(t_id);
       if (src.times.empty()) throw in.in_file(fmt::format("variable '{}' has no time records", src.variable));
       src.record = t_start ? locate(src.times, *t_start).ip : 0;  // §4.1, the left bracket (quirk 7)
       src.record = std::clamp(src.record, 0, static_cast<int>(src.times.size()) - 1);
-      start[0] = static_cast<size_t>(src.record);
-      count.insert(count.begin(), 1);
+      start[static_cast<size_t>(ax.t)] = static_cast<size_t>(src.record);
     }
     src.lattice.ts = src.times;
     src.lattice.record = src.record;
-    const std::vector<float> slab = f.read_float(id, start, count);  // through float32, as Cliffs (§1.1)
+    const std::vector<float> slab = in_y_x_order(f.read_float(id, start, count), count, ax);  // through float32 (§1.1)
     std::vector<float> fills;
     for (double v : declared_fill_values(f, id)) fills.push_back(static_cast<float>(v));
     const bool nan_is_fill = std::any_of(fills.begin(), fills.end(), [](float v) { return std::isnan(v); });

@@ -25,6 +25,7 @@
 #include "../core/profile.hpp"
 #include "../core/progress.hpp"
 #include "../core/solver.hpp"
+#include "../core/state_monitor.hpp"
 #include "case_file.hpp"
 #include "cf_inputs.hpp"
 #include "cf_outputs.hpp"
@@ -38,28 +39,37 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The boundary input of [boundary]: west/east for a grid with an x-sweep, south/north with a y-sweep.
+// The boundary input of [boundary] (by dimension and variable names): the forced sides' files; null when no
+// side is forced. A side not swept (west/east of a grid of 2 columns or fewer, south/north of 2 rows or fewer)
+// may only be "open". Errors name the side's own key.
 std::shared_ptr<BoundaryInput> read_boundary(const Case& c, const Grid& grid) {
   if (!c.has_boundary) return nullptr;
   const bool sweeps[4] = {grid.nx > 2, grid.nx > 2, grid.ny > 2, grid.ny > 2};
   for (size_t s = 0; s < 4; ++s) {
     const std::string key = std::string("boundary.") + kBoundarySides[s];
-    const std::string& file = c.boundary_files[s];
-    if (sweeps[s] && file.empty())
-      throw CaseError(fmt::format("{}: '{}' is missing: a grid of {} x {} nodes is forced on its {} sides", c.path, key,
-                                  grid.nx, grid.ny, grid.nx > 2 && grid.ny > 2 ? "four" : "two open"));
-    if (!sweeps[s] && !file.empty())
-      throw CaseError(fmt::format("{} is given, but the grid ({} x {} nodes) has no sweep across that side",
+    if (!sweeps[s] && c.boundary_kinds[s] != SideKind::open)
+      throw CaseError(fmt::format("{} is given, but the grid ({} x {} nodes) has no sweep across that side: it can "
+                                  "only be \"open\"",
                                   c.where(key), grid.nx, grid.ny));
-    if (sweeps[s] && !input_file_exists(file))
-      throw CaseError(fmt::format("{} {}: cannot find the file", c.where(key), file));
+    if (c.boundary_kinds[s] == SideKind::forced && !input_file_exists(c.boundary_files[s]))
+      throw CaseError(fmt::format("{} {}: cannot find the file", c.where(key), c.boundary_files[s]));
   }
+  if (!c.has_boundary_file()) return nullptr;
   try {
     return std::make_shared<BoundaryInput>(c.boundary_files, grid, c.grids.front().physics.still_sea_threshold_m,
-                                           "the [boundary] files");
+                                           "the [boundary] files", BoundaryLayout::by_name);
+  } catch (const BoundarySideError& e) {
+    throw CaseError(c.where(std::string("boundary.") + kBoundarySides[static_cast<size_t>(e.side)]) + " " + e.what());
   } catch (const Error& e) {
     throw CaseError(c.where("boundary") + " " + e.what());
   }
+}
+
+// The wall sides of [boundary] (west, east, south, north).
+std::array<bool, 4> wall_sides(const Case& c) {
+  std::array<bool, 4> walls{};
+  for (size_t s = 0; s < 4; ++s) walls[s] = c.boundary_kinds[s] == SideKind::wall;
+  return walls;
 }
 
 // The gauges of [[gauge]] on grid number `grid_index` at their nodes: the nearest node to (x, y), or the node (i, j).
@@ -152,6 +162,7 @@ RunInputs read_inputs(const RunOptions& opt) {
   for (GridInputs& g : in.grids) {
     if (!c.faults.empty()) g.source = source_on_grid(c, g.grid);  // before walls: the slope of the sea floor
     if (g.spec->walls_at_depth_m) apply_walls(g.grid, *g.spec->walls_at_depth_m);  // §3.3, before the ICs
+    if (g.spec->parent_index < 0) apply_wall_sides(g.grid, wall_sides(c));         // [boundary] "wall" sides
     if (g.spec->parent_index >= 0) check_nesting(c, g, in.grids[static_cast<size_t>(g.spec->parent_index)]);
   }
   const Grid& root = in.grids.front().grid;
@@ -180,8 +191,8 @@ RunInputs read_inputs(const RunOptions& opt) {
     const GridPhysics& ph = spec.physics;
     // §4.2 (may change grid.dep). A nested grid gets the same fields (the same record) when it starts later.
     g.initial = initial_state(g.grid, g.source ? source_initial_fields(fields, *g.source) : fields, ph.min_flow_depth_m);
-    const SweepGeometry geometry = make_geometry(g.grid, spec.time_step_s, ph.min_flow_depth_m, ph.manning_n_squared);
-    g.courant = max_courant_number(g.grid, geometry, g.initial, std::sqrt(SCARP_G * ph.min_flow_depth_m));
+    g.courant = max_courant_number(g.grid, ShortestSpacing(g.grid), spec.time_step_s, g.initial,
+                                   std::sqrt(SCARP_G * ph.min_flow_depth_m));
     require_courant_at_most_one(g.courant, g.grid, spec.time_step_s, c.where(spec.key + ".time_step_s"));
     g.gauges = place_gauges(c, static_cast<int>(&g - in.grids.data()), g.grid);
     if (c.output.frame_variables) {
@@ -262,8 +273,13 @@ void log_inputs(std::ostream& log, const RunInputs& in, NestTree& tree) {
   log_source(c.bottom_deformation ? "bottom deformation" : "surface deformation", in.eta_spec, in.eta);
   log_source("u velocity", c.u_velocity ? &*c.u_velocity : nullptr, in.u);
   log_source("v velocity", c.v_velocity ? &*c.v_velocity : nullptr, in.v);
+  if (c.has_boundary) {
+    const char* kinds[] = {"open (still water outside)", "wall", "forced"};
+    for (size_t s = 0; s < 4; ++s)
+      log << fmt::format("boundary {}: {}{}\n", kBoundarySides[s], kinds[static_cast<int>(c.boundary_kinds[s])],
+                         c.boundary_files[s].empty() ? "" : " by " + c.boundary_files[s]);
+  }
   if (in.boundary) {
-    for (const auto& f : in.boundary->files()) log << "boundary input " << f << "\n";
     log << fmt::format("boundary threshold reached at record {} of {}: the run starts at t = {} s\n",
                        in.boundary->start_record() + 1, in.boundary->records(), in.boundary->start_time());
   }
@@ -289,17 +305,15 @@ void find_runup(const Grid& grid, const State& s, double celmin, GridSummary& su
   }
 }
 
-// The first node where the state is not finite, as an error message; "" if all is finite.
-std::string non_finite(const RunInputs& in, const GridSpec& spec, const Grid& g, const State& s, double t) {
-  for (size_t k = 0; k < g.size(); ++k)
-    if (!std::isfinite(s.cel[k]) || !std::isfinite(s.xvel[k]) || !std::isfinite(s.yvel[k]))
-      return fmt::format("{}: the solution is not finite at t = {} s at node ({}, {}) (x = {}, y = {}, depth {} m){}: the "
-                         "run stopped there, with its outputs so far in {}; a smaller '{}.time_step_s' or a larger "
-                         "'physics.min_flow_depth_m', or less friction, may help",
-                         in.c.path, t, k % g.x.size() + 1, k / g.x.size() + 1, g.x[k % g.x.size()],
-                         g.y[k / g.x.size()], g.dep[k], in.grids.size() > 1 ? " of grid '" + spec.name + "'" : "",
-                         in.directory, spec.key);
-  return "";
+// The error of an unsound node (first_unsound_node) of grid `g`: its grid, node, place and the time.
+std::string unsound_message(const RunInputs& in, int g, const Grid& grid, long long node, const char* what, double t) {
+  const GridSpec& spec = *in.grids[static_cast<size_t>(g)].spec;
+  const size_t k = static_cast<size_t>(node), nx = grid.x.size();
+  return fmt::format("{}: the solution {} at t = {} s at node ({}, {}) (x = {}, y = {}, depth {} m) of grid '{}': the "
+                     "run stopped there, with its outputs so far in {}; a smaller '{}.time_step_s' or a larger "
+                     "'physics.min_flow_depth_m', or less friction, may help",
+                     in.c.path, what, t, k % nx + 1, k / nx + 1, grid.x[k % nx], grid.y[k / nx], grid.dep[k], spec.name,
+                     in.directory, spec.key);
 }
 
 // The nest tree of the inputs. The initial states move into it (each is needed once, when its grid starts).
@@ -448,7 +462,7 @@ class NativeSink final : public NestTree::GridSink {
       if (o.gauges) o.gauges->close();
     }
   }
-  std::string blow_up;     // set when the solution stops being finite (checked at each frame)
+  std::string blow_up;     // set when the solution stops being sound (at a frame, or by the StateMonitor)
   double io_seconds = 0;   // wall time in the outputs, s
 
  private:
@@ -492,7 +506,8 @@ class NativeSink final : public NestTree::GridSink {
     GridOutputs& o = out_[static_cast<size_t>(g)];
     const State& now = tree_.solver(g).state();
     const GridSpec& spec = *in_.grids[static_cast<size_t>(g)].spec;
-    if (blow_up.empty()) blow_up = non_finite(in_, spec, tree_.grid(g), now, t);
+    if (const UnsoundNode bad = first_unsound_node(now); blow_up.empty() && bad.node >= 0)
+      blow_up = unsound_message(in_, g, tree_.grid(g), bad.node, bad.what, t);
     const double volume = water_volume(tree_.grid(g), now, tree_.solver(g).celmin());
     o.frames->write(t, now, tree_.solver(g).celmin(), volume);
     log_ << fmt::format("{}frame {} at t = {} s: water volume {:.10g} (relative change since its start {:.3e})\n",
@@ -578,6 +593,14 @@ void summarize(const RunInputs& in, NestTree& tree, NativeSink& sink, double wal
   summary.node_steps_per_second = wall > 0 ? node_steps / wall : 0;
 }
 
+// "peak Courant number 0.57 at t = 12 s at node (3, 1) (x = 1, y = 0)", the log's and the summary's line.
+std::string peak_courant_text(const GridSummary& g) {
+  if (g.peak_courant_i < 0) return "peak Courant number: no wet node sampled";
+  return fmt::format("peak Courant number {:.3g} at t = {:.6g} s at node ({}, {}) (x = {:.6g}, y = {:.6g})",
+                     g.peak_courant, g.peak_courant_t, g.peak_courant_i, g.peak_courant_j, g.peak_courant_x,
+                     g.peak_courant_y);
+}
+
 // The end of the log: how the run ended, and each grid's steps, runup and mass balance.
 void log_end(std::ostream& log, const RunSummary& summary, const std::string& blow_up) {
   const bool nest = summary.grids.size() > 1;
@@ -596,12 +619,43 @@ void log_end(std::ostream& log, const RunSummary& summary, const std::string& bl
     if (nest)
       log << fmt::format("{}{} steps from t = {} to {} s, {:.3f} s in its steps, {:.4g} node-steps/s\n", grid, s.steps,
                          s.t_start, s.t_end, s.step_seconds, s.node_steps_per_second);
+    log << grid << peak_courant_text(s) << "\n";
     log << fmt::format("{}max runup {:.6g} m at x = {}, y = {}{}\n", grid, s.max_runup_m, s.runup_x, s.runup_y,
                        s.land_flooded ? "" : " (no land was flooded: highest water level)");
     log << fmt::format("{}water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", grid,
                        s.volume_start, s.volume_end, relative_change(s.volume_start, s.volume_end));
   }
   log << "finished " << local_time_text() << "\n";
+}
+
+// The stability diagnostics ([run] check_every_steps): a Courant number above 1 is a warning at once (stderr and the
+// log), an unsound node stops the run as a blow-up found at a frame does.
+std::unique_ptr<StateMonitor> attach_monitor(const RunInputs& in, NestTree& tree, NativeSink& sink, std::ostream& log) {
+  auto warn = [&log](const std::string& message) {
+    fmt::print(stderr, "scarp: warning: {}\n", message);
+    log << "warning: " << message << "\n";
+  };
+  auto fail = [&in, &tree, &sink](int g, long long node, const char* what, double t) {
+    if (sink.blow_up.empty()) sink.blow_up = unsound_message(in, g, tree.grid(g), node, what, t);
+  };
+  auto monitor = std::make_unique<StateMonitor>(tree, in.c.check_every_steps, warn, fail);
+  tree.add_sink(monitor.get());
+  return monitor;
+}
+
+// Each grid's peak Courant number of the monitor's samples, with where and when, into the summary.
+void record_peak_courant(const StateMonitor& monitor, NestTree& tree, RunSummary& summary) {
+  for (int g = 0; g < tree.size(); ++g) {
+    const StateMonitor::Peak& p = monitor.peak(g);
+    GridSummary& s = summary.grids[static_cast<size_t>(g)];
+    if (p.courant.i < 0) continue;  // never sampled wet
+    s.peak_courant = p.courant.value;
+    s.peak_courant_t = p.t;
+    s.peak_courant_i = p.courant.i + 1;
+    s.peak_courant_j = p.courant.j + 1;
+    s.peak_courant_x = tree.grid(g).x[static_cast<size_t>(p.courant.i)];
+    s.peak_courant_y = tree.grid(g).y[static_cast<size_t>(p.courant.j)];
+  }
 }
 
 // --dump-dir: the passes of every grid, in DIR itself for a run of one grid, else in DIR/<grid name>.
@@ -642,6 +696,7 @@ RunSummary run_case(const RunOptions& opt) {
   {
     NativeSink sink(in, *tree, files, log);
     tree->add_sink(&sink);
+    const std::unique_ptr<StateMonitor> monitor = attach_monitor(in, *tree, sink, log);
     PhaseProfile profile;  // --profile: every grid's passes, the feeds and the outputs
     if (opt.profile)
       for (int g = 0; g < tree->size(); ++g) tree->solver(g).backend().set_pass_timer(&profile.passes);
@@ -654,6 +709,7 @@ RunSummary run_case(const RunOptions& opt) {
       if (!opt.quiet) fmt::print("profile of the time loop (passes run one at a time over each grid):\n{}", table);
     }
     summarize(in, *tree, sink, wall, summary);
+    record_peak_courant(*monitor, *tree, summary);
     blow_up = sink.blow_up;
     log_end(log, summary, blow_up);
     sink.close();
@@ -680,6 +736,7 @@ void print_summary(const RunSummary& s) {
                s.interrupted && !nest ? " (interrupted: the outputs hold the run so far)" : "");
     if (nest) fmt::print("    {:.2f} s in its steps, {:.3g} node-steps/s\n", g.step_seconds, g.node_steps_per_second);
     const char* unit = g.spherical ? "deg" : "m";
+    fmt::print("{}{}\n", nest ? "    " : "  ", peak_courant_text(g));
     fmt::print("{}max runup {:.4f} m at x = {:.6g} {}, y = {:.6g} {}{}\n", nest ? "    " : "  ", g.max_runup_m,
                g.runup_x, unit, g.runup_y, unit,
                g.land_flooded ? " (highest water level on flooded land)" : " (no land was flooded: highest water level)");

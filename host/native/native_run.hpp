@@ -36,6 +36,11 @@ struct GridSummary {
   double max_runup_m = 0;               // highest max_elevation on flooded land (else on any wet node), m
   double runup_x = 0, runup_y = 0;      // where
   size_t frames = 0;                    // frames written
+  // The largest Courant number (|u| + c) dt / dx over the samples of the run ([run] check_every_steps), its model
+  // time, s, and its node (1-based; -1: no wet node sampled) and coordinates.
+  double peak_courant = 0, peak_courant_t = 0;
+  int peak_courant_i = -1, peak_courant_j = -1;
+  double peak_courant_x = 0, peak_courant_y = 0;
 };
 
 struct RunSummary {
