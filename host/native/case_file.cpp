@@ -227,6 +227,21 @@ GaugeSpec read_gauge(TableReader& t, int number) {
   return g;
 }
 
+RunupSpec read_runup(TableReader& t) {
+  RunupSpec r;
+  r.at_walls = one_of(t, "at", {"walls"}) == "walls";
+  r.x_min = t.number("x_min");
+  r.x_max = t.number("x_max");
+  r.y_min = t.number("y_min");
+  r.y_max = t.number("y_max");
+  if (r.x_min && r.x_max && !(*r.x_min <= *r.x_max))
+    t.fail("x_max", fmt::format("= {} is below 'x_min' = {}", *r.x_max, *r.x_min));
+  if (r.y_min && r.y_max && !(*r.y_min <= *r.y_max))
+    t.fail("y_max", fmt::format("= {} is below 'y_min' = {}", *r.y_max, *r.y_min));
+  t.finish();
+  return r;
+}
+
 OutputSpec read_output(std::optional<TableReader> t, const std::string& dir, double dt, long steps) {
   OutputSpec o;
   o.frames_every_steps = std::max(1L, steps / 100);  // about 100 frames per run
@@ -263,6 +278,7 @@ OutputSpec read_output(std::optional<TableReader> t, const std::string& dir, dou
     o.gauges_every_steps = read_cadence(*g, dt, 1);
     g->finish();
   }
+  if (auto r = t->table("runup")) o.runup = read_runup(*r);
   t->finish();
   return o;
 }

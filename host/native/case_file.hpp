@@ -80,6 +80,15 @@ struct GaugeSpec {
   int grid_index = 0;          // that grid's index in Case::grids (resolved by read_case)
 };
 
+// [output.runup]: where the summary's maximum runup is looked for (docs/case-file.md).
+struct RunupSpec {
+  bool at_walls = false;  // at = "walls": the highest water on wet nodes next to a wall (depth kWallDepth)
+  // The region, in the grids' coordinates (m, or degrees of longitude and latitude): nodes with x_min <= x <= x_max
+  // and y_min <= y <= y_max; an unset bound does not limit.
+  std::optional<double> x_min, x_max, y_min, y_max;
+  bool has_region() const { return x_min || x_max || y_min || y_max; }
+};
+
 // The cadences are in steps of the root grid: N root steps are an interval of N x the root's time step seconds,
 // the same for every grid (native_run.cpp, Cadence; docs/case-file.md, [output]).
 struct OutputSpec {
@@ -92,6 +101,7 @@ struct OutputSpec {
   long arrival_every_steps = 1;              // steps between arrival checks (the time's resolution)
   long gauges_every_steps = 1;               // gauge records: at the start and every N steps
   int deflate_level = 4;                     // NetCDF-4 zlib level, 0 (off) .. 9
+  RunupSpec runup;                           // [output.runup]
 };
 
 struct Case {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "case_file.hpp"
+#include "../core/csv.hpp"
 
 namespace scarp::native {
 
@@ -85,18 +86,6 @@ Subfault read_fault_table(TableReader& t, bool& in_degrees) {
   return s;
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const size_t a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
-    cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
 // The rows of a subfaults CSV file: a header of column names (the keys of [[source.fault]]), then one row per
 // subfault; blank lines and lines starting with '#' are skipped.
 void read_subfaults_csv(const std::string& path, const std::string& key_where, Case& c) {
@@ -105,7 +94,7 @@ void read_subfaults_csv(const std::string& path, const std::string& key_where, C
   std::string line;
   std::vector<std::string> header;
   for (int number = 1; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
+    if (csv_line_skipped(line)) continue;
     const std::vector<std::string> cells = split_csv(line);
     const std::string where = fmt::format("{}:{}", path, number);
     if (header.empty()) {
@@ -133,14 +122,8 @@ void read_subfaults_csv(const std::string& path, const std::string& key_where, C
     f.number = [&](const std::string& key) -> std::optional<double> {
       const auto text = cell(key);
       if (!text) return std::nullopt;
-      size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(*text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != text->size() || !std::isfinite(v)) f.fail(key, fmt::format("= \"{}\" is not a number", *text));
+      const std::optional<double> v = csv_number(*text);
+      if (!v) f.fail(key, fmt::format("= \"{}\" is not a number", *text));
       return v;
     };
     bool in_degrees = false;

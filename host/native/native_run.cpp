@@ -287,21 +287,46 @@ void log_inputs(std::ostream& log, const RunInputs& in, NestTree& tree) {
                      c.output.arrival_threshold_m);
 }
 
-// The maximum runup: the highest max elevation on flooded land (depth <= 0), else on any node ever wet.
-void find_runup(const Grid& grid, const State& s, double celmin, GridSummary& summary) {
+// The maximum runup of a grid ([output.runup]): within the region, the highest max elevation on flooded land
+// (depth <= 0), else on any node ever wet; with at = "walls", on the ever-wet nodes next to a wall node.
+void find_runup(const Grid& grid, const State& s, double celmin, const RunupSpec& spec, GridSummary& summary) {
+  auto in_region = [&](int i, int j) {
+    const double x = grid.x[static_cast<size_t>(i)], y = grid.y[static_cast<size_t>(j)];
+    return !(spec.x_min && x < *spec.x_min) && !(spec.x_max && x > *spec.x_max) && !(spec.y_min && y < *spec.y_min) &&
+           !(spec.y_max && y > *spec.y_max);
+  };
+  auto wall = [&](int i, int j) {
+    return i >= 0 && i < grid.nx && j >= 0 && j < grid.ny && grid.dep[grid.at(i, j)] == kWallDepth;
+  };
+  auto next_to_wall = [&](int i, int j) { return wall(i - 1, j) || wall(i + 1, j) || wall(i, j - 1) || wall(i, j + 1); };
   double best = -INFINITY;
-  for (int pass = 0; pass < 2 && !summary.land_flooded; ++pass) {  // land first, then any wet node
-    for (size_t k = 0; k < grid.size(); ++k) {
-      if (!(s.hmax[k] > celmin) || (pass == 0 && s.dep[k] > 0)) continue;
-      const double e = surface_elevation(s.hmax[k], s.dep[k]);
-      if (e > best) {
-        best = e;
-        summary.max_runup_m = e;
-        summary.runup_x = grid.x[k % static_cast<size_t>(grid.nx)];
-        summary.runup_y = grid.y[k / static_cast<size_t>(grid.nx)];
-        summary.land_flooded = pass == 0;
+  for (int pass = spec.at_walls ? 1 : 0; pass < 2 && !summary.runup_found; ++pass) {  // land first, then any wet node
+    for (int j = 0; j < grid.ny; ++j) {
+      for (int i = 0; i < grid.nx; ++i) {
+        const size_t k = grid.at(i, j);
+        if (!(s.hmax[k] > celmin) || (pass == 0 && s.dep[k] > 0) || !in_region(i, j)) continue;
+        if (spec.at_walls && !next_to_wall(i, j)) continue;
+        const double e = surface_elevation(s.hmax[k], s.dep[k]);
+        if (e > best) {
+          best = e;
+          summary.max_runup_m = e;
+          summary.runup_x = grid.x[static_cast<size_t>(i)];
+          summary.runup_y = grid.y[static_cast<size_t>(j)];
+          summary.land_flooded = pass == 0;
+          summary.runup_found = true;
+        }
       }
     }
+  }
+  summary.runup_what = !summary.runup_found ? "no node ever wet there"
+                       : spec.at_walls      ? "highest water at a wall"
+                       : summary.land_flooded ? "highest water level on flooded land"
+                                              : "no land was flooded: highest water level";
+  if (spec.has_region()) {
+    auto bound = [](const std::optional<double>& v, double none) { return fmt::format("{:g}", v.value_or(none)); };
+    summary.runup_what += fmt::format(" in x {} .. {}, y {} .. {}", bound(spec.x_min, -INFINITY),
+                                      bound(spec.x_max, INFINITY), bound(spec.y_min, -INFINITY),
+                                      bound(spec.y_max, INFINITY));
   }
 }
 
@@ -580,9 +605,10 @@ void summarize(const RunInputs& in, NestTree& tree, NativeSink& sink, double wal
     if (s.started) {
       s.t_end = tree.time(g);
       s.t_start = tree.start_time(g);
-      find_runup(grid, tree.solver(g).state(), tree.solver(g).celmin(), s);
-      if (!have_runup || (s.land_flooded && !summary.land_flooded) ||
-          (s.land_flooded == summary.land_flooded && s.max_runup_m > summary.max_runup_m)) {
+      find_runup(grid, tree.solver(g).state(), tree.solver(g).celmin(), in.c.output.runup, s);
+      const bool better = !have_runup || (s.land_flooded && !summary.land_flooded) ||
+                          (s.land_flooded == summary.land_flooded && s.max_runup_m > summary.max_runup_m);
+      if (s.runup_found && better) {
         summary.max_runup_m = s.max_runup_m;
         summary.land_flooded = s.land_flooded;
         have_runup = true;
@@ -620,8 +646,11 @@ void log_end(std::ostream& log, const RunSummary& summary, const std::string& bl
       log << fmt::format("{}{} steps from t = {} to {} s, {:.3f} s in its steps, {:.4g} node-steps/s\n", grid, s.steps,
                          s.t_start, s.t_end, s.step_seconds, s.node_steps_per_second);
     log << grid << peak_courant_text(s) << "\n";
-    log << fmt::format("{}max runup {:.6g} m at x = {}, y = {}{}\n", grid, s.max_runup_m, s.runup_x, s.runup_y,
-                       s.land_flooded ? "" : " (no land was flooded: highest water level)");
+    if (s.runup_found)
+      log << fmt::format("{}max runup {:.6g} m at x = {}, y = {} ({})\n", grid, s.max_runup_m, s.runup_x, s.runup_y,
+                         s.runup_what);
+    else
+      log << grid << "max runup: " << s.runup_what << "\n";
     log << fmt::format("{}water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", grid,
                        s.volume_start, s.volume_end, relative_change(s.volume_start, s.volume_end));
   }
@@ -737,9 +766,11 @@ void print_summary(const RunSummary& s) {
     if (nest) fmt::print("    {:.2f} s in its steps, {:.3g} node-steps/s\n", g.step_seconds, g.node_steps_per_second);
     const char* unit = g.spherical ? "deg" : "m";
     fmt::print("{}{}\n", nest ? "    " : "  ", peak_courant_text(g));
-    fmt::print("{}max runup {:.4f} m at x = {:.6g} {}, y = {:.6g} {}{}\n", nest ? "    " : "  ", g.max_runup_m,
-               g.runup_x, unit, g.runup_y, unit,
-               g.land_flooded ? " (highest water level on flooded land)" : " (no land was flooded: highest water level)");
+    if (g.runup_found)
+      fmt::print("{}max runup {:.4f} m at x = {:.6g} {}, y = {:.6g} {} ({})\n", nest ? "    " : "  ", g.max_runup_m,
+                 g.runup_x, unit, g.runup_y, unit, g.runup_what);
+    else
+      fmt::print("{}max runup: {}\n", nest ? "    " : "  ", g.runup_what);
     const bool one_line = g.nx == 1 || g.ny == 1;
     fmt::print("{}mass balance: water volume {:.8g} at the start, {:.8g} at the end {} (relative change {:.2e})\n",
                nest ? "    " : "  ", g.volume_start, g.volume_end, one_line ? "(m2 per metre of width)" : "(m3)",

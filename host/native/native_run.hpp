@@ -35,6 +35,8 @@ struct GridSummary {
   bool land_flooded = false;            // some node of depth <= 0 was wet
   double max_runup_m = 0;               // highest max_elevation on flooded land (else on any wet node), m
   double runup_x = 0, runup_y = 0;      // where
+  bool runup_found = false;             // some node of [output.runup]'s choice was ever wet
+  std::string runup_what;               // what the runup is, e.g. "highest water at a wall" (and the region)
   size_t frames = 0;                    // frames written
   // The largest Courant number (|u| + c) dt / dx over the samples of the run ([run] check_every_steps), its model
   // time, s, and its node (1-based; -1: no wet node sampled) and coordinates.

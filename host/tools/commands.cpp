@@ -2,10 +2,12 @@
 //   scarp smooth-depth IN.nc OUTDIR/ [--ratio A] [--min-depth D] [--name OUT] [--quiet]       (depth_ssl)
 //   scarp boundary-from-sea H.nc TARGET.nc OUTDIR/CASE [--units m|cm] [--threshold T] [--quiet]
 //                                                                                  (ComputeBoundaryInput)
+//   scarp boundary-from-gauge RECORD OUT.nc --depth D [--side S] [--points N] [--velocity simple-wave|record]
 // Every value is an option: unlike the originals, nothing is read from a prompt.
 #include <memory>
 
 #include "../cli.hpp"
+#include "gauge_boundary.hpp"
 #include "sea_boundary.hpp"
 #include "smooth_depth_tool.hpp"
 
@@ -53,6 +55,30 @@ void register_tool_commands(CLI::App& app, CommandRegistry& reg, CommonOptions& 
   reg.add(bs, [sea, &common] {
     sea->quiet = common.quiet;
     run_boundary_from_sea(*sea);
+    return 0;
+  });
+
+  auto gauge = std::make_shared<GaugeBoundaryOptions>();
+  auto* bg = app.add_subcommand("boundary-from-gauge",
+                                "Build one side's boundary file (for [boundary] of a case) from a gauge record of "
+                                "eta: a wave coming in across that side");
+  bg->add_option("record", gauge->record, "the gauge record: .csv (columns time_s, eta_m, optional u_m_s) or NetCDF "
+                                          "(variables time and eta, optional u)")
+      ->required();
+  bg->add_option("output", gauge->output, "the boundary file to write, e.g. west.nc")->required();
+  bg->add_option("--depth", gauge->depth_m, "still-water depth at the side, m")->required();
+  bg->add_option("--side", gauge->side, "west, east, south or north: the side the wave comes in across")
+      ->capture_default_str();
+  bg->add_option("--points", gauge->points, "nodes along the side (rows for west/east, columns for south/north)")
+      ->capture_default_str();
+  bg->add_option("--velocity", gauge->velocity,
+                 "simple-wave: u = 2 (sqrt(g (d + eta)) - sqrt(g d)) inwards; record: the record's u (m/s, inwards)")
+      ->capture_default_str();
+  bg->add_option("--variable", gauge->variable, "NetCDF: the elevation variable (default eta, or the only 1-D one)");
+  bg->add_flag("--quiet", common.quiet, "no summary");
+  reg.add(bg, [gauge, &common] {
+    gauge->quiet = common.quiet;
+    run_boundary_from_gauge(*gauge);
     return 0;
   });
 }
