@@ -9,8 +9,11 @@
 // Grids: "wetN" is an N x N basin, entirely wet (depth 10..50 m) with a hump; "beachN" is N x N with a
 // beach and an island (wet/dry fronts moving); "file:PATH" reads a Cliffs grid (x, y, depth by ID).
 //
+// With --check-every N, every N steps the timed loop also makes the stability sample of `scarp run`
+// (host/core/state_monitor.hpp: the unsound-node scan and the Courant number over the state), to measure its cost.
+//
 //   scarp_bench [--backends openmp,kokkos,opencl] [--grids wet256,wet1024,beach1024] [--steps 20] [--reps 5]
-//               [--csv out.csv] [--device SPEC]
+//               [--csv out.csv] [--device SPEC] [--check-every N]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -28,6 +31,7 @@
 #include "backends/runtime.hpp"
 #include "host/core/grid.hpp"
 #include "host/core/solver.hpp"
+#include "host/core/state_monitor.hpp"
 #include "perf/bench_cases.hpp"
 #ifdef _OPENMP
 #include <omp.h>
@@ -50,7 +54,7 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   CLI::App app{"scarp_bench: node-steps/s and effective GB/s of the sweep backends"};
   std::string backends, grids = "wet256,wet1024,wet2048,beach1024", csv, device;
-  int steps = 20, reps = 5;
+  int steps = 20, reps = 5, check_every = 0;
   for (auto& b : scarp::available_backends()) backends += (backends.empty() ? "" : ",") + b;
   app.add_option("--backends", backends, "comma-separated backends")->capture_default_str();
   app.add_option("--grids", grids, "wetN, beachN or file:PATH (Cliffs grid), comma-separated")->capture_default_str();
@@ -58,6 +62,8 @@ int main(int argc, char** argv) {
   app.add_option("--reps", reps, "timed runs (after one warm-up)")->capture_default_str();
   app.add_option("--csv", csv, "also write the results as CSV to this file");
   app.add_option("--device", device, "OpenCL device (P:D or name part)");
+  app.add_option("--check-every", check_every, "also the stability sample of scarp run every N steps (0: none)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   scarp::BackendRuntime runtime(argc, argv);
   int threads = 1;
@@ -94,6 +100,8 @@ int main(int argc, char** argv) {
     for (double s : geo0.s2) dmin_space = std::min(dmin_space, s);
     dt = 0.5 * dmin_space / std::sqrt(9.8 * (dmax + 2));
     const scarp::State start = scarp_perf::hump_state(g, min_flow_depth_m);
+    const scarp::ShortestSpacing spacing(g);
+    double courant_sum = 0;  // the samples' results, used so that they are computed
     for (const auto& bname : split(backends)) {
       scarp::BackendOptions bo;
       bo.device = device;
@@ -102,7 +110,14 @@ int main(int argc, char** argv) {
       for (int r = 0; r <= reps; ++r) {
         solver.set_state(start);
         const auto t0 = std::chrono::steady_clock::now();
-        for (int s = 0; s < steps; ++s) solver.step();
+        for (int s = 0; s < steps; ++s) {
+          solver.step();
+          if (check_every > 0 && (s + 1) % check_every == 0) {
+            const scarp::State& now = solver.state();
+            courant_sum += static_cast<double>(scarp::first_unsound_node(now).node) +
+                           scarp::max_courant_number(solver.grid(), spacing, dt, now, solver.celmin()).value;
+          }
+        }
         solver.state();  // includes the final download (blocking)
         const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (r > 0) rates.push_back(static_cast<double>(g.size()) * steps / sec);
@@ -112,6 +127,7 @@ int main(int argc, char** argv) {
       fmt::print("{:<8} {:<14} {:>6} {:>6} {:>12.2f} {:>12.2f} {:>12.2f} {:>9.2f}\n", bname,
                  gname.size() > 14 ? gname.substr(gname.size() - 14) : gname, g.nx, g.ny, rates.front() / 1e6, med / 1e6,
                  rates.back() / 1e6, med * kBytesPerNodeStep / 1e9);
+      if (check_every > 0) fmt::print("# stability samples every {} steps (sum of results {:.6g})\n", check_every, courant_sum);
       std::fflush(stdout);
       if (out)
         out << fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.4g}\n", bname, gname, g.nx, g.ny, threads, steps,

@@ -146,17 +146,19 @@ TEST_F(ClosedBasin, HumpInAFlatBasinWithVerticalWalls) {
 }
 
 // Cliffs' friction is explicit, g n^2 u|U| / h^(3/2): on the thin water of a wetting front a large n^2 makes it
-// unstable. The run stops at the first frame whose state is not finite, with an error naming the time and the
-// node, exit status 1, and the outputs so far in place and readable.
+// unstable. The run stops at the first stability sample ([run] check_every_steps = 10 steps of 0.25 s) whose state is
+// not finite, with an error naming the time, the node and the grid, exit status 1, and the outputs so far in place
+// and readable. (Before the samples, the frame at 15 s found it.)
 TEST_F(ClosedBasin, SolutionThatBlowsUpStopsTheRunWithReadableOutputs) {
   const Outcome o = run_case(bowl, 0.3, "", "manning_n_squared = 0.01");
   EXPECT_EQ(o.exit_code, 1);
-  EXPECT_NE(o.err.find("scarp: error: case.toml: the solution is not finite at t = 15 s at node ("), std::string::npos)
+  EXPECT_NE(o.err.find("scarp: error: case.toml: the solution is not finite at t = 12.5 s at node ("), std::string::npos)
       << o.err;
+  EXPECT_NE(o.err.find(" m) of grid 'basin': the run stopped there"), std::string::npos) << o.err;
   EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
   const std::vector<double> t = read_all(dir_ / "out/basin_frames.nc", "time");
-  ASSERT_EQ(t.size(), 4u);  // 0, 5, 10 and 15 s, the frame that found it
-  EXPECT_EQ(t.back(), 15.0);
+  ASSERT_EQ(t.size(), 3u);  // 0, 5 and 10 s, the frames before it
+  EXPECT_EQ(t.back(), 10.0);
   EXPECT_EQ(read_all(dir_ / "out/basin_maxima.nc", "max_elevation").size(), static_cast<size_t>(kN * kN));
   EXPECT_NE(slurp(dir_ / "out/log.txt").find("error: case.toml: the solution is not finite"), std::string::npos);
 }

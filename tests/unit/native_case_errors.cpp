@@ -247,10 +247,18 @@ TEST_F(NativeErrors, BothDeformations) {
   expect_clean_error(run(), {"'initial.bottom_deformation' and 'initial.surface_deformation' are both given"});
 }
 
-TEST_F(NativeErrors, BoundarySideMissing) {
+// A side left out of [boundary] is "open" (still water outside); an empty value is an error on its own line.
+TEST_F(NativeErrors, BoundarySideEmpty) {
   write_boundary_side(dir_ / "west.nc", 1, {0, 1, 2}, [](double t, int c, int) { return c == 2 ? 0.01 * t : 0.0; });
-  write_case(kGoodCase + "\n[boundary]\nwest = \"west.nc\"\n");
-  expect_clean_error(run(), {"case.toml: 'boundary.east' is missing"});
+  write_case(kGoodCase + "\n[boundary]\nwest = \"west.nc\"\neast = \"\"\n");
+  expect_clean_error(run(), {"case.toml:23: 'boundary.east' is empty: give \"open\", \"wall\" or a boundary file"});
+}
+
+// Walls and open sides force nothing: without other input the case has none.
+TEST_F(NativeErrors, BoundaryOfWallsIsNoInput) {
+  write_case("[run]\nsteps = 2\n[physics]\nmin_flow_depth_m = 0.003\n[[grid]]\nfile = \"slpbeach1D.nc\"\n"
+             "time_step_s = 0.03\n[boundary]\neast = \"wall\"\n");
+  expect_clean_error(run(), {"case.toml: the case has no input"});
 }
 
 TEST_F(NativeErrors, OutputDirectoryIsAFile) {
