@@ -106,17 +106,21 @@ int main(int argc, char** argv) {
       scarp::BackendOptions bo;
       bo.device = device;
       scarp::Solver solver(g, dt, min_flow_depth_m, 0.0, bname, bo);
-      std::vector<double> rates;
+      std::vector<double> rates, step_s, sample_s;  // seconds of each timed step and of each stability sample
       for (int r = 0; r <= reps; ++r) {
         solver.set_state(start);
         const auto t0 = std::chrono::steady_clock::now();
         for (int s = 0; s < steps; ++s) {
+          const auto ts = std::chrono::steady_clock::now();
           solver.step();
+          const auto tc = std::chrono::steady_clock::now();
           if (check_every > 0 && (s + 1) % check_every == 0) {
             const scarp::State& now = solver.state();
             courant_sum += static_cast<double>(scarp::first_unsound_node(now).node) +
                            scarp::max_courant_number(solver.grid(), spacing, dt, now, solver.celmin()).value;
+            sample_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - tc).count());
           }
+          if (r > 0) step_s.push_back(std::chrono::duration<double>(tc - ts).count());
         }
         solver.state();  // includes the final download (blocking)
         const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -127,7 +131,14 @@ int main(int argc, char** argv) {
       fmt::print("{:<8} {:<14} {:>6} {:>6} {:>12.2f} {:>12.2f} {:>12.2f} {:>9.2f}\n", bname,
                  gname.size() > 14 ? gname.substr(gname.size() - 14) : gname, g.nx, g.ny, rates.front() / 1e6, med / 1e6,
                  rates.back() / 1e6, med * kBytesPerNodeStep / 1e9);
-      if (check_every > 0) fmt::print("# stability samples every {} steps (sum of results {:.6g})\n", check_every, courant_sum);
+      if (check_every > 0) {  // medians, measured side by side in the same loop (the same machine load)
+        std::sort(step_s.begin(), step_s.end());
+        std::sort(sample_s.begin(), sample_s.end());
+        const double step = step_s[step_s.size() / 2], sample = sample_s[sample_s.size() / 2];
+        fmt::print("# stability sample every {} steps: median {:.3f} ms per sample, {:.3f} ms per step: {:.2f} % of "
+                   "the steps' time (results {:.6g})\n",
+                   check_every, 1e3 * sample, 1e3 * step, 100 * sample / (check_every * step), courant_sum);
+      }
       std::fflush(stdout);
       if (out)
         out << fmt::format("{},{},{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.4g}\n", bname, gname, g.nx, g.ny, threads, steps,

@@ -1,6 +1,8 @@
 // start_up.cpp — walls, depth and time-step checks, and the initial state (start_up.hpp).
 #include "start_up.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <tuple>
@@ -99,28 +101,38 @@ ShortestSpacing::ShortestSpacing(const Grid& g) : spherical_(g.spherical) {
 }
 
 CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& dx, double dt, const State& s, double celmin) {
-  CourantNumber worst;
-  for (int j = 0; j < grid.ny; ++j) {
-    for (int i = 0; i < grid.nx; ++i) {
-      const size_t k = grid.at(i, j);
-      if (!(s.cel[k] > celmin)) continue;
-      double courant = 0, speed = 0, spacing = 0;
-      auto consider = [&](double u, double d) {
-        const double c = (std::fabs(u) + s.cel[k]) * dt / d;
-        if (c > courant) std::tie(courant, speed, spacing) = std::make_tuple(c, std::fabs(u) + s.cel[k], d);
-      };
-      if (dx.along_x()) consider(s.xvel[k], dx.x(i, j));
-      if (dx.along_y()) consider(s.yvel[k], dx.y(j));
-      if (courant > worst.value) {
-        worst.value = courant;
-        worst.i = i;
-        worst.j = j;
-        worst.stable_dt = spacing / speed;  // not dt / courant: that overflows for a huge dt
-        worst.speed = speed;
-        worst.spacing = spacing;
+  // Rows in parallel (static blocks of rows, in thread order), each thread keeping the first largest of its rows;
+  // merged in thread order, the node found is the serial loop's, the first largest in memory order.
+  std::vector<CourantNumber> best(static_cast<size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    CourantNumber& mine = best[static_cast<size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (int j = 0; j < grid.ny; ++j) {
+      for (int i = 0; i < grid.nx; ++i) {
+        const size_t k = grid.at(i, j);
+        if (!(s.cel[k] > celmin)) continue;
+        double courant = 0, speed = 0, spacing = 0;
+        auto consider = [&](double u, double d) {
+          const double c = (std::fabs(u) + s.cel[k]) * dt / d;
+          if (c > courant) std::tie(courant, speed, spacing) = std::make_tuple(c, std::fabs(u) + s.cel[k], d);
+        };
+        if (dx.along_x()) consider(s.xvel[k], dx.x(i, j));
+        if (dx.along_y()) consider(s.yvel[k], dx.y(j));
+        if (courant > mine.value) {
+          mine.value = courant;
+          mine.i = i;
+          mine.j = j;
+          mine.stable_dt = spacing / speed;  // not dt / courant: that overflows for a huge dt
+          mine.speed = speed;
+          mine.spacing = spacing;
+        }
       }
     }
   }
+  CourantNumber worst;
+  for (const CourantNumber& b : best)
+    if (b.value > worst.value) worst = b;
   return worst;
 }
 

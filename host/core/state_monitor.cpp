@@ -1,6 +1,7 @@
 // state_monitor.cpp — the run's sampled stability diagnostics (state_monitor.hpp).
 #include "state_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -8,12 +9,14 @@
 namespace scarp {
 
 UnsoundNode first_unsound_node(const State& s) {
-  for (size_t k = 0; k < s.cel.size(); ++k) {
-    if (!std::isfinite(s.cel[k]) || !std::isfinite(s.xvel[k]) || !std::isfinite(s.yvel[k]))
-      return {static_cast<long long>(k), "is not finite"};
-    if (s.cel[k] < 0) return {static_cast<long long>(k), "has a negative flow depth (celerity < 0)"};
-  }
-  return {};
+  auto finite = [&](size_t k) { return std::isfinite(s.cel[k]) && std::isfinite(s.xvel[k]) && std::isfinite(s.yvel[k]); };
+  const long long n = static_cast<long long>(s.cel.size());
+  long long first = n;  // the smallest unsound index (every node is scanned: a sound state, the usual one, needs it)
+#pragma omp parallel for reduction(min : first) schedule(static)
+  for (long long k = 0; k < n; ++k)
+    if (!finite(static_cast<size_t>(k)) || s.cel[static_cast<size_t>(k)] < 0) first = std::min(first, k);
+  if (first == n) return {};
+  return {first, finite(static_cast<size_t>(first)) ? "has a negative flow depth (celerity < 0)" : "is not finite"};
 }
 
 StateMonitor::StateMonitor(NestTree& tree, long every_steps, std::function<void(const std::string&)> warn,
