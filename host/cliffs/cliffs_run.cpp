@@ -273,9 +273,8 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   CliffsInputs in = read_inputs(a);
   {
     const SweepGeometry geometry = make_geometry(in.grid, in.P.dt, in.P.min_flow_depth_m, in.P.manning_n_squared);
-    require_courant_at_most_one(max_courant_number(in.grid, ShortestSpacing(in.grid), in.P.dt, in.initial, geometry.celmin()),
-                                in.grid, in.P.dt,
-                                in.P.file + ": 'time step'");
+    const CourantNumber courant = max_courant_number(in.grid, ShortestSpacing(in.grid), in.P.dt, in.initial, geometry.celmin());
+    require_courant_at_most_one(courant, in.grid, in.P.dt, in.P.file + ": 'time step'");
   }
   std::unique_ptr<NestTree> tree = make_tree(in, opt);
   Solver& solver = tree->solver(0);

@@ -110,6 +110,32 @@ TEST_F(BoundaryKinds, WallSideReflectsExactlyAsALandWallIn1D) {
   EXPECT_NE(slurp(dir_ / "wall_side/log.txt").find("boundary east: wall\n"), std::string::npos);
 }
 
+// [output.runup]: a region limits where the summary's runup is looked for, and says so; at = "walls" takes the
+// water next to a wall; with no wall node, there is none.
+TEST_F(BoundaryKinds, RunupInARegionAndAtWalls) {
+  write_hump(60, 1, 40, 0);
+  write_grid(60, 1, [](int, int) { return 1.0; });
+  const Outcome r = run("region", "", "[boundary]\neast = \"wall\"", "[output.runup]\nx_min = 10\nx_max = 30\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<double> maxe = read_all(dir_ / "region/basin_maxima.nc", "max_elevation");
+  size_t best = 10;
+  for (size_t i = 10; i <= 30; ++i)
+    if (maxe[i] > maxe[best]) best = i;
+  const std::string line = fmt::format("max runup {:.4f} m at x = {} m, y = 0 m (no land was flooded: highest water level "
+                                       "in x 10 .. 30, y -inf .. inf)",
+                                       maxe[best], best);
+  EXPECT_NE(r.out.find(line), std::string::npos) << line << " not in\n" << r.out;
+  const Outcome w = run("walls", "", "[boundary]\neast = \"wall\"", "[output.runup]\nat = \"walls\"\n");
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_NE(w.out.find(fmt::format("max runup {:.4f} m at x = 58 m, y = 0 m (highest water at a wall)",
+                                   read_all(dir_ / "walls/basin_maxima.nc", "max_elevation")[58])),
+            std::string::npos)
+      << w.out;
+  const Outcome none = run("none", "", "[boundary]\neast = \"open\"", "[output.runup]\nat = \"walls\"\n");
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_NE(none.out.find("max runup: no node ever wet there"), std::string::npos) << none.out;
+}
+
 // A 2-D basin 30 x 20: north and east sides walls, or the same row and column land walls by walls_at_depth_m.
 TEST_F(BoundaryKinds, WallSidesReflectExactlyAsLandWallsIn2D) {
   write_hump(30, 20, 22, 13);
