@@ -101,10 +101,10 @@ ShortestSpacing::ShortestSpacing(const Grid& g) : spherical_(g.spherical) {
 }
 
 CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& dx, double dt, const State& s, double celmin) {
-  // Rows in parallel (static blocks of rows, in thread order), each thread keeping the first largest of its rows;
-  // merged in thread order, the node found is the serial loop's, the first largest in memory order.
+  // Rows in parallel on large grids (static blocks of rows, in thread order), each thread keeping the first largest
+  // of its rows; merged in thread order, the node found is the serial loop's, the first largest in memory order.
   std::vector<CourantNumber> best(static_cast<size_t>(omp_get_max_threads()));
-#pragma omp parallel
+#pragma omp parallel if (grid.size() >= kParallelScanNodes)
   {
     CourantNumber& mine = best[static_cast<size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)

@@ -91,6 +91,10 @@ class ShortestSpacing {
   std::vector<double> x_row_factor_;  // per row: x_spacing_row_factor (cos(lat); 1 on Cartesian grids)
   std::vector<double> y_;             // per row: the shorter y spacing on either side, m
 };
+// Grids of at least this many nodes are scanned by every OpenMP thread (max_courant_number, first_unsound_node);
+// smaller ones by one: starting a parallel region costs more than their scan (much more on a loaded machine: a
+// 2-thread region on a 384-node line made a run 10 times slower).
+constexpr size_t kParallelScanNodes = size_t{1} << 16;
 // `dt` is the time step, s; `celmin` the celerity of h_min.
 CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& spacing, double dt, const State& state,
                                  double celmin);

@@ -12,7 +12,7 @@ UnsoundNode first_unsound_node(const State& s) {
   auto finite = [&](size_t k) { return std::isfinite(s.cel[k]) && std::isfinite(s.xvel[k]) && std::isfinite(s.yvel[k]); };
   const long long n = static_cast<long long>(s.cel.size());
   long long first = n;  // the smallest unsound index (every node is scanned: a sound state, the usual one, needs it)
-#pragma omp parallel for reduction(min : first) schedule(static)
+#pragma omp parallel for reduction(min : first) schedule(static) if (s.cel.size() >= kParallelScanNodes)
   for (long long k = 0; k < n; ++k)
     if (!finite(static_cast<size_t>(k)) || s.cel[static_cast<size_t>(k)] < 0) first = std::min(first, k);
   if (first == n) return {};
