@@ -243,6 +243,21 @@ GaugeSpec read_gauge(TableReader& t, int number, const std::string& dir) {
   return g;
 }
 
+RunupSpec read_runup(TableReader& t) {
+  RunupSpec r;
+  r.at_walls = one_of(t, "at", {"walls"}) == "walls";
+  r.x_min = t.number("x_min");
+  r.x_max = t.number("x_max");
+  r.y_min = t.number("y_min");
+  r.y_max = t.number("y_max");
+  if (r.x_min && r.x_max && !(*r.x_min <= *r.x_max))
+    t.fail("x_max", fmt::format("= {} is below 'x_min' = {}", *r.x_max, *r.x_min));
+  if (r.y_min && r.y_max && !(*r.y_min <= *r.y_max))
+    t.fail("y_max", fmt::format("= {} is below 'y_min' = {}", *r.y_max, *r.y_min));
+  t.finish();
+  return r;
+}
+
 OutputSpec read_output(std::optional<TableReader> t, const std::string& dir, double dt, long steps) {
   OutputSpec o;
   o.frames_every_steps = std::max(1L, steps / 100);  // about 100 frames per run
@@ -279,6 +294,7 @@ OutputSpec read_output(std::optional<TableReader> t, const std::string& dir, dou
     o.gauges_every_steps = read_cadence(*g, dt, 1);
     g->finish();
   }
+  if (auto r = t->table("runup")) o.runup = read_runup(*r);
   t->finish();
   return o;
 }
@@ -301,6 +317,7 @@ void read_run(TableReader& top, double dt, Case& c) {
     // whole steps, rounded up
     c.steps = steps_of(*run, "duration_s", *duration, std::ceil(*duration / dt - kRelativeTolerance), dt);
   }
+  c.check_every_steps = at_least_one(*run, "check_every_steps", c.check_every_steps);
   c.event_start = "1970-01-01 00:00:00";
   if (auto d = run->date_time("event_start")) c.event_start = utc_text(*run, "event_start", *d);
   run->finish();
@@ -334,8 +351,13 @@ void read_inputs(TableReader& top, Case& c) {
   }
   if (auto b = top.table("boundary")) {
     c.has_boundary = true;
-    for (size_t s = 0; s < kBoundarySides.size(); ++s)
-      c.boundary_files[s] = resolve(c.dir, b->text(kBoundarySides[s]).value_or(""));
+    for (size_t s = 0; s < kBoundarySides.size(); ++s) {
+      const std::string value = b->text(kBoundarySides[s]).value_or("open");  // a side not named is open
+      if (value.empty())
+        b->fail(kBoundarySides[s], "is empty: give \"open\", \"wall\" or a boundary file");
+      c.boundary_kinds[s] = value == "open" ? SideKind::open : value == "wall" ? SideKind::wall : SideKind::forced;
+      if (c.boundary_kinds[s] == SideKind::forced) c.boundary_files[s] = resolve(c.dir, value);
+    }
     c.stop_when_input_ends = b->flag("stop_when_input_ends").value_or(false);
     b->finish();
   }
@@ -343,7 +365,7 @@ void read_inputs(TableReader& top, Case& c) {
   if (!c.faults.empty() && (c.surface_deformation || c.bottom_deformation))
     throw Error(c.where(c.surface_deformation ? "initial.surface_deformation" : "initial.bottom_deformation") +
                 " and [source] faults are both given: the faults make the deformation; give one of them");
-  if (!c.has_boundary && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity &&
+  if (!c.has_boundary_file() && !c.surface_deformation && !c.bottom_deformation && !c.u_velocity && !c.v_velocity &&
       c.faults.empty())
     throw Error(c.path + ": the case has no input: give [initial] fields, [source] faults or [boundary] files "
                          "(docs/case-file.md)");
