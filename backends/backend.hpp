@@ -82,6 +82,9 @@ void check_state_size(const State& s, const SweepGeometry& g, const char* backen
 
 // The host copy of the backend's arrival times: SCARP_NOT_ARRIVED becomes NaN.
 void arrival_to_host(const scarp_real* arrival, size_t n, std::vector<double>& out);
+// The inverse (upload_arrival): NaN becomes SCARP_NOT_ARRIVED, a time is rounded to scarp_real (exact for the
+// times arrival_to_host gave).
+void arrival_from_host(const std::vector<double>& in, RealVector& out);
 
 // Per-line flags of the swept lines (index 0 = first swept line) as a vector over all line indices (nx lines
 // in the y-sweep, ny in the x-sweep), 0 for lines not swept: PassFields::line_wet.
@@ -167,6 +170,8 @@ class Backend {
   virtual void update_arrival(double t, double threshold_m) = 0;
   // The arrival times, s, NaN where not arrived; nx*ny values, node (i,j) at j*nx + i.
   virtual void download_arrival(std::vector<double>& arrival) = 0;
+  // Sets the arrival times as download_arrival gives them (a run resumed from a checkpoint); nx*ny values.
+  virtual void upload_arrival(const std::vector<double>& arrival) = 0;
   // With an observer, sweeps run pass by pass over the whole grid and report every field after every pass
   // (slow; for tracing a divergence between backends). Null switches it off.
   virtual void set_pass_observer(PassObserver* observer) = 0;

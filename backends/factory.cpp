@@ -1,5 +1,6 @@
 // factory.cpp — backend selection by name.
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "backend.hpp"
@@ -37,6 +38,12 @@ void check_state_size(const State& s, const SweepGeometry& g, const char* backen
 void arrival_to_host(const scarp_real* arrival, size_t n, std::vector<double>& out) {
   out.resize(n);
   for (size_t k = 0; k < n; ++k) out[k] = arrival[k] == SCARP_NOT_ARRIVED ? NAN : static_cast<double>(arrival[k]);
+}
+
+void arrival_from_host(const std::vector<double>& in, RealVector& out) {
+  out.resize(in.size());
+  for (size_t k = 0; k < in.size(); ++k)
+    out[k] = std::isnan(in[k]) ? static_cast<scarp_real>(SCARP_NOT_ARRIVED) : static_cast<scarp_real>(in[k]);
 }
 
 scarp_sweep_params sweep_params(const SweepGeometry& g) {

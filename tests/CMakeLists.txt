@@ -88,6 +88,13 @@ add_test(NAME regression_bad_inputs
                  ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(regression_bad_inputs PROPERTIES LABELS regression TIMEOUT 600)
 
+# Regression: checkpoints and --resume: runs killed (SIGKILL) or stopped (SIGTERM) after a checkpoint and resumed
+# equal an uninterrupted run bit for bit; outputs of a killed run open (tests/regression/checkpoint_resume.py).
+add_test(NAME regression_checkpoint_resume
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/checkpoint_resume.py $<TARGET_FILE:scarp>
+                 ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(regression_checkpoint_resume PROPERTIES LABELS regression TIMEOUT 300)
+
 # Regression: the latitude tangents of the original (host/cliffs_tan.hpp), pinned by its numbers on a 5-node case.
 add_test(NAME python_cliffs_latitude_tangent
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cliffs_latitude_tangent.py $<TARGET_FILE:scarp>)

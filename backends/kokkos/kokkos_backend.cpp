@@ -256,4 +256,13 @@ void KokkosBackend::download_arrival(std::vector<double>& arrival) {
   arrival_to_host(m.arrival_h.data(), m.arrival_h.extent(0), arrival);
 }
 
+void KokkosBackend::upload_arrival(const std::vector<double>& arrival) {
+  Impl& m = *impl_;
+  if (arrival.size() != m.arrival_h.extent(0)) throw Error("kokkos backend: arrival array size does not match the grid");
+  RealVector real;
+  arrival_from_host(arrival, real);
+  for (size_t k = 0; k < real.size(); ++k) m.arrival_h(k) = real[k];
+  Kokkos::deep_copy(m.arrival, m.arrival_h);
+}
+
 }  // namespace scarp

@@ -436,4 +436,12 @@ void OpenCLBackend::download_arrival(std::vector<double>& arrival) {
   arrival_to_host(m.arrival_h.data(), n, arrival);
 }
 
+void OpenCLBackend::upload_arrival(const std::vector<double>& arrival) {
+  Impl& m = *impl_;
+  const size_t n = static_cast<size_t>(geo_.nx) * geo_.ny;
+  if (arrival.size() != n) throw Error("opencl backend: arrival array size does not match the grid");
+  arrival_from_host(arrival, m.arrival_h);
+  m.write(m.arrival, m.arrival_h.data(), n * sizeof(scarp_real));
+}
+
 }  // namespace scarp

@@ -29,6 +29,7 @@ class OpenCLBackend final : public Backend {
   void update_max() override;
   void update_arrival(double t, double threshold_m) override;
   void download_arrival(std::vector<double>& arrival) override;
+  void upload_arrival(const std::vector<double>& arrival) override;
   void set_pass_observer(PassObserver* observer) override { observer_ = observer; }
   void set_pass_timer(PassTimes* timer) override { timer_ = timer; }
 

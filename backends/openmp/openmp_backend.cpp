@@ -22,6 +22,7 @@ extern "C" {
 #include "../../kernels/sweep.h"
 }
 #include "../backend_shared.hpp"
+#include "../error.hpp"
 
 namespace scarp {
 
@@ -555,6 +556,12 @@ void OpenMPBackend::update_arrival(double t, double threshold_m) {
 void OpenMPBackend::download_arrival(std::vector<double>& arrival) {
   ensure_arrival();
   arrival_to_host(arrival_.data(), arrival_.size(), arrival);
+}
+
+void OpenMPBackend::upload_arrival(const std::vector<double>& arrival) {
+  if (arrival.size() != static_cast<size_t>(geo_.nx) * geo_.ny)
+    throw Error("openmp backend: arrival array size does not match the grid");
+  arrival_from_host(arrival, arrival_);
 }
 
 }  // namespace scarp

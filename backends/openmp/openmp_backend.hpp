@@ -18,6 +18,7 @@ class OpenMPBackend final : public Backend {
   void update_max() override;
   void update_arrival(double t, double threshold_m) override;
   void download_arrival(std::vector<double>& arrival) override;
+  void upload_arrival(const std::vector<double>& arrival) override;
   void set_pass_observer(PassObserver* observer) override;
   void set_pass_timer(PassTimes* timer) override;
 

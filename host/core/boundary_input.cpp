@@ -190,4 +190,48 @@ void BoundaryInput::fill(double t, std::vector<double>& west, std::vector<double
   side(north_, north);
 }
 
+BoundaryInput::Progress BoundaryInput::progress() const {
+  Progress p;
+  p.records = records_;
+  p.start_record = start_record_;
+  p.irec = irec_;
+  p.active = active_;
+  p.found_start = found_start_;
+  p.start_time = start_time_;
+  if (!streaming_) return p;  // file input: the records are the files'
+  p.time = time_;
+  const std::optional<BoundarySide>* sides[4] = {&west_, &east_, &south_, &north_};
+  for (int k = 0; k < 4; ++k)
+    if (*sides[k]) p.vals[static_cast<size_t>(k)] = (*sides[k])->vals;
+  return p;
+}
+
+void BoundaryInput::restore(const Progress& p) {
+  const bool fits_records = streaming_ ? p.time.size() == static_cast<size_t>(p.records) : p.records == records_;
+  if (!fits_records || p.irec < 0 || (p.records > 0 && p.irec >= p.records))
+    throw Error("boundary input: the checkpoint's records do not fit this input");
+  if (streaming_) {
+    std::optional<BoundarySide>* sides[4] = {&west_, &east_, &south_, &north_};
+    for (int k = 0; k < 4; ++k) {
+      const std::vector<double>& v = p.vals[static_cast<size_t>(k)];
+      if (!*sides[k]) {
+        if (!v.empty()) throw Error("boundary input: the checkpoint forces a side this grid does not have");
+        continue;
+      }
+      BoundarySide& b = **sides[k];
+      if (v.size() != p.time.size() * 3 * static_cast<size_t>(b.points))
+        throw Error("boundary input: the checkpoint's side records do not fit this grid");
+      b.vals = v;
+      b.time = p.time;
+    }
+    time_ = p.time;
+    records_ = p.records;
+    start_record_ = p.start_record;
+    found_start_ = p.found_start;
+    start_time_ = p.start_time;
+  }
+  irec_ = p.irec;
+  active_ = p.active;
+}
+
 }  // namespace scarp

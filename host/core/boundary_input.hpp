@@ -51,6 +51,21 @@ class BoundaryInput {
   bool active() const { return active_; }
   const std::vector<std::string>& files() const { return files_; }
 
+  // Where the time stepping is and, for an in-memory input, the records it keeps: what a checkpoint holds of the
+  // input (host/native/checkpoint.cpp), restored into an input made again from the same files or grid.
+  struct Progress {
+    int records = 0, start_record = 0, irec = 0;  // as records(), start_record() and the current upper record
+    bool active = true;
+    bool found_start = false;                     // in-memory input: a record reached the threshold
+    double start_time = 0;                        // s
+    std::vector<double> time;                     // in-memory input: the times of the records kept, s
+    std::array<std::vector<double>, 4> vals;      // in-memory input: each side's records kept (west, east, south,
+                                                  // north), [rec][c][p]; empty for a side not forced
+  };
+  Progress progress() const;
+  // Throws Error if p is not a progress of this input (another record count, or other sides).
+  void restore(const Progress& p);
+
   // Advances the forcing to time t (§5.3 step 1). Returns true if the input ended in this call.
   bool advance(double t);
   // Fills the forcing of the x-sweep (west, east: per row j, 3 values) and the y-sweep (south, north: per

@@ -92,6 +92,8 @@ class ChildFeed {
             double still_sea_threshold_m, double min_flow_depth_m);
   const std::string& name() const { return name_; }
   bool arrived() const { return arrived_; }
+  // A run resumed from a checkpoint: whether the wave had arrived (arrived() then).
+  void restore_arrived(bool arrived) { arrived_ = arrived; }
   // Runs the arrival test if not yet arrived; returns true when the child gets a record now.
   bool test_arrival(const State& s, const std::vector<double>& dep);
   // The four sides' (u, v, eta) per child boundary node: west/east l values, south/north m values, [p*3 + c].

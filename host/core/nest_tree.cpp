@@ -172,13 +172,52 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
 
 bool NestTree::step_root(bool stop_when_forcing_ends) { return step_grid(0, stop_when_forcing_ends); }
 
+NestTree::GridProgress NestTree::progress(int g) const {
+  const Node& n = nodes_[static_cast<size_t>(g)];
+  GridProgress p;
+  p.started = n.started;
+  p.t_start = n.t_start;
+  p.t = n.t;
+  p.steps = n.steps;
+  p.step_seconds = n.step_seconds;
+  p.input_ended_at = n.input_ended_at;
+  p.has_input = n.input != nullptr;
+  if (n.input) p.input = n.input->progress();
+  for (const Feed& f : n.feeds) p.feeds_arrived.push_back(f.feed->arrived());
+  return p;
+}
+
+void NestTree::restore(int g, const GridProgress& p, State state, const std::vector<double>& arrival_s) {
+  Node& n = nodes_[static_cast<size_t>(g)];
+  if (p.has_input != (n.input != nullptr) || p.feeds_arrived.size() != n.feeds.size())
+    throw Error(fmt::format("grid '{}': the checkpoint's boundary input or nested grids are not this case's",
+                            n.setup.name));
+  try {
+    if (n.input) n.input->restore(p.input);
+  } catch (const Error& e) {
+    throw Error(fmt::format("grid '{}': {}", n.setup.name, e.what()));
+  }
+  for (size_t k = 0; k < n.feeds.size(); ++k) n.feeds[k].feed->restore_arrived(p.feeds_arrived[k] != 0);
+  n.started = p.started;
+  n.t_start = p.t_start;
+  n.t = p.t;
+  n.steps = p.steps;
+  n.step_seconds = p.step_seconds;
+  n.input_ended_at = p.input_ended_at;
+  if (n.started) {
+    n.solver->restore(std::move(state), n.steps);
+    n.solver->backend().upload_arrival(arrival_s);
+  }
+  restored_ = true;
+}
+
 long NestTree::run(const Loop& loop) {
-  start();
+  if (!restored_) start();
   // Cliffs' freeze needs a boundary input of >= 2 records (one record is a constant forcing that never ends).
   const BoundaryInput* input = nodes_[0].input.get();
   const bool freeze = loop.stop_when_input_ends && input != nullptr && input->records() >= 2;
-  long taken = 0;
-  for (long istep = 1; istep <= loop.steps; ++istep) {
+  long taken = nodes_[0].steps;
+  for (long istep = taken + 1; istep <= loop.steps; ++istep) {
     if (loop.stop_requested && loop.stop_requested()) break;
     if (!step_root(freeze)) break;
     taken = istep;

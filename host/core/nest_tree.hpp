@@ -100,6 +100,25 @@ class NestTree {
   // (step_root returned false) ended in step steps(0) + 1, which was not taken.
   long input_ended_at(int g) const { return nodes_[static_cast<size_t>(g)].input_ended_at; }
 
+  // Everything the time loop carries for grid g besides its solver's state and arrival times: what a checkpoint
+  // holds of it (host/native/checkpoint.cpp). restore() puts it back into a tree made from the same inputs, before
+  // run(), which then goes on from the root's step instead of starting.
+  struct GridProgress {
+    bool started = false;
+    double t_start = 0, t = 0;        // s
+    long steps = 0;
+    double step_seconds = 0;          // wall time so far, s
+    long input_ended_at = -1;
+    bool has_input = false;           // a boundary input (files or a parent's records)
+    BoundaryInput::Progress input;
+    std::vector<unsigned char> feeds_arrived;  // per child fed by this grid, in the order added: the wave arrived
+  };
+  GridProgress progress(int g) const;
+  // Throws Error naming the grid if p does not fit it. `state` and `arrival_s` (Backend::download_arrival's
+  // layout) go to its backend.
+  void restore(int g, const GridProgress& p, State state, const std::vector<double>& arrival_s);
+  void restore_feed_seconds(double s) { feed_seconds_ = s; }
+
   void set_step_hook(StepHook hook) { hook_ = std::move(hook); }
   // Adds an output; the tree does not own it.
   void add_sink(GridSink* sink) { sinks_.push_back(sink); }
@@ -113,8 +132,8 @@ class NestTree {
   // the root's boundary input ended and the run stops there (Cliffs' freeze).
   bool step_root(bool stop_when_forcing_ends);
 
-  // The time loop of every run: start(), then up to loop.steps root steps. Cliffs' freeze applies only to a
-  // boundary input of >= 2 records. Returns the root steps taken.
+  // The time loop of every run: start() (unless restored), then root steps up to loop.steps in all. Cliffs'
+  // freeze applies only to a boundary input of >= 2 records. Returns the root steps taken in all.
   long run(const Loop& loop);
 
  private:
@@ -148,6 +167,7 @@ class NestTree {
   std::vector<GridSink*> sinks_;
   double feed_seconds_ = 0;
   double t_start_;
+  bool restored_ = false;  // restore() was called: run() goes on from the root's step
 };
 
 }  // namespace scarp

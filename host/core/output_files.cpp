@@ -1,6 +1,11 @@
 // output_files.cpp — temporary names, rename on success, removal on failure.
 #include "output_files.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "../../backends/error.hpp"
@@ -27,7 +32,7 @@ OutputFiles::OutputFiles(const std::string& directory) : directory_(directory) {
 }
 
 OutputFiles::~OutputFiles() {
-  if (committed_) return;
+  if (committed_ || keep_) return;
   std::error_code ec;
   for (const auto& n : names_) fs::remove(temporary(fs::path(directory_) / n), ec);
   if (created_directory_ && fs::is_empty(directory_, ec)) fs::remove(directory_, ec);
@@ -49,10 +54,34 @@ void OutputFiles::commit() {
   committed_ = true;
 }
 
+void OutputFiles::sync_to_storage() const {
+  for (const auto& n : names_) {
+    const std::string path = temporary(fs::path(directory_) / n);
+    if (fs::exists(path)) native::sync_to_storage(path);
+  }
+}
+
 std::vector<std::string> OutputFiles::final_paths() const {
   std::vector<std::string> p;
   for (const auto& n : names_) p.push_back((fs::path(directory_) / n).string());
   return p;
+}
+
+namespace {
+void fsync_path(const std::string& path, int flags, const char* what) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) throw Error(path + ": cannot open " + what + " to sync it: " + std::strerror(errno));
+  const int status = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (status != 0) throw Error(path + ": cannot sync " + what + " to storage: " + std::strerror(error));
+}
+}  // namespace
+
+void sync_to_storage(const std::string& path) { fsync_path(path, O_RDONLY, "the file"); }
+
+void sync_directory_to_storage(const std::string& directory) {
+  fsync_path(directory.empty() ? "." : directory, O_RDONLY | O_DIRECTORY, "the directory");
 }
 
 }  // namespace scarp::native

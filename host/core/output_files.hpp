@@ -16,8 +16,12 @@ class OutputFiles {
   OutputFiles(const OutputFiles&) = delete;
   OutputFiles& operator=(const OutputFiles&) = delete;
 
+  // Once a run has a checkpoint, a failure keeps its files (under their temporary names) for `scarp run --resume`.
+  void keep_on_failure() { keep_ = true; }
   // Registers `name` (a file name in the directory); returns the temporary path to write it to.
   std::string add(const std::string& name);
+  // fsync of every file written so far (sync_to_storage), e.g. before a checkpoint counts their records.
+  void sync_to_storage() const;
   // Renames every file to its final name. The files must be closed.
   void commit();
   const std::string& directory() const { return directory_; }
@@ -29,6 +33,13 @@ class OutputFiles {
   std::vector<std::string> names_;  // file names, in the order added
   bool created_directory_ = false;
   bool committed_ = false;
+  bool keep_ = false;
 };
+
+// fsync of a file (its data on storage, not only in the kernel's cache: it survives a power cut, not only a kill);
+// throws Error naming it if that fails.
+void sync_to_storage(const std::string& path);
+// fsync of a directory: a file renamed in it keeps its new name after a power cut.
+void sync_directory_to_storage(const std::string& directory);
 
 }  // namespace scarp::native

@@ -11,9 +11,11 @@ namespace scarp {
 
 class Progress {
  public:
-  // quiet: print nothing. total_steps: steps of the run; t0 (s), dt (s): its start time and time step.
-  Progress(bool quiet, long total_steps, double t0, double dt)
-      : quiet_(quiet), total_(total_steps), t_end_(t0 + total_steps * dt), start_(clock::now()), last_(start_) {}
+  // quiet: print nothing. total_steps: steps of the run; t0 (s), dt (s): its start time and time step;
+  // first_step: the steps taken before (a run resumed from a checkpoint), not counted in the rate.
+  Progress(bool quiet, long total_steps, double t0, double dt, long first_step = 0)
+      : quiet_(quiet), total_(total_steps), first_(first_step), t_end_(t0 + total_steps * dt), start_(clock::now()),
+        last_(start_) {}
 
   // After step `step` (1-based), at model time t (s), on a grid of `nodes` nodes.
   void update(long step, double t, double nodes) {
@@ -22,7 +24,7 @@ class Progress {
     if (now - last_ < std::chrono::seconds(2) || now - start_ < std::chrono::seconds(3)) return;
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double rate = step / elapsed;  // steps per wall-clock second
+    const double rate = (step - first_) / elapsed;  // steps per wall-clock second
     const long eta = static_cast<long>(rate > 0 ? (total_ - step) / rate + 0.5 : 0);
     char eta_text[32];
     if (eta >= 3600)
@@ -42,6 +44,7 @@ class Progress {
   using clock = std::chrono::steady_clock;
   bool quiet_;
   long total_;
+  long first_;
   double t_end_;  // model time at the last step, s
   clock::time_point start_, last_;
   bool shown_ = false;

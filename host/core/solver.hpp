@@ -39,8 +39,13 @@ class Solver {
   const MetricRanges& metric_ranges() const { return ranges_; }
   // One time step with the given boundary forcing of each sweep (defaults: still water outside).
   void step(const SweepForcing& fx = {}, const SweepForcing& fy = {});
-  // Time steps taken since construction.
+  // Time steps taken since construction (or since the run's start, after restore).
   long steps() const { return steps_; }
+  // A run resumed from a checkpoint: the whole state (maxima included) and the steps taken before it.
+  void restore(State s, long steps_taken) {
+    set_state(std::move(s));
+    steps_ = steps_taken;
+  }
 
  private:
   Grid grid_;

@@ -285,6 +285,14 @@ void read_run(TableReader& top, double dt, Case& c) {
     // whole steps, rounded up
     c.steps = steps_of(*run, "duration_s", *duration, std::ceil(*duration / dt - kRelativeTolerance), dt);
   }
+  if (const auto n = run->integer("checkpoint_every_steps")) {
+    if (*n < 1) run->fail("checkpoint_every_steps", fmt::format("must be >= 1, found {}", *n));
+    c.checkpoint_every_steps = *n;
+  }
+  if (const auto s = run->number("checkpoint_every_s")) {
+    if (!(*s > 0)) run->fail("checkpoint_every_s", fmt::format("must be > 0 (seconds of wall time), found {}", *s));
+    c.checkpoint_every_s = *s;
+  }
   c.event_start = "1970-01-01 00:00:00";
   if (auto d = run->date_time("event_start")) c.event_start = utc_text(*run, "event_start", *d);
   run->finish();

@@ -92,6 +92,8 @@ struct Case {
   KeyIndex keys;                    // where each key is, for messages
   std::string title;                // free text (NetCDF global attribute, log)
   long steps = 0;                   // time steps of the root grid
+  long checkpoint_every_steps = 0;  // [run]: a checkpoint every N root steps (0: none by steps)
+  double checkpoint_every_s = 0;    // [run]: a checkpoint every S seconds of wall time (0: none by time)
   std::string event_start;          // model time 0 as "YYYY-MM-DD hh:mm:ss" (UTC), the "seconds since" of outputs
   double min_flow_depth_m = 0;      // [physics]: the defaults of every grid's GridPhysics
   double manning_n_squared = 0;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "../../kernels/portable.h"
 #include "../core/solver.hpp"
 #include "../core/run_log.hpp"
@@ -123,6 +125,21 @@ FieldAttributes velocity(const Grid& g, bool is_u) {
           is_u ? "depth-averaged velocity along x" : "depth-averaged velocity along y", "m s-1", nullptr};
 }
 
+// The id of variable `name` of an earlier output (a resumed run), of `records` records or more along dimension
+// `time_axis`; throws Error if it is not there or shorter.
+int earlier_variable(const NcFile& f, const std::string& name, size_t time_axis, size_t records) {
+  const int id = f.find_var(name);
+  const std::vector<int> dims = id < 0 ? std::vector<int>{} : f.var_dims(id);
+  if (dims.size() <= time_axis)
+    throw Error(f.path() + ": variable '" + name + "' is missing: not an output of this case");
+  const size_t n = f.dim_len(dims[time_axis]);
+  if (n < records)
+    throw Error(fmt::format("{}: variable '{}' has {} records, the checkpoint counts {}: the file was damaged or "
+                            "replaced after the checkpoint",
+                            f.path(), name, n, records));
+  return id;
+}
+
 }  // namespace
 
 CfContext cf_context(const Case& c, const std::string& command) {
@@ -218,6 +235,26 @@ void CfFramesWriter::write(double t, const State& s, double celmin, double water
   put(v_var_, [&](size_t k) { return s.yvel[k]; });
   file_.write_double(volume_var_, {record_}, {1}, &water_volume);
   ++record_;
+}
+
+void CfFramesWriter::copy_records(const std::string& earlier, size_t n) {
+  const NcFile f(earlier, NcFile::Mode::read);
+  const int time = earlier_variable(f, "time", 0, n), volume = earlier_variable(f, "water_volume", 0, n);
+  const std::vector<size_t> count = {1, js_.size(), is_.size()};
+  std::vector<std::pair<int, int>> fields;  // (earlier, this file)
+  const std::pair<const char*, int> named[] = {{"eta", eta_var_}, {"u", u_var_}, {"v", v_var_}};
+  for (const auto& [name, var] : named)
+    if (var >= 0) fields.emplace_back(earlier_variable(f, name, 0, n), var);
+  for (size_t r = 0; r < n; ++r) {
+    const std::vector<double> t = f.read_double(time, {r}, {1}), w = f.read_double(volume, {r}, {1});
+    file_.write_double(time_var_, {r}, {1}, t.data());
+    file_.write_double(volume_var_, {r}, {1}, w.data());
+    for (const auto& [from, to] : fields) {
+      const std::vector<float> values = f.read_float(from, {r, 0, 0}, count);
+      file_.write_float(to, {r, 0, 0}, count, values.data());
+    }
+  }
+  record_ = n;
 }
 
 // ---- Arrival and maxima ---------------------------------------------------------------------------------
@@ -354,6 +391,26 @@ void CfGaugesWriter::write(double t, const State& s, double celmin) {
     pending_[2].push_back(wet ? s.yvel[k] : NAN);
   }
   if (pending_time_.size() >= kTimeChunk) flush();
+}
+
+void CfGaugesWriter::copy_records(const std::string& earlier, size_t n) {
+  const NcFile f(earlier, NcFile::Mode::read);
+  const int time = earlier_variable(f, "time", 0, n);
+  const size_t stations = nodes_.size();
+  std::vector<std::pair<int, int>> series;  // (earlier, this file)
+  const std::pair<const char*, int> named[] = {{"eta", eta_var_}, {"u", u_var_}, {"v", v_var_}};
+  for (const auto& [name, var] : named)
+    if (var >= 0) series.emplace_back(earlier_variable(f, name, 1, n), var);
+  for (size_t r = 0; r < n; r += kTimeChunk) {  // a block of records at a time
+    const size_t m = std::min(kTimeChunk, n - r);
+    const std::vector<double> t = f.read_double(time, {r}, {m});
+    file_.write_double(time_var_, {r}, {m}, t.data());
+    for (const auto& [from, to] : series) {
+      const std::vector<double> values = f.read_double(from, {0, r}, {stations, m});
+      file_.write_double(to, {0, r}, {stations, m}, values.data());
+    }
+  }
+  written_ = n;
 }
 
 void CfGaugesWriter::flush() {

@@ -44,6 +44,9 @@ class CfFramesWriter {
   // One record: the fields at model time t (s) masked where cel <= celmin, and the water volume (m^3, or m^2
   // per metre of width on a grid of one row or column).
   void write(double t, const State& s, double celmin, double water_volume);
+  // A resumed run: the first n records of the frames file `earlier` (written by this case before its checkpoint)
+  // become this file's first records. Throws Error if it has fewer or another layout.
+  void copy_records(const std::string& earlier, size_t n);
   void sync() { file_.sync(); }
   void close() { file_.close(); }
   size_t records() const { return record_; }
@@ -87,6 +90,9 @@ class CfGaugesWriter {
  public:
   CfGaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges, const CfContext& cf);
   void write(double t, const State& s, double celmin);
+  // A resumed run: the first n records of the gauges file `earlier`, as CfFramesWriter::copy_records.
+  void copy_records(const std::string& earlier, size_t n);
+  size_t records() const { return written_ + pending_time_.size(); }
   void sync() {
     flush();
     file_.sync();

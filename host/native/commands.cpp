@@ -1,11 +1,13 @@
 // commands.cpp — native-mode subcommands:
 //   scarp run [--backend B] [--device D] [--quiet] [--profile] [--dump-dir DIR [--dump-steps A:B]] [--out DIR] CASE.toml
+//   scarp run [--backend B] ... --resume OUTDIR [CASE.toml]
 //   scarp deform CASE.toml --out DIR
 //   scarp convert-cliffs [-o CASE.toml] [--child PARAMS]... OUTDIR/CASETITLE SRCDIR/ BPREFIX|0 APREFIX|0 PARAMDIR/PARAMS [notes...]
 #include <fmt/format.h>
 
 #include <memory>
 
+#include "../../backends/error.hpp"
 #include "../cli.hpp"
 #include "convert_cliffs.hpp"
 #include "fault_inputs.hpp"
@@ -20,10 +22,19 @@ void register_native_commands(CLI::App& app, CommandRegistry& reg, CommonOptions
                                         "mass balance");
   add_common_options(run, common);
   add_dump_options(run, common);
-  run->add_option("case", run_options->case_path, "the case file")->required();
+  run->add_option("case", run_options->case_path, "the case file (with --resume: the checkpoint's case if not given)");
+  run->add_option("--resume", run_options->resume_dir,
+                  "go on with the run whose checkpoint is OUTDIR/checkpoint.nc ([run] checkpoint_every_steps or "
+                  "checkpoint_every_s); its case file must be unchanged");
   run->add_option("--out", run_options->out_dir,
                   "output directory (default: output.directory of the case, else <case name>-output)");
   reg.add(run, [run_options, &common] {
+    if (run_options->case_path.empty() && run_options->resume_dir.empty())
+      throw Error("scarp run: the case file is missing (or give --resume OUTDIR)");
+    if (!run_options->resume_dir.empty() && !run_options->out_dir.empty())
+      throw Error("scarp run: --out and --resume are both given: a resumed run writes to the directory it resumes");
+    if (!run_options->resume_dir.empty() && !common.dump_dir.empty())
+      throw Error("scarp run: --dump-dir cannot be combined with --resume (dumps number the steps of one process)");
     run_options->backend = common.backend;
     run_options->backend_options = common.backend_options;
     run_options->dump_dir = common.dump_dir;

@@ -11,6 +11,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -27,6 +28,7 @@
 #include "../core/solver.hpp"
 #include "case_file.hpp"
 #include "cf_inputs.hpp"
+#include "checkpoint.hpp"
 #include "cf_outputs.hpp"
 #include "fault_inputs.hpp"
 #include "interrupt.hpp"
@@ -123,6 +125,7 @@ struct RunInputs {
   std::optional<InitialSource> eta, u, v;  // the initial fields on their lattices
   double t0 = 0;                           // model time at the start, s
   std::string directory;                   // output directory
+  std::string case_hash;                   // case_file_hash of the case file (checkpoints)
 };
 
 // The nesting checks (nesting_problem, the engine's) of a grid against its parent, naming the case file and key.
@@ -347,6 +350,9 @@ class Cadence {
   explicit Cadence(double interval_s = 1) : interval_s_(interval_s) {}
   // The grid starts `elapsed_s` after the run's start: its start record stands for the multiples reached by then.
   void start(double elapsed_s) { next_ = multiples(elapsed_s) + 1; }
+  // The multiple of the interval the next record waits for: what a checkpoint keeps of the cadence.
+  long next() const { return next_; }
+  void restore(long next) { next_ = next; }
   // After a step that ends `elapsed_s` after the run's start: whether a record is due (and if so, the next one).
   bool due(double elapsed_s) {
     const long reached = multiples(elapsed_s);
@@ -359,6 +365,15 @@ class Cadence {
   long multiples(double elapsed_s) const { return static_cast<long>(std::floor(elapsed_s / interval_s_ + kRelativeTolerance)); }
   double interval_s_;
   long next_ = 1;  // the multiple of the interval the next record waits for
+};
+
+// The names of a grid's frames and gauges files in the output directory.
+std::string frames_file(const std::string& grid) { return grid + "_frames.nc"; }
+std::string gauges_file(const std::string& grid) { return grid + "_gauges.nc"; }
+
+// The frames and gauges files of one grid written before a checkpoint, set aside for a resumed run to copy.
+struct EarlierOutputs {
+  std::string frames, gauges;  // paths; gauges "" without gauges
 };
 
 // The outputs of one grid and what they track.
@@ -390,11 +405,11 @@ class NativeSink final : public NestTree::GridSink {
       const Grid& grid = tree.grid(g);
       const std::string& name = gi.spec->name;
       GridOutputs& o = out_[static_cast<size_t>(g)];
-      o.frames = std::make_unique<CfFramesWriter>(files.add(name + "_frames.nc"), grid, gi.frame_variables,
+      o.frames = std::make_unique<CfFramesWriter>(files.add(frames_file(name)), grid, gi.frame_variables,
                                                 c.output.subsample_x, c.output.subsample_y, cf);
       o.maxima = std::make_unique<CfMaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
       if (!gi.gauges.empty())
-        o.gauges = std::make_unique<CfGaugesWriter>(files.add(name + "_gauges.nc"), grid, gi.gauges, cf);
+        o.gauges = std::make_unique<CfGaugesWriter>(files.add(gauges_file(name)), grid, gi.gauges, cf);
       o.frames_due = Cadence(static_cast<double>(c.output.frames_every_steps) * dt_root);
       o.maxima_due = Cadence(static_cast<double>(c.output.maxima_every_steps) * dt_root);
       o.gauges_due = Cadence(static_cast<double>(c.output.gauges_every_steps) * dt_root);
@@ -428,6 +443,35 @@ class NativeSink final : public NestTree::GridSink {
       o.frames->sync();
       o.maxima->sync();
       if (o.gauges) o.gauges->sync();
+    }
+  }
+  // What a checkpoint holds of grid g's outputs. The gauges' pending records must be flushed (sync).
+  OutputProgress progress(int g) const {
+    const GridOutputs& o = out_[static_cast<size_t>(g)];
+    OutputProgress p;
+    p.cadence_next = {o.frames_due.next(), o.maxima_due.next(), o.gauges_due.next(), o.arrival_due.next()};
+    p.start_s = o.start_s;
+    p.volume_start = o.volume_start;
+    p.frames = static_cast<long>(o.frames->records());
+    p.gauge_records = o.gauges ? static_cast<long>(o.gauges->records()) : 0;
+    return p;
+  }
+  // A run resumed from checkpoint c: every grid's cursors, the records written before it (from the earlier
+  // frames and gauges files, `earlier` per grid), and the maxima of the restored state.
+  void resume(const Checkpoint& c, const std::vector<EarlierOutputs>& earlier) {
+    for (int g = 0; g < tree_.size(); ++g) {
+      GridOutputs& o = out_[static_cast<size_t>(g)];
+      const OutputProgress& p = c.grids[static_cast<size_t>(g)].outputs;
+      Cadence* cadences[4] = {&o.frames_due, &o.maxima_due, &o.gauges_due, &o.arrival_due};
+      for (size_t k = 0; k < 4; ++k) cadences[k]->restore(p.cadence_next[k]);
+      o.start_s = p.start_s;
+      o.volume_start = p.volume_start;
+      const EarlierOutputs& e = earlier[static_cast<size_t>(g)];
+      o.frames->copy_records(e.frames, static_cast<size_t>(p.frames));
+      if (o.gauges) o.gauges->copy_records(e.gauges, static_cast<size_t>(p.gauge_records));
+      if (!tree_.started(g)) continue;
+      tree_.solver(g).backend().download_arrival(o.arrival_s);
+      o.maxima->write(tree_.solver(g).state(), tree_.solver(g).celmin(), o.arrival_s);
     }
   }
   // The last maxima of a started grid; its summary's volumes and frames.
@@ -507,12 +551,37 @@ class NativeSink final : public NestTree::GridSink {
   std::chrono::steady_clock::time_point last_sync_ = std::chrono::steady_clock::now();
 };
 
+// When a checkpoint is due ([run] checkpoint_every_steps, checkpoint_every_s): after every N-th root step (counted
+// from the run's start, resumed or not), and after the first root step that ends S seconds of wall time after the
+// last checkpoint (or the start of the time loop).
+class CheckpointCadence {
+ public:
+  explicit CheckpointCadence(const Case& c) : every_steps_(c.checkpoint_every_steps), every_s_(c.checkpoint_every_s) {}
+  bool enabled() const { return every_steps_ > 0 || every_s_ > 0; }
+  bool due(long root_step) {
+    const auto now = std::chrono::steady_clock::now();
+    const bool by_steps = every_steps_ > 0 && root_step % every_steps_ == 0;
+    const bool by_time = every_s_ > 0 && std::chrono::duration<double>(now - last_).count() >= every_s_;
+    if (by_steps || by_time) last_ = now;
+    return by_steps || by_time;
+  }
+
+ private:
+  long every_steps_;
+  double every_s_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 // The time loop: the root's steps (and every nested grid's as far as their parents' records reach) until the
-// case's steps are done, the boundary input ends (stop_when_input_ends), Ctrl-C or a blow-up.
-double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, NativeSink& sink, RunSummary& summary) {
+// case's steps are done, the boundary input ends (stop_when_input_ends), Ctrl-C or a blow-up. `checkpoint` (null
+// without checkpoints) is called with the loop's wall time so far, s, when one is due.
+double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, NativeSink& sink, RunSummary& summary,
+                const std::function<void(double loop_seconds)>& checkpoint) {
   const Case& c = in.c;
   const double dt_root = c.grids.front().time_step_s;
-  Progress progress(opt.quiet, c.steps, in.t0, dt_root);
+  Progress progress(opt.quiet, c.steps, in.t0, dt_root, tree.steps(0));
+  CheckpointCadence checkpoints(c);
+  const auto loop_start = std::chrono::steady_clock::now();
   NestTree::Loop loop;
   loop.steps = c.steps;
   loop.stop_when_input_ends = c.stop_when_input_ends;
@@ -526,13 +595,14 @@ double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, Nati
   };
   loop.after_root_step = [&](long istep) {
     sink.sync(istep % c.output.maxima_every_steps == 0);
+    if (checkpoint && checkpoints.due(istep))
+      checkpoint(std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count());
     double nodes = 0;  // node-steps per root step
     for (int g = 0; g < tree.size(); ++g)
       if (tree.started(g))
         nodes += static_cast<double>(tree.grid(g).size()) * in.grids[static_cast<size_t>(g)].spec->steps_per_root_step;
     progress.update(istep, tree.time(0), nodes);
   };
-  const auto loop_start = std::chrono::steady_clock::now();
   tree.run(loop);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
   progress.finish();
@@ -616,13 +686,89 @@ std::vector<std::unique_ptr<PassDumper>> attach_dumpers(const RunOptions& opt, N
   return dumpers;
 }
 
+// ---- Checkpoints and resume (checkpoint.hpp) --------------------------------------------------------------
+
+// Writes the checkpoint of the run so far. The outputs and the log go to storage first: the records the checkpoint
+// counts are then in them, whatever happens next.
+void save_checkpoint(const RunInputs& in, NestTree& tree, NativeSink& sink, OutputFiles& files, std::ofstream& log,
+                     const std::string& log_path, double loop_seconds) {
+  sink.sync(true);
+  log.flush();
+  files.sync_to_storage();
+  Checkpoint c;
+  c.scarp_version = SCARP_VERSION;
+  c.precision = precision_name();
+  c.case_path = fs::absolute(in.c.path).string();
+  c.case_hash = in.case_hash;
+  c.loop_seconds = loop_seconds;
+  c.log_bytes = static_cast<long>(fs::file_size(log_path));
+  capture_tree(tree, c);
+  for (int g = 0; g < tree.size(); ++g) c.grids[static_cast<size_t>(g)].outputs = sink.progress(g);
+  write_checkpoint(in.directory, c);
+  files.keep_on_failure();  // from now on the run can be resumed: a failure keeps its files
+}
+
+void remove_checkpoint(const std::string& directory) {
+  std::error_code ec;
+  fs::remove(checkpoint_path(directory), ec);
+  fs::remove(checkpoint_path(directory) + ".tmp", ec);
+}
+
+// Checks the checkpoint against the case (its file's bytes; grid names, shapes and depths) and restores the tree.
+void restore_run(const RunInputs& in, Checkpoint& ck, NestTree& tree) {
+  const std::string path = checkpoint_path(in.directory);
+  if (ck.case_hash != in.case_hash)
+    throw Error(fmt::format("{}: differs from the case file {} was written for ({}): resume with that case, unchanged",
+                            in.c.path, path, ck.case_path));
+  restore_tree(ck, path, tree);
+}
+
+// The frames and gauges files a resumed run copies its first records from, renamed to <name>.resume (its new files
+// are written as <name>.part). Every one is found before any is renamed.
+std::vector<EarlierOutputs> set_aside_outputs(const RunInputs& in) {
+  std::vector<EarlierOutputs> earlier(in.grids.size());
+  for (size_t g = 0; g < in.grids.size(); ++g) {
+    const std::string& name = in.grids[g].spec->name;
+    earlier[g].frames = earlier_output(in.directory, frames_file(name));
+    if (!in.grids[g].gauges.empty()) earlier[g].gauges = earlier_output(in.directory, gauges_file(name));
+  }
+  for (size_t g = 0; g < in.grids.size(); ++g) {
+    const std::string& name = in.grids[g].spec->name;
+    earlier[g].frames = set_aside(earlier[g].frames, in.directory, frames_file(name));
+    if (!earlier[g].gauges.empty()) earlier[g].gauges = set_aside(earlier[g].gauges, in.directory, gauges_file(name));
+  }
+  return earlier;
+}
+
+// The log: a new one, or for a resumed run the earlier log cut back to its length at the checkpoint (what followed
+// it is written again).
+std::ofstream open_log(const std::string& directory, const std::string& log_path, const Checkpoint* resume) {
+  if (!resume) return std::ofstream(log_path);
+  const std::string stopped = (fs::path(directory) / "log.txt").string();  // a run stopped by a signal
+  std::error_code ec;
+  if (!fs::exists(log_path, ec) && fs::exists(stopped, ec)) fs::rename(stopped, log_path, ec);
+  const auto bytes = static_cast<std::uintmax_t>(resume->log_bytes);
+  if (fs::exists(log_path, ec) && fs::file_size(log_path, ec) > bytes) fs::resize_file(log_path, bytes, ec);
+  return std::ofstream(log_path, std::ios::app);
+}
+
 }  // namespace
 
 RunSummary run_case(const RunOptions& opt) {
-  RunInputs in = read_inputs(opt);  // every check of the inputs, before any output exists
+  // --resume OUTDIR: the run so far from its checkpoint, and its case unless one is given.
+  std::optional<Checkpoint> resume;
+  RunOptions options = opt;
+  if (!opt.resume_dir.empty()) {
+    resume = read_checkpoint(opt.resume_dir);
+    if (options.case_path.empty()) options.case_path = resume->case_path;
+    options.out_dir = opt.resume_dir;
+  }
+  RunInputs in = read_inputs(options);  // every check of the inputs, before any output exists
+  in.case_hash = case_file_hash(in.c.path);
   const Case& c = in.c;
-  std::unique_ptr<NestTree> tree = make_tree(in, opt);
-  const auto dumpers = attach_dumpers(opt, *tree);
+  std::unique_ptr<NestTree> tree = make_tree(in, options);
+  if (resume) restore_run(in, *resume, *tree);  // checked before any output changes
+  const auto dumpers = attach_dumpers(options, *tree);
 
   RunSummary summary;
   summary.case_path = c.path;
@@ -630,30 +776,56 @@ RunSummary run_case(const RunOptions& opt) {
   summary.directory = in.directory;
   summary.reference_runup_m = c.reference_max_runup_m.value_or(0.0);
   summary.reference_description = c.reference_description;
+  summary.resumed_at_step = tree->steps(0);
 
-  // Outputs: under temporary names, renamed at the end (also after Ctrl-C); removed if anything fails.
+  // Outputs: under temporary names, renamed at the end (also after Ctrl-C); removed if anything fails before a
+  // checkpoint exists.
   InterruptGuard interrupt;
   OutputFiles files(in.directory);
+  std::vector<EarlierOutputs> earlier;
+  if (resume) {
+    files.keep_on_failure();
+    earlier = set_aside_outputs(in);
+  } else {
+    remove_checkpoint(in.directory);  // of an earlier run in this directory
+  }
   const std::string log_path = files.add("log.txt");
-  std::ofstream log(log_path);
+  std::ofstream log = open_log(in.directory, log_path, resume ? &*resume : nullptr);
   if (!log) throw Error(log_path + ": cannot create the log");
-  log_inputs(log, in, *tree);
+  if (resume)
+    log << fmt::format("resumed at step {} (t = {} s) from {}, {}\n", tree->steps(0), tree->time(0),
+                       checkpoint_path(in.directory), local_time_text());
+  else
+    log_inputs(log, in, *tree);
   std::string blow_up;
   {
     NativeSink sink(in, *tree, files, log);
     tree->add_sink(&sink);
+    if (resume) {
+      sink.resume(*resume, earlier);
+      sink.sync(true);
+      files.sync_to_storage();
+      for (const EarlierOutputs& e : earlier)
+        for (const std::string& path : {e.frames, e.gauges})
+          if (!path.empty()) fs::remove(path);
+    }
     PhaseProfile profile;  // --profile: every grid's passes, the feeds and the outputs
-    if (opt.profile)
+    if (options.profile)
       for (int g = 0; g < tree->size(); ++g) tree->solver(g).backend().set_pass_timer(&profile.passes);
-    const double wall = run_loop(in, opt, *tree, sink, summary);
-    if (opt.profile) {
+    const double before = resume ? resume->loop_seconds : 0;  // wall time in the loop before the checkpoint
+    std::function<void(double)> checkpoint;
+    if (CheckpointCadence(c).enabled())
+      checkpoint = [&](double s) { save_checkpoint(in, *tree, sink, files, log, log_path, before + s); };
+    const double wall = run_loop(in, options, *tree, sink, summary, checkpoint);
+    if (summary.interrupted && checkpoint) checkpoint(wall);  // a run stopped by a signal goes on from here
+    if (options.profile) {
       profile.nesting = tree->feed_seconds();
       profile.io = sink.io_seconds;
       const std::string table = profile.table(wall);
       log << "profile (passes run one at a time over each grid while profiling):\n" << table;
-      if (!opt.quiet) fmt::print("profile of the time loop (passes run one at a time over each grid):\n{}", table);
+      if (!options.quiet) fmt::print("profile of the time loop (passes run one at a time over each grid):\n{}", table);
     }
-    summarize(in, *tree, sink, wall, summary);
+    summarize(in, *tree, sink, before + wall, summary);
     blow_up = sink.blow_up;
     log_end(log, summary, blow_up);
     sink.close();
@@ -661,6 +833,7 @@ RunSummary run_case(const RunOptions& opt) {
   log.close();
   if (!log) throw Error(log_path + ": cannot write the log");
   files.commit();
+  if (!summary.interrupted) remove_checkpoint(in.directory);  // the run ended: nothing to resume
   if (!blow_up.empty()) throw Error(blow_up);  // after the commit: the outputs up to it stay readable
   summary.outputs = files.names();
   return summary;
@@ -691,6 +864,7 @@ void print_summary(const RunSummary& s) {
   if (nest)
     fmt::print("  {} root steps to t = {:.6g} s{}\n", s.steps, s.t_end,
                s.interrupted ? " (interrupted: the outputs hold the run so far)" : "");
+  if (s.resumed_at_step > 0) fmt::print("  resumed at root step {} from the checkpoint in {}/\n", s.resumed_at_step, s.directory);
   fmt::print("  wall time {:.2f} s in the time loop, {:.3g} node-steps/s{}\n", s.wall_seconds, s.node_steps_per_second,
              nest ? " (all grids)" : "");
   if (s.reference_runup_m != 0)

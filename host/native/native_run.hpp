@@ -10,7 +10,8 @@
 namespace scarp::native {
 
 struct RunOptions {
-  std::string case_path;           // the case file
+  std::string case_path;           // the case file ("" with resume_dir: the one its checkpoint names)
+  std::string resume_dir;          // --resume OUTDIR: go on from OUTDIR/checkpoint.nc (checkpoint.hpp)
   std::string out_dir;             // --out; "" = the case's output.directory, else "<case stem>-output"
   std::string backend = "openmp";
   BackendOptions backend_options;
@@ -42,6 +43,7 @@ struct RunSummary {
   std::string case_path, title;
   std::vector<GridSummary> grids;       // the root first, every parent before its children
   long steps = 0;                       // steps of the root grid
+  long resumed_at_step = 0;             // --resume: the root step of the checkpoint (0: a run from the start)
   double t_end = 0;                     // the root's model time at the end, s
   bool interrupted = false;             // stopped by SIGINT or SIGTERM
   int interrupt_signal = 0;             // which (SIGINT, SIGTERM), 0 if not interrupted
