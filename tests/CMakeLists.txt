@@ -90,10 +90,13 @@ set_tests_properties(regression_bad_inputs PROPERTIES LABELS regression TIMEOUT 
 
 # Regression: checkpoints and --resume: runs killed (SIGKILL) or stopped (SIGTERM) after a checkpoint and resumed
 # equal an uninterrupted run bit for bit; outputs of a killed run open (tests/regression/checkpoint_resume.py).
-add_test(NAME regression_checkpoint_resume
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/checkpoint_resume.py $<TARGET_FILE:scarp>
-                 ${PROJECT_SOURCE_DIR}/data)
-set_tests_properties(regression_checkpoint_resume PROPERTIES LABELS regression TIMEOUT 300)
+# One test per case (each 10 to 40 s on a shared 2-core machine).
+foreach(ckpt_case single sigterm nested killed errors)
+  add_test(NAME regression_checkpoint_${ckpt_case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/checkpoint_resume.py $<TARGET_FILE:scarp>
+                   ${PROJECT_SOURCE_DIR}/data ${ckpt_case})
+  set_tests_properties(regression_checkpoint_${ckpt_case} PROPERTIES LABELS regression TIMEOUT 300)
+endforeach()
 
 # Regression: the latitude tangents of the original (host/cliffs_tan.hpp), pinned by its numbers on a 5-node case.
 add_test(NAME python_cliffs_latitude_tangent

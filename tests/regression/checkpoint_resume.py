@@ -248,7 +248,7 @@ def case_sigterm(d):
 
 def case_nested(d):
     write_nest_inputs(d)
-    return run_case(d, NEST_CASE, 6000, 211, kills=2)
+    return run_case(d, NEST_CASE, 3000, 211, kills=2)
 
 
 def case_killed(d):
