@@ -714,6 +714,16 @@ void remove_checkpoint(const std::string& directory) {
   fs::remove(checkpoint_path(directory) + ".tmp", ec);
 }
 
+// A new run in a directory: an earlier run's checkpoint and set-aside files (a resume that failed) would be taken
+// for this run's by a later --resume.
+void remove_earlier_run(const RunInputs& in) {
+  remove_checkpoint(in.directory);
+  std::error_code ec;
+  for (const GridInputs& g : in.grids)
+    for (const std::string& name : {frames_file(g.spec->name), gauges_file(g.spec->name)})
+      fs::remove((fs::path(in.directory) / name).string() + ".resume", ec);
+}
+
 // Checks the checkpoint against the case (its file's bytes; grid names, shapes and depths) and restores the tree.
 void restore_run(const RunInputs& in, Checkpoint& ck, NestTree& tree) {
   const std::string path = checkpoint_path(in.directory);
@@ -787,7 +797,7 @@ RunSummary run_case(const RunOptions& opt) {
     files.keep_on_failure();
     earlier = set_aside_outputs(in);
   } else {
-    remove_checkpoint(in.directory);  // of an earlier run in this directory
+    remove_earlier_run(in);
   }
   const std::string log_path = files.add("log.txt");
   std::ofstream log = open_log(in.directory, log_path, resume ? &*resume : nullptr);

@@ -7,7 +7,8 @@ every variable of every output file must equal the reference's bit for bit (perf
 output directory must hold the final files only (no checkpoint, no .part or .resume file). Cases:
 
   single    Cliffs' slope beach (1-D): frames, gauges every step, maxima and arrival times; SIGKILL, resume.
-  sigterm   the same stopped by SIGTERM (exit status 143, outputs committed, the checkpoint kept), then resumed.
+  sigterm   the same with checkpoints by wall time, stopped by SIGTERM (exit status 143, outputs committed, the
+            checkpoint kept), then resumed.
   nested    a three-grid nest (time steps 1, 0.3, 0.2 s: the children's steps do not divide their parents'), killed
             twice (the second time while resumed), resumed twice.
   killed    SIGKILL without checkpoints: the .part outputs open, with every frame of the last sync readable.
@@ -159,10 +160,9 @@ def write_nest_inputs(d):
         f.createVariable("ha", "f8", ("time", "yyy", "xxx"))[0] = np.exp(-((xx - 3500) ** 2 + (yy - 2000) ** 2) / 2e5)
 
 
-def write_cases(d, template, steps, checkpoint_every):
+def write_cases(d, template, steps, checkpoint_every, key="checkpoint_every_steps"):
     (d / "reference.toml").write_text(template.format(steps=steps, checkpoints=""))
-    (d / "case.toml").write_text(
-        template.format(steps=steps, checkpoints=f"checkpoint_every_steps = {checkpoint_every}\n"))
+    (d / "case.toml").write_text(template.format(steps=steps, checkpoints=f"{key} = {checkpoint_every}\n"))
 
 
 def reference_run(d):
@@ -235,7 +235,7 @@ def case_single(d):
 
 def case_sigterm(d):
     write_beach_inputs(d)
-    write_cases(d, BEACH_CASE, 30000, 997)
+    write_cases(d, BEACH_CASE, 30000, 0.3, key="checkpoint_every_s")  # by wall time, this one
     wall = reference_run(d)
     status = stop_after_checkpoint(d, ["run", "--quiet", "--out", "out", "case.toml"], "out", signal.SIGTERM,
                                    wall / 4)

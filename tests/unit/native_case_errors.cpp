@@ -129,6 +129,13 @@ TEST_F(NativeErrors, StepsAndDurationBothGiven) {
   expect_clean_error(run(), {"'run.duration_s' and 'steps' are both given"});
 }
 
+TEST_F(NativeErrors, CheckpointCadences) {
+  edit_case("steps = 20", "steps = 20\ncheckpoint_every_steps = 0");
+  expect_clean_error(run(), {"'run.checkpoint_every_steps' must be >= 1, found 0"});
+  edit_case("steps = 20", "steps = 20\ncheckpoint_every_s = -2");
+  expect_clean_error(run(), {"'run.checkpoint_every_s' must be > 0 (seconds of wall time), found -2"});
+}
+
 // Nesting needs 2-D grids (tests/regression/native_nesting.cpp has the other errors of a nest tree).
 TEST_F(NativeErrors, NestedGridInAOneDimensionalRoot) {
   fs::copy_file(dir_ / "slpbeach1D.nc", dir_ / "child.nc");
