@@ -750,6 +750,27 @@ std::vector<EarlierOutputs> set_aside_outputs(const RunInputs& in) {
   return earlier;
 }
 
+// --resume OUTDIR: the checkpoint, with the options it sets (the case it names unless one is given; OUTDIR).
+std::optional<Checkpoint> read_resume(RunOptions& options) {
+  if (options.resume_dir.empty()) return std::nullopt;
+  Checkpoint c = read_checkpoint(options.resume_dir);
+  if (options.case_path.empty()) options.case_path = c.case_path;
+  options.out_dir = options.resume_dir;
+  return c;
+}
+
+// A resumed run's outputs: the records before the checkpoint copied from the files set aside, synced to storage
+// before those are removed (a kill in between finds them again).
+void continue_outputs(const Checkpoint& c, const std::vector<EarlierOutputs>& earlier, NativeSink& sink,
+                      OutputFiles& files) {
+  sink.resume(c, earlier);
+  sink.sync(true);
+  files.sync_to_storage();
+  for (const EarlierOutputs& e : earlier)
+    for (const std::string& path : {e.frames, e.gauges})
+      if (!path.empty()) fs::remove(path);
+}
+
 // The log: a new one, or for a resumed run the earlier log cut back to its length at the checkpoint (what followed
 // it is written again).
 std::ofstream open_log(const std::string& directory, const std::string& log_path, const Checkpoint* resume) {
@@ -765,14 +786,8 @@ std::ofstream open_log(const std::string& directory, const std::string& log_path
 }  // namespace
 
 RunSummary run_case(const RunOptions& opt) {
-  // --resume OUTDIR: the run so far from its checkpoint, and its case unless one is given.
-  std::optional<Checkpoint> resume;
   RunOptions options = opt;
-  if (!opt.resume_dir.empty()) {
-    resume = read_checkpoint(opt.resume_dir);
-    if (options.case_path.empty()) options.case_path = resume->case_path;
-    options.out_dir = opt.resume_dir;
-  }
+  std::optional<Checkpoint> resume = read_resume(options);
   RunInputs in = read_inputs(options);  // every check of the inputs, before any output exists
   in.case_hash = case_file_hash(in.c.path);
   const Case& c = in.c;
@@ -811,14 +826,7 @@ RunSummary run_case(const RunOptions& opt) {
   {
     NativeSink sink(in, *tree, files, log);
     tree->add_sink(&sink);
-    if (resume) {
-      sink.resume(*resume, earlier);
-      sink.sync(true);
-      files.sync_to_storage();
-      for (const EarlierOutputs& e : earlier)
-        for (const std::string& path : {e.frames, e.gauges})
-          if (!path.empty()) fs::remove(path);
-    }
+    if (resume) continue_outputs(*resume, earlier, sink, files);
     PhaseProfile profile;  // --profile: every grid's passes, the feeds and the outputs
     if (options.profile)
       for (int g = 0; g < tree->size(); ++g) tree->solver(g).backend().set_pass_timer(&profile.passes);

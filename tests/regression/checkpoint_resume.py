@@ -212,6 +212,20 @@ def assert_same_outputs(d, out):
     return len(names)
 
 
+def assert_synced_records(out):
+    """After a SIGKILL: every grid's frames file opens under its .part name and holds the frames the checkpoint
+    counts (they were synced before it was written), every value readable."""
+    with netCDF4.Dataset(out / "checkpoint.nc") as ck:
+        for g in range(int(ck.grids)):
+            meta = ck[f"grid{g}"]
+            name, counted = meta.getncattr("name"), int(meta.getncattr("frames"))
+            with netCDF4.Dataset(out / f"{name}_frames.nc.part") as f:
+                for v in f.variables.values():
+                    v[...]
+                n = len(f.dimensions["time"])
+                assert n >= counted, f"{name}: {n} frames after SIGKILL, the checkpoint counts {counted}"
+
+
 def run_case(d, template, steps, checkpoint_every, kills):
     """The reference, then the checkpointed run stopped `kills` times (SIGKILL) and resumed each time."""
     write_cases(d, template, steps, checkpoint_every)
@@ -220,6 +234,7 @@ def run_case(d, template, steps, checkpoint_every, kills):
     for k in range(kills):
         status = stop_after_checkpoint(d, args, "out", signal.SIGKILL, wall / 4)
         assert status == -signal.SIGKILL, f"killed run {k + 1}: exit status {status}"
+        assert_synced_records(d / "out")
         args = ["run", "--quiet", "--resume", "out"]
     resume(d, "out")
     n = assert_same_outputs(d, "out")
