@@ -12,7 +12,8 @@ output directory must hold the final files only (no checkpoint, no .part or .res
   nested    a three-grid nest (time steps 1, 0.3, 0.2 s: the children's steps do not divide their parents'), killed
             twice (the second time while resumed), resumed twice.
   killed    SIGKILL without checkpoints: the .part outputs open, with every frame of the last sync readable.
-  errors    --resume of a directory without a checkpoint, and with a changed case file: one error line, exit 1.
+  errors    --resume of a directory without a checkpoint, of a damaged checkpoint, and with a changed case file:
+            one error line, exit 1, the outputs untouched.
 
 Usage: checkpoint_resume.py SCARP_BINARY DATA_DIR [CASE...]   (SCARP_TEST_SEED=N repeats a run's kill times)
 """
@@ -298,6 +299,10 @@ def case_errors(d):
     write_cases(d, BEACH_CASE, 100000, 100)
     r = scarp("run", "--quiet", "--resume", "nowhere", cwd=d)
     assert r.returncode == 1 and r.stderr.count("\n") == 1 and "nowhere/checkpoint.nc: no checkpoint" in r.stderr, r
+    (d / "bogus").mkdir()
+    (d / "bogus" / "checkpoint.nc").write_bytes(b"CDF\x01 not a checkpoint")
+    r = scarp("run", "--quiet", "--resume", "bogus", cwd=d)
+    assert r.returncode == 1 and r.stderr.count("\n") == 1 and "bogus/checkpoint.nc" in r.stderr, r
     # A run stopped by SIGTERM keeps its checkpoint; the case then changes.
     status = stop_after_checkpoint(d, ["run", "--quiet", "--out", "out", "case.toml"], "out", signal.SIGTERM, 0)
     if status == 0:
