@@ -294,16 +294,36 @@ void restore_tree(Checkpoint& c, const std::string& path, NestTree& tree) {
 
 std::string earlier_output(const std::string& directory, const std::string& name) {
   const fs::path base = fs::path(directory) / name;
-  for (const std::string& candidate : {base.string() + ".resume", base.string() + ".part", base.string()})
+  for (const std::string& candidate :
+       {snapshot_path(directory, name), base.string() + ".resume", base.string() + ".part", base.string()})
     if (input_file_exists(candidate)) return candidate;
   throw Error(fmt::format("{}: missing (also as .part): a run is resumed with the outputs it wrote before its "
                           "checkpoint",
                           base.string()));
 }
 
+std::string snapshot_path(const std::string& directory, const std::string& name) {
+  return (fs::path(directory) / name).string() + ".checkpoint";
+}
+
+bool is_snapshot(const std::string& path) {
+  const std::string suffix = ".checkpoint";
+  return path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void take_snapshot(const std::string& from, const std::string& directory, const std::string& name) {
+  const std::string to = snapshot_path(directory, name), temporary = to + ".tmp";
+  std::error_code ec;
+  fs::copy_file(from, temporary, fs::copy_options::overwrite_existing, ec);
+  if (ec) throw Error(from + ": cannot copy it to " + temporary + " for the checkpoint: " + ec.message());
+  sync_to_storage(temporary);
+  fs::rename(temporary, to, ec);
+  if (ec) throw Error(temporary + ": cannot rename it to " + to + ": " + ec.message());
+}
+
 std::string set_aside(const std::string& earlier_path, const std::string& directory, const std::string& name) {
   const std::string aside = (fs::path(directory) / name).string() + ".resume";
-  if (earlier_path == aside) return aside;
+  if (earlier_path == aside || earlier_path == snapshot_path(directory, name)) return earlier_path;
   std::error_code ec;
   fs::rename(earlier_path, aside, ec);
   if (ec) throw Error(earlier_path + ": cannot rename it to " + aside + ": " + ec.message());

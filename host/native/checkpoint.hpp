@@ -74,10 +74,18 @@ void capture_tree(NestTree& tree, Checkpoint& c);
 // error) and restores every grid (the states move from c into the tree).
 void restore_tree(Checkpoint& c, const std::string& path, NestTree& tree);
 
-// An output file of the run being resumed, for its first records: OUTDIR/<name>.resume if an earlier resume left
-// it (it stopped while copying), else <name>.part (a killed run) or <name> (a run stopped by a signal). Throws
-// Error if there is none. set_aside() renames it to <name>.resume (the new file is written as <name>.part).
+// An output file of the run being resumed, for its first records: the copy taken with the checkpoint
+// (snapshot_path), else OUTDIR/<name>.resume if an earlier resume left it (it stopped while copying), else
+// <name>.part (a killed run) or <name> (a run stopped by a signal). Throws Error if there is none. set_aside()
+// renames a file other than the checkpoint's copy to <name>.resume (the new file is written as <name>.part).
 std::string earlier_output(const std::string& directory, const std::string& name);
+// <name>.checkpoint in the directory: the copy of an output file taken at the last checkpoint (HDF5 files written
+// after a sync may not open after a kill, so a resume copies its first records from this copy). set_aside leaves it
+// in place; the next checkpoint replaces it.
+std::string snapshot_path(const std::string& directory, const std::string& name);
+// Copies the file `from` to snapshot_path(directory, name) atomically (temporary file, fsync, rename).
+void take_snapshot(const std::string& from, const std::string& directory, const std::string& name);
+bool is_snapshot(const std::string& path);
 std::string set_aside(const std::string& earlier_path, const std::string& directory, const std::string& name);
 
 }  // namespace scarp::native

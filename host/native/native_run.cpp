@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -779,6 +780,13 @@ void save_checkpoint(const RunInputs& in, NestTree& tree, NativeSink& sink, Outp
   sink.sync(true);
   log.flush();
   files.sync_to_storage();
+  // copies of the frames and gauges files as synced now: the open files may not survive a kill (HDF5)
+  for (const GridInputs& g : in.grids)
+    for (const std::string& name : {frames_file(g.spec->name), gauges_file(g.spec->name)}) {
+      const std::string part = (fs::path(in.directory) / name).string() + ".part";
+      if (fs::exists(part)) take_snapshot(part, in.directory, name);
+    }
+  sync_directory_to_storage(in.directory);
   Checkpoint c;
   c.scarp_version = SCARP_VERSION;
   c.precision = precision_name();
@@ -792,16 +800,22 @@ void save_checkpoint(const RunInputs& in, NestTree& tree, NativeSink& sink, Outp
   files.keep_on_failure();  // from now on the run can be resumed: a failure keeps its files
 }
 
-void remove_checkpoint(const std::string& directory) {
+// The checkpoint and the output copies taken with it.
+void remove_checkpoint(const RunInputs& in) {
   std::error_code ec;
-  fs::remove(checkpoint_path(directory), ec);
-  fs::remove(checkpoint_path(directory) + ".tmp", ec);
+  fs::remove(checkpoint_path(in.directory), ec);
+  fs::remove(checkpoint_path(in.directory) + ".tmp", ec);
+  for (const GridInputs& g : in.grids)
+    for (const std::string& name : {frames_file(g.spec->name), gauges_file(g.spec->name)}) {
+      fs::remove(snapshot_path(in.directory, name), ec);
+      fs::remove(snapshot_path(in.directory, name) + ".tmp", ec);
+    }
 }
 
 // A new run in a directory: an earlier run's checkpoint and set-aside files (a resume that failed) would be taken
 // for this run's by a later --resume.
 void remove_earlier_run(const RunInputs& in) {
-  remove_checkpoint(in.directory);
+  remove_checkpoint(in);
   std::error_code ec;
   for (const GridInputs& g : in.grids)
     for (const std::string& name : {frames_file(g.spec->name), gauges_file(g.spec->name)})
@@ -851,8 +865,8 @@ void continue_outputs(const Checkpoint& c, const std::vector<EarlierOutputs>& ea
   sink.sync(true);
   files.sync_to_storage();
   for (const EarlierOutputs& e : earlier)
-    for (const std::string& path : {e.frames, e.gauges})
-      if (!path.empty()) fs::remove(path);
+    for (const std::string& path : {e.frames, e.gauges})  // the checkpoint's copies stay until the next one
+      if (!path.empty() && !is_snapshot(path)) fs::remove(path);
 }
 
 // The log: a new one, or for a resumed run the earlier log cut back to its length at the checkpoint (what followed
@@ -867,13 +881,27 @@ std::ofstream open_log(const std::string& directory, const std::string& log_path
   return std::ofstream(log_path, std::ios::app);
 }
 
+// The hash a checkpoint keeps of the case (a resume must find it unchanged): the case file's bytes, or the table
+// an in-process caller gave instead, with the overrides merged over either.
+std::string case_hash(const RunOptions& opt, const std::string& path) {
+  if (!opt.case_table && !opt.overrides) return case_file_hash(path);
+  std::ostringstream text;
+  if (opt.case_table)
+    text << *opt.case_table;
+  else
+    text << case_file_hash(path);
+  if (opt.overrides) text << '\n' << *opt.overrides;
+  const std::string s = text.str();
+  return bytes_hash(s.data(), s.size());
+}
+
 }  // namespace
 
 RunSummary run_case(const RunOptions& opt) {
   RunOptions options = opt;
   std::optional<Checkpoint> resume = read_resume(options);
   RunInputs in = read_inputs(options);  // every check of the inputs, before any output exists
-  in.case_hash = case_file_hash(in.c.path);
+  in.case_hash = case_hash(options, in.c.path);
   const Case& c = in.c;
   std::unique_ptr<NestTree> tree = make_tree(in, options);
   if (resume) restore_run(in, *resume, *tree);  // checked before any output changes
@@ -937,7 +965,7 @@ RunSummary run_case(const RunOptions& opt) {
   log.close();
   if (!log) throw Error(log_path + ": cannot write the log");
   files.commit();
-  if (!summary.interrupted) remove_checkpoint(in.directory);  // the run ended: nothing to resume
+  if (!summary.interrupted) remove_checkpoint(in);  // the run ended: nothing to resume
   if (!blow_up.empty()) throw Error(blow_up);  // after the commit: the outputs up to it stay readable
   summary.outputs = files.names();
   return summary;
