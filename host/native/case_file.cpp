@@ -425,9 +425,10 @@ void merge_table(toml::table& into, const toml::table& from) {
 
 void merge_overrides(toml::table& doc, const toml::table& overrides) {
   toml::table top, run;
-  for (auto&& [k, node] : overrides) {
+  for (auto&& entry : overrides) {  // not a structured binding: C++17 lambdas cannot capture one (clang)
+    const toml::key& k = entry.first;
     const bool run_key = std::find(kRunKeys.begin(), kRunKeys.end(), k.str()) != kRunKeys.end();
-    node.visit([&](const auto& value) { (run_key ? run : top).insert_or_assign(k, value); });
+    entry.second.visit([&](const auto& value) { (run_key ? run : top).insert_or_assign(k, value); });
   }
   if (!run.empty()) {
     toml::table* existing = top.get_as<toml::table>("run");
