@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -34,6 +35,18 @@ inline void to_double(std::vector<double>& out, const RealVector& in) {
   for (size_t k = 0; k < in.size(); ++k) out[k] = static_cast<double>(in[k]);
 }
 
+// A grid that is one block of a larger grid (an MPI rank's part, host/core/decomposition.hpp, docs/mpi.md): its
+// nodes are the block's own nodes plus a halo of the neighbouring blocks' nodes. The sweeps then sweep only the
+// lines given here, and run the edge pass (docs/scheme.md §7.8) only at a line end that is the whole grid's edge:
+// at the other ends the line goes on in the next block, and the end node is a halo node whose result is not used.
+struct SweepBlock {
+  int first_row = 0, last_row = -1;        // rows the x-sweep sweeps, this grid's 0-based indices (last < first: none)
+  int first_column = 0, last_column = -1;  // columns the y-sweep sweeps
+  bool xrun = false, yrun = false;         // the whole grid's xrun()/yrun() (its nx > 2, ny > 2)
+  enum Side { west, east, south, north };
+  bool edge[4] = {true, true, true, true};  // per Side: this grid's side is the whole grid's edge
+};
+
 // Geometry and fixed parameters of one grid, as the sweeps need them.
 struct SweepGeometry {
   int nx = 0, ny = 0;          // nodes along x and y (x fastest in every 2-D array)
@@ -43,6 +56,7 @@ struct SweepGeometry {
   double dt = 0;               // time step, s
   double min_flow_depth_m = 0;  // h_min, minimal flow depth, m (> 0)
   double manning_n_squared = 0; // friction coefficient n^2
+  std::optional<SweepBlock> block;  // set: this grid is a block of a larger one (lines and edges as it says)
   double celmin() const { return std::sqrt(SCARP_G * min_flow_depth_m); }  // celerity of h_min: dry at or below it, m/s
   // This geometry without its metric arrays (s1, s2, zeta), made without copying them.
   SweepGeometry scalars() const {
@@ -52,15 +66,25 @@ struct SweepGeometry {
     g.dt = dt;
     g.min_flow_depth_m = min_flow_depth_m;
     g.manning_n_squared = manning_n_squared;
+    g.block = block;
     return g;
   }
-  bool xrun() const { return nx > 2; }
-  bool yrun() const { return ny > 2; }
+  bool xrun() const { return block ? block->xrun : nx > 2; }
+  bool yrun() const { return block ? block->yrun : ny > 2; }
   // Lines of each sweep (docs/scheme.md §3.1): x-sweep rows and y-sweep columns, 0-based.
-  int first_row() const { return ny > 2 ? 1 : 0; }
-  int last_row() const { return ny > 2 ? ny - 2 : 0; }
-  int first_column() const { return nx > 2 ? 1 : 0; }
-  int last_column() const { return nx > 2 ? nx - 2 : 0; }
+  int first_row() const { return block ? block->first_row : (ny > 2 ? 1 : 0); }
+  int last_row() const { return block ? block->last_row : (ny > 2 ? ny - 2 : 0); }
+  int first_column() const { return block ? block->first_column : (nx > 2 ? 1 : 0); }
+  int last_column() const { return block ? block->last_column : (nx > 2 ? nx - 2 : 0); }
+  // Whether the edge pass runs at the low (west/south) or high (east/north) end of the lines of a sweep.
+  bool low_edge(bool along_x) const { return !block || block->edge[along_x ? SweepBlock::west : SweepBlock::south]; }
+  bool high_edge(bool along_x) const { return !block || block->edge[along_x ? SweepBlock::east : SweepBlock::north]; }
+};
+
+// A rectangle of a grid's nodes: columns i0 .. i0+nx-1, rows j0 .. j0+ny-1 (0-based).
+struct NodeRect {
+  int i0 = 0, j0 = 0, nx = 0, ny = 0;
+  size_t size() const { return static_cast<size_t>(nx) * static_cast<size_t>(ny); }
 };
 
 enum class Direction;
@@ -161,7 +185,19 @@ class Backend {
   // Copies cel, xvel, yvel, hmax and velmax back (dep never changes during a run).
   virtual void download(State& state) = 0;
   // One 1-D sweep of every line in direction `dir` (docs/scheme.md §7/§14).
-  virtual void sweep(Direction dir, const SweepForcing& forcing) = 0;
+  void sweep(Direction dir, const SweepForcing& forcing) { sweep(dir, forcing, nullptr); }
+  // The same with the line flags of pass 0 given: line_wet[line] (per line index, as line_flags gives them)
+  // replaces the backend's own test of each swept line (a block's lines, whose flag is combined over every block
+  // that shares the line). Null: the backend tests the lines itself.
+  virtual void sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) = 0;
+  // Pass 0 alone (§14.1): wet[line] = 1 if a node of swept line `line` is wet (c > celmin), 0 if not or if the
+  // line is not swept; one value per line index (ny rows in the x-sweep, nx columns in the y-sweep).
+  virtual void line_flags(Direction dir, std::vector<unsigned char>& wet) = 0;
+  // The halo exchange of a block: cel, xvel and yvel of the nodes of `r` copied out of (read_rect) or into
+  // (write_rect) the backend, packed as values[(a * r.ny + j) * r.nx + i] for array a = 0 cel, 1 xvel, 2 yvel and
+  // node (r.i0 + i, r.j0 + j); 3 * r.size() values. Only these nodes move (a device backend copies the strip).
+  virtual void read_rect(const NodeRect& r, double* values) = 0;
+  virtual void write_rect(const NodeRect& r, const double* values) = 0;
   // Max-wave tracking after both sweeps (docs/scheme.md §8).
   virtual void update_max() = 0;
   // First arrival (kernels/sweep.h scarp_arrival_node): every node not yet arrived that is wet with |eta| above

@@ -143,7 +143,13 @@ void report(KokkosBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, D
 }
 }  // namespace
 
-void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing) {
+// TODO(block support, issue 12): not yet implemented on this backend.
+void KokkosBackend::line_flags(Direction, std::vector<unsigned char>&) { throw Error("kokkos backend: blocks (MPI) not supported yet"); }
+void KokkosBackend::read_rect(const NodeRect&, double*) { throw Error("kokkos backend: blocks (MPI) not supported yet"); }
+void KokkosBackend::write_rect(const NodeRect&, const double*) { throw Error("kokkos backend: blocks (MPI) not supported yet"); }
+
+void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
+  if (line_wet || geo_.block) throw Error("kokkos backend: blocks (MPI) not supported yet");
   const bool along_x = (dir == Direction::x);
   if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
   Impl& m = *impl_;

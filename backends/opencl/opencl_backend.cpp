@@ -351,7 +351,13 @@ void report(OpenCLBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, D
 }
 }  // namespace
 
-void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing) {
+// TODO(block support, issue 12): not yet implemented on this backend.
+void OpenCLBackend::line_flags(Direction, std::vector<unsigned char>&) { throw Error("opencl backend: blocks (MPI) not supported yet"); }
+void OpenCLBackend::read_rect(const NodeRect&, double*) { throw Error("opencl backend: blocks (MPI) not supported yet"); }
+void OpenCLBackend::write_rect(const NodeRect&, const double*) { throw Error("opencl backend: blocks (MPI) not supported yet"); }
+
+void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
+  if (line_wet || geo_.block) throw Error("opencl backend: blocks (MPI) not supported yet");
   const bool along_x = (dir == Direction::x);
   if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
   Impl& m = *impl_;

@@ -25,7 +25,11 @@ class OpenCLBackend final : public Backend {
   std::string device_name() const;
   void upload(const State& state) override;
   void download(State& state) override;
-  void sweep(Direction dir, const SweepForcing& forcing) override;
+  using Backend::sweep;
+  void sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) override;
+  void line_flags(Direction dir, std::vector<unsigned char>& wet) override;
+  void read_rect(const NodeRect& r, double* values) override;
+  void write_rect(const NodeRect& r, const double* values) override;
   void update_max() override;
   void update_arrival(double t, double threshold_m) override;
   void download_arrival(std::vector<double>& arrival) override;

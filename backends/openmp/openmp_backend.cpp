@@ -140,6 +140,8 @@ struct SweepSetup {
   int along;                 // forcing component along the sweep
   const scarp_real *force_low, *force_high;  // forcing (3 per line) or null: still water
   bool ds_per_row;           // x-sweep: ds holds one spacing per row (all rows of one spacing)
+  bool low_edge, high_edge;  // the edge pass runs at the lines' low / high end (a block: only at the grid's edge)
+  const unsigned char* given_wet;  // pass 0's line flags per line index (a block's, combined), or null: tested here
   // Line `line` with grid-layout scratch (scratch pointers then index like the state).
   scarp_line grid_line(int line, const SweepGeometry& g) const {
     if (!along_x) return scarp_grid_line(line, 1, g.nx, 0, g.ny);
@@ -185,6 +187,9 @@ SweepSetup make_setup(Direction dir, const SweepGeometry& g, StateT& s, const Re
   S.along = S.along_x ? 0 : 1;
   S.force_low = S.force_high = nullptr;
   S.ds_per_row = false;
+  S.low_edge = g.low_edge(S.along_x);
+  S.high_edge = g.high_edge(S.along_x);
+  S.given_wet = nullptr;
   return S;
 }
 
@@ -467,10 +472,12 @@ void shore_and_edges(const SweepSetup& S, const scarp_line* L, const int* line_o
     for (int k = 1; k < n - 1; ++k)
       for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k);
   for (int w = 0; w < count; ++w) {
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], S.sp, 0,
-                    end_forcing(S.force_low, line_of[w], S.along));
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], S.sp, n - 1,
-                    end_forcing(S.force_high, line_of[w], S.along));
+    if (S.low_edge)
+      scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], S.sp, 0,
+                      end_forcing(S.force_low, line_of[w], S.along));
+    if (S.high_edge)
+      scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], S.sp, n - 1,
+                      end_forcing(S.force_high, line_of[w], S.along));
   }
 }
 
@@ -488,7 +495,7 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
   const bool frictionless = scarp_frictionless(sp.manning_n_squared);
   if (S.along_x) {
     scarp_line l = S.grid_line(line0, geo_);
-    if (!scarp_line_is_wet(S.cel, l, sp.celmin)) return;
+    if (S.given_wet ? !S.given_wet[line0] : !scarp_line_is_wet(S.cel, l, sp.celmin)) return;
     l.sbase = 0;
     l.sstride = 1;
     front_update(frictionless, S, &l, 1, geo_.nx, uniform_row_[static_cast<size_t>(line0)] != 0, fc, fu, fv, flg,
@@ -498,7 +505,10 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
   }
   const int nx = geo_.nx;
   unsigned char wet[kLineBlock];
-  columns_wet(S.cel, line0, count, wet);
+  if (S.given_wet)
+    std::memcpy(wet, S.given_wet + line0, static_cast<size_t>(count));
+  else
+    columns_wet(S.cel, line0, count, wet);
   for (int c = 0; c < count;) {
     if (!wet[c]) {
       ++c;
@@ -534,11 +544,12 @@ void OpenMPBackend::columns_wet(const scarp_real* cel, int line0, int count, uns
   }
 }
 
-void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing) {
+void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
-  if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing);
+  if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing, line_wet);
   SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
   S.ds_per_row = s1_per_row_;
+  S.given_wet = line_wet;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
   S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   // Rows are contiguous: one row at a time. Columns are strided: kLineBlock adjacent columns at a time.
@@ -607,7 +618,46 @@ void OpenMPBackend::report(Direction dir, const char* pass) {
 #endif
 }
 
-void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcing) {
+void OpenMPBackend::line_flags(Direction dir, std::vector<unsigned char>& wet) {
+  SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
+  S.ds_per_row = s1_per_row_;
+  wet.assign(static_cast<size_t>(S.lines), 0);
+  if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
+  const scarp_real celmin = S.sp.celmin;
+  if (S.along_x) {
+    for (int line = S.first; line <= S.last; ++line)
+      wet[static_cast<size_t>(line)] = static_cast<unsigned char>(scarp_line_is_wet(S.cel, S.grid_line(line, geo_), celmin));
+    return;
+  }
+  for (int line0 = S.first; line0 <= S.last; line0 += kLineBlock)
+    columns_wet(S.cel, line0, std::min(kLineBlock, S.last - line0 + 1), wet.data() + line0);
+}
+
+namespace {
+// Copies the rectangle r of the three state arrays to or from `values` (Backend::read_rect's packing).
+template <class StateT>
+void copy_rect(StateT& s, int nx, const NodeRect& r, double* values, bool out) {
+  scarp_real* arrays[3] = {s.cel.data(), s.xvel.data(), s.yvel.data()};
+  for (int a = 0; a < 3; ++a)
+    for (int j = 0; j < r.ny; ++j) {
+      scarp_real* row = arrays[a] + static_cast<scarp_index>(r.j0 + j) * nx + r.i0;
+      double* packed = values + (static_cast<size_t>(a) * r.ny + j) * r.nx;
+      for (int i = 0; i < r.nx; ++i) {
+        if (out)
+          packed[i] = static_cast<double>(row[i]);
+        else
+          row[i] = static_cast<scarp_real>(packed[i]);
+      }
+    }
+}
+}  // namespace
+
+void OpenMPBackend::read_rect(const NodeRect& r, double* values) { copy_rect(s_, geo_.nx, r, values, true); }
+void OpenMPBackend::write_rect(const NodeRect& r, const double* values) {
+  copy_rect(s_, geo_.nx, r, const_cast<double*>(values), false);
+}
+
+void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
   SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
   S.ds_per_row = s1_per_row_;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
@@ -629,7 +679,9 @@ void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcin
       if (all_lines || wet[line]) body(line, S.grid_line(line, geo_));
   };
   std::fill(line_wet_.begin(), line_wet_.end(), 0);
-  each_line(true, [&](int line, scarp_line L) { wet[line] = static_cast<unsigned char>(scarp_line_is_wet(S.cel, L, sp.celmin)); });
+  each_line(true, [&](int line, scarp_line L) {
+    wet[line] = static_cast<unsigned char>(line_wet ? line_wet[line] != 0 : scarp_line_is_wet(S.cel, L, sp.celmin));
+  });
   done(PassTimes::line_flag);
   each_line(false, [&](int, scarp_line L) {
     for (int k = 0; k < L.n; ++k) scarp_front_node(S.cel, S.un, S.ut, S.dep, fc, fu, fv, flg, L, sp, k);
@@ -644,10 +696,12 @@ void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcin
   });
   done(PassTimes::shore);
   each_line(false, [&](int line, scarp_line L) {
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, 0,
-                    end_forcing(S.force_low, line, S.along));
-    scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, L.n - 1,
-                    end_forcing(S.force_high, line, S.along));
+    if (S.low_edge)
+      scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, 0,
+                      end_forcing(S.force_low, line, S.along));
+    if (S.high_edge)
+      scarp_edge_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L, sp, L.n - 1,
+                      end_forcing(S.force_high, line, S.along));
   });
   done(PassTimes::edge);
 }

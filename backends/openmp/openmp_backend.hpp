@@ -16,7 +16,11 @@ class OpenMPBackend final : public Backend {
   void download(State& state) override;
   void adopt(State&& state) override;
   const State* host_state() const override;
-  void sweep(Direction dir, const SweepForcing& forcing) override;
+  using Backend::sweep;
+  void sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) override;
+  void line_flags(Direction dir, std::vector<unsigned char>& wet) override;
+  void read_rect(const NodeRect& r, double* values) override;
+  void write_rect(const NodeRect& r, const double* values) override;
   void update_max() override;
   void update_arrival(double t, double threshold_m) override;
   void download_arrival(std::vector<double>& arrival) override;
@@ -59,7 +63,7 @@ class OpenMPBackend final : public Backend {
   LineScratch grid_scratch_;
   std::vector<unsigned char> line_wet_;
   void report(Direction dir, const char* pass);  // observer mode: the fields, as double, to observer_
-  void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing);
+  void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet);
   void sweep_block(const void* setup, int line0, int count, LineScratch& scratch);
   void columns_wet(const scarp_real* cel, int line0, int count, unsigned char* wet) const;
 };
