@@ -221,6 +221,9 @@ struct BackendOptions {
   // (float build: the first device), "P:D" indices or a part of the device's name. The host backends (openmp,
   // kokkos Serial) have one device and refuse any other choice.
   std::string device;
+  // The block layout of every grid in an MPI run (`--decomposition PXxPY`, host/core/decomposition.hpp); "" = the
+  // layout with the shortest cuts, chosen per grid. Read by the host (the solver), not by the backends.
+  std::string decomposition;
 };
 
 // Backends compiled into this binary, reference first.

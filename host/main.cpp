@@ -27,6 +27,7 @@
 #include "cliffs/cliffs_run.hpp"
 #include "tools/demo.hpp"
 #include "../backends/error.hpp"
+#include "core/parallel.hpp"
 #include "core/input_checks.hpp"
 #include "core/pass_dump.hpp"
 #include <new>
@@ -37,6 +38,9 @@ namespace scarp {
 void add_common_options(CLI::App* sub, CommonOptions& common) {
   sub->add_option("--backend", common.backend, "compute backend: openmp, kokkos or opencl (or SCARP_BACKEND)")
       ->capture_default_str();
+  sub->add_option("--decomposition", common.backend_options.decomposition,
+                  "MPI runs (mpirun -np N scarp ...): the PXxPY block layout of every grid (default: per grid, the "
+                  "shortest cuts)");
   sub->add_option("--device", common.backend_options.device,
                   "device of the opencl backend: P:D indices or part of its name (or SCARP_OPENCL_DEVICE); see `scarp info`");
   sub->add_flag("--quiet", common.quiet, "no progress line");
@@ -86,8 +90,21 @@ int print_info() {
 }  // namespace
 }  // namespace scarp
 
+namespace {
+// MPI_Init at the start of main, MPI_Finalize at every return (a no-op without MPI). The ranks other than 0 write
+// nothing to stdout (the summary and messages come once, from rank 0); their errors still go to stderr.
+struct MpiSession {
+  MpiSession(int* argc, char*** argv) {
+    scarp::ranks::init(argc, argv);
+    if (!scarp::ranks::is_root()) std::freopen("/dev/null", "w", stdout);
+  }
+  ~MpiSession() { scarp::ranks::finalize(); }
+};
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace scarp;
+  MpiSession mpi(&argc, &argv);
 #if defined(__GLIBC__)
   // Arrays of 256 KiB and more get their own pages, returned to the system when freed. glibc would otherwise raise
   // this threshold after the first large free, so that later grid-sized temporaries (file reads, start-up) stay in
@@ -165,14 +182,23 @@ int main(int argc, char** argv) {
   const char* opencl_env = std::getenv("SCARP_OPENCL_DEVICE");
   if (opencl_env && common.backend == "opencl" && common.backend_options.device.empty())
     common.backend_options.device = opencl_env;
+  // An error of every rank (CollectiveError, or any error of a one-rank job) is printed once and ends the program
+  // with code 1; an error one rank of several met alone ends the whole job (ranks::abort), naming the rank.
+  const auto rank_text = [] { return ranks::size() > 1 ? fmt::format(" (rank {})", ranks::rank()) : std::string(); };
   try {
     for (auto& [sub, action] : reg.actions)
       if (*sub) return action();
+  } catch (const CollectiveError& e) {
+    if (ranks::is_root()) std::fprintf(stderr, "scarp: error: %s\n", printable(e.what()).c_str());
+    return 1;
   } catch (const std::bad_alloc&) {  // a last resort: sizes are checked before they are allocated
-    std::fprintf(stderr, "scarp: error: out of memory: the inputs need more memory than this machine has\n");
+    std::fprintf(stderr, "scarp: error%s: out of memory: the inputs need more memory than this machine has\n",
+                 rank_text().c_str());
+    if (ranks::size() > 1) ranks::abort(1);
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "scarp: error: %s\n", printable(e.what()).c_str());  // always one line
+    std::fprintf(stderr, "scarp: error%s: %s\n", rank_text().c_str(), printable(e.what()).c_str());  // one line
+    if (ranks::size() > 1) ranks::abort(1);
     return 1;
   }
   return 0;

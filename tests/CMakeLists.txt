@@ -149,3 +149,20 @@ add_test(NAME regression_validation_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/validation/run_suite.py --scarp $<TARGET_FILE:scarp>
                  --smoke --work ${CMAKE_BINARY_DIR}/validation-smoke)
 set_tests_properties(regression_validation_smoke PROPERTIES LABELS regression TIMEOUT 900)
+
+# MPI (docs/mpi.md): one case over N ranks is bitwise equal to one process. Each test runs under mpiexec with
+# N = 1..4 (--oversubscribe: more ranks than cores). mpiexec refuses to run as root unless told: CI runs as root,
+# so the tests say so through OpenMPI's environment variables (nothing else in the project does).
+if(SCARP_WITH_MPI)
+  find_program(SCARP_MPIEXEC NAMES mpiexec mpirun REQUIRED)
+  set(scarp_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+      OMP_NUM_THREADS=1)
+  add_executable(mpi_solver_blocks mpi/solver_blocks.cpp)
+  target_link_libraries(mpi_solver_blocks PRIVATE scarp_lib)
+  foreach(np 1 2 3 4)
+    add_test(NAME mpi_solver_blocks_np${np}
+             COMMAND ${SCARP_MPIEXEC} --oversubscribe -n ${np} $<TARGET_FILE:mpi_solver_blocks>)
+    set_tests_properties(mpi_solver_blocks_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${scarp_mpi_env}"
+                         PROCESSORS ${np} TIMEOUT 300)
+  endforeach()
+endif()

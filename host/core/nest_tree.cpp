@@ -3,11 +3,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "../../backends/error.hpp"
 #include "input_checks.hpp"
+#include "parallel.hpp"
 
 namespace scarp {
 
@@ -71,9 +73,15 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
       n.input = s.file_input;
     }
     const size_t nx = static_cast<size_t>(s.grid.nx), ny = static_cast<size_t>(s.grid.ny);
+    // An MPI run: every grid is split over all ranks (docs/mpi.md).
+    std::optional<BlockLayout> layout;
+    const std::string& wanted = s.backend_options.decomposition;
+    if (ranks::size() > 1 || (!wanted.empty() && wanted != "1x1"))
+      layout = wanted.empty() ? choose_layout(s.grid.nx, s.grid.ny, ranks::size(), s.name)
+                              : parse_layout(wanted, s.grid.nx, s.grid.ny, ranks::size(), s.name);
     // The solver keeps the grid (the one copy: grid(g) is the solver's).
     n.solver = std::make_unique<Solver>(std::move(n.setup.grid), s.dt, s.min_flow_depth_m, s.manning_n_squared,
-                                        s.backend, s.backend_options);
+                                        s.backend, s.backend_options, layout ? &*layout : nullptr);
     n.west.assign(3 * ny, 0.0);
     n.east = n.west;
     n.south.assign(3 * nx, 0.0);

@@ -5,25 +5,84 @@
 
 #include "../../kernels/portable.h"
 #include "../../backends/error.hpp"
+#include "parallel.hpp"
 #include "run_log.hpp"
 
 namespace scarp {
 
+namespace {
+// The geometry of rank `rank`'s block (owned nodes and halo) cut from the whole grid's: the same metric values
+// node for node (a block's own coordinates could give other bits: the latitude tangents are computed in vector
+// lanes, cliffs_tan.hpp).
+SweepGeometry block_geometry(const SweepGeometry& whole, const BlockLayout& layout, int rank) {
+  const NodeRect h = layout.local(rank);
+  SweepGeometry g = whole.scalars();
+  g.nx = h.nx;
+  g.ny = h.ny;
+  g.block = sweep_block(layout, rank);
+  if (!whole.s1.empty()) {
+    const size_t wnx = static_cast<size_t>(whole.nx) - 1, lnx = static_cast<size_t>(h.nx) - 1;
+    g.s1.resize(lnx * static_cast<size_t>(h.ny));
+    for (int j = 0; j < h.ny; ++j)
+      for (size_t i = 0; i < lnx; ++i)
+        g.s1[static_cast<size_t>(j) * lnx + i] = whole.s1[static_cast<size_t>(h.j0 + j) * wnx + static_cast<size_t>(h.i0) + i];
+  }
+  if (!whole.s2.empty()) g.s2.assign(whole.s2.begin() + h.j0, whole.s2.begin() + h.j0 + h.ny - 1);
+  if (!whole.zeta.empty()) g.zeta.assign(whole.zeta.begin() + h.j0, whole.zeta.begin() + h.j0 + h.ny);
+  return g;
+}
+}  // namespace
+
 Solver::Solver(Grid grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend,
-               const BackendOptions& options)
+               const BackendOptions& options, const BlockLayout* layout)
     : grid_(std::move(grid)), geo_(make_geometry(grid_, dt, min_flow_depth_m, manning_n_squared)),
-      celmin_(geo_.celmin()), backend_(make_backend(backend, geo_, options)) {
+      celmin_(geo_.celmin()) {
   ranges_.s1 = value_range(geo_.s1);
   ranges_.s2 = value_range(geo_.s2);
+  if (layout && layout->ranks() > 1) {
+    exchange_ = std::make_unique<BlockExchange>(*layout, ranks::rank());
+    backend_ = make_backend(backend, block_geometry(geo_, *layout, ranks::rank()), options);
+  } else {
+    backend_ = make_backend(backend, geo_, options);
+  }
   geo_ = geo_.scalars();
   if (!(min_flow_depth_m > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(min_flow_depth_m) + ")");
   if (!(dt > 0)) throw Error("time step must be > 0 (got " + std::to_string(dt) + ")");
+}
+
+Solver::~Solver() = default;
+
+std::vector<double> Solver::local_part(const std::vector<double>& whole) const {
+  const NodeRect h = exchange_->local();
+  std::vector<double> part(h.size());
+  for (int j = 0; j < h.ny; ++j) {
+    const auto row = whole.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(h.j0 + j) * grid_.nx + h.i0);
+    std::copy(row, row + h.nx, part.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * h.nx));
+  }
+  return part;
 }
 
 void Solver::set_state(State s) {
   // A state without running maxima (initial_state) starts them at 0.
   if (s.hmax.empty()) s.hmax.assign(s.cel.size(), 0.0);
   if (s.velmax.empty()) s.velmax.assign(s.cel.size(), 0.0);
+  if (exchange_) {
+    State part;
+    part.dep = local_part(s.dep);
+    part.cel = local_part(s.cel);
+    part.xvel = local_part(s.xvel);
+    part.yvel = local_part(s.yvel);
+    part.hmax = local_part(s.hmax);
+    part.velmax = local_part(s.velmax);
+    if (backend_->host_state())
+      backend_->adopt(std::move(part));
+    else
+      backend_->upload(part);
+    local_current_ = false;
+    host_ = std::move(s);
+    host_current_ = true;
+    return;
+  }
   if (backend_->host_state()) {
     backend_->adopt(std::move(s));
     return;
@@ -37,7 +96,52 @@ SweepGeometry Solver::geometry() const {
   return make_geometry(grid_, geo_.dt, geo_.min_flow_depth_m, geo_.manning_n_squared);
 }
 
+const State& Solver::local_state() {
+  if (!exchange_) return state();
+  if (const State* own = backend_->host_state()) return *own;
+  if (!local_current_) {
+    backend_->download(local_);
+    local_current_ = true;
+  }
+  return local_;
+}
+
+void Solver::download_arrival(std::vector<double>& arrival) {
+  if (!exchange_) return backend_->download_arrival(arrival);
+  std::vector<double> local;
+  backend_->download_arrival(local);
+  const NodeRect o = exchange_->owned(), h = exchange_->local();
+  std::vector<double> mine(o.size());
+  for (int j = 0; j < o.ny; ++j)
+    for (int i = 0; i < o.nx; ++i)
+      mine[static_cast<size_t>(j) * o.nx + i] =
+          local[static_cast<size_t>(o.j0 - h.j0 + j) * h.nx + static_cast<size_t>(o.i0 - h.i0 + i)];
+  exchange_->gather(mine, arrival);
+}
+
+void Solver::upload_arrival(const std::vector<double>& arrival) {
+  backend_->upload_arrival(exchange_ ? local_part(arrival) : arrival);
+}
+
 const State& Solver::state() {
+  if (exchange_) {
+    if (!host_current_) {
+      const State& local = local_state();
+      const NodeRect o = exchange_->owned(), h = exchange_->local();
+      std::vector<double> mine(o.size());
+      const std::vector<double>* from[5] = {&local.cel, &local.xvel, &local.yvel, &local.hmax, &local.velmax};
+      std::vector<double>* to[5] = {&host_.cel, &host_.xvel, &host_.yvel, &host_.hmax, &host_.velmax};
+      for (int a = 0; a < 5; ++a) {
+        for (int j = 0; j < o.ny; ++j)
+          for (int i = 0; i < o.nx; ++i)
+            mine[static_cast<size_t>(j) * o.nx + i] =
+                (*from[a])[static_cast<size_t>(o.j0 - h.j0 + j) * h.nx + static_cast<size_t>(o.i0 - h.i0 + i)];
+        exchange_->gather(mine, *to[a]);
+      }
+      host_current_ = true;
+    }
+    return host_;
+  }
   if (const State* own = backend_->host_state()) return *own;
   if (!host_current_) {
     backend_->download(host_);
@@ -46,11 +150,26 @@ const State& Solver::state() {
   return host_;
 }
 
+// One sweep. In block mode: the halo along the sweep first, then (lines split over blocks) pass 0's flags
+// combined over the blocks of each line; the forcing arrays (per whole-grid line) start at the block's first line.
+void Solver::sweep(Direction dir, const SweepForcing& f) {
+  if (!exchange_) return backend_->sweep(dir, f);
+  const NodeRect h = exchange_->local();
+  const size_t first_line = static_cast<size_t>(dir == Direction::x ? h.j0 : h.i0);
+  const SweepForcing local{f.low ? f.low + 3 * first_line : nullptr, f.high ? f.high + 3 * first_line : nullptr};
+  exchange_->exchange_halo(dir, *backend_);
+  if (!exchange_->split(dir)) return backend_->sweep(dir, local);
+  backend_->line_flags(dir, line_wet_);
+  exchange_->combine_line_flags(dir, line_wet_);
+  backend_->sweep(dir, local, line_wet_.data());
+}
+
 void Solver::step(const SweepForcing& fx, const SweepForcing& fy) {
-  if (geo_.xrun()) backend_->sweep(Direction::x, fx);
-  if (geo_.yrun()) backend_->sweep(Direction::y, fy);
+  if (geo_.xrun()) sweep(Direction::x, fx);
+  if (geo_.yrun()) sweep(Direction::y, fy);
   backend_->update_max();
   host_current_ = false;
+  local_current_ = false;
   ++steps_;
 }
 

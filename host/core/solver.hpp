@@ -7,16 +7,23 @@
 #include <utility>
 
 #include "../../backends/backend.hpp"
+#include "decomposition.hpp"
 #include "grid.hpp"
 
 namespace scarp {
+
+class BlockExchange;  // parallel.hpp
 
 class Solver {
  public:
   // dt: time step (s); min_flow_depth_m: h_min (m, > 0); manning_n_squared: friction coefficient n^2. The solver
   // keeps the grid (pass it with std::move where the caller does not need its own copy).
+  // With a layout of more than one block (an MPI run, docs/mpi.md), the solver runs this rank's block: its backend
+  // holds the block's nodes and halo (BlockExchange::local), and each step exchanges halos and line flags with the
+  // other ranks; every rank must then make the same calls in the same order. `grid` is still the whole grid.
   Solver(Grid grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend = "openmp",
-         const BackendOptions& options = {});
+         const BackendOptions& options = {}, const BlockLayout* layout = nullptr);
+  ~Solver();
 
   const Grid& grid() const { return grid_; }
   // The full geometry (metric arrays included), made again on each call: the solver does not keep the arrays
@@ -29,9 +36,18 @@ class Solver {
   // Sets the whole state (dep included) on the backend; pass it with std::move to hand it over without a copy.
   // Empty hmax and velmax (a state from initial_state) start at 0.
   void set_state(State s);
-  // The current state: the backend's own where it lives on the host, else downloaded when it changed since the
-  // last call.
+  // The current state of the whole grid: the backend's own where it lives on the host, else downloaded when it
+  // changed since the last call; in block mode gathered from every rank (a collective call: every rank makes it).
   const State& state();
+  // Block mode: this rank's block (null otherwise), and the backend's state of its nodes (BlockExchange::local;
+  // node (i, j) of the whole grid at (j - local.j0) * local.nx + (i - local.i0)). Without blocks: state().
+  const BlockExchange* blocks() const { return exchange_.get(); }
+  const State& local_state();
+  // The first-arrival times of the whole grid (Backend::download_arrival; gathered in block mode, collective),
+  // and their inverse; update_arrival as the backend's.
+  void download_arrival(std::vector<double>& arrival);
+  void upload_arrival(const std::vector<double>& arrival);
+  void update_arrival(double t, double threshold_m) { backend_->update_arrival(t, threshold_m); }
   // The ranges of the spacings (the logs).
   struct MetricRanges {
     std::pair<double, double> s1, s2;  // (min, max) of the x and y spacings, m ((0, 0) without that sweep)
@@ -48,8 +64,15 @@ class Solver {
   }
 
  private:
+  // The whole grid's field `whole` (nx*ny values) cut to this rank's local rectangle.
+  std::vector<double> local_part(const std::vector<double>& whole) const;
+  void sweep(Direction dir, const SweepForcing& f);
   Grid grid_;
   SweepGeometry geo_;  // without its metric arrays (SweepGeometry::scalars) once the backend is made
+  std::unique_ptr<BlockExchange> exchange_;  // block mode only
+  State local_;                              // block mode: the downloaded local state (backends without host_state)
+  bool local_current_ = false;
+  std::vector<unsigned char> line_wet_;      // block mode: a split sweep's line flags
   double celmin_;
   std::unique_ptr<Backend> backend_;
   MetricRanges ranges_;

@@ -1,0 +1,92 @@
+// parallel.hpp — the MPI side of a run (docs/mpi.md): the job's ranks, errors that end every rank cleanly, and one
+// grid's block exchange (halo strips, line flags, the gather of a whole field). Without MPI (-DSCARP_WITH_MPI=OFF,
+// or a program not started by mpirun) the job is one rank and every call here is a no-op or a copy.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "../../backends/backend.hpp"
+#include "../../backends/error.hpp"
+#include "decomposition.hpp"
+
+namespace scarp {
+
+// The ranks of the job (MPI_COMM_WORLD).
+namespace ranks {
+// MPI_Init (from main, before anything else; a no-op without MPI). Safe to call more than once.
+void init(int* argc, char*** argv);
+// MPI_Finalize (from main at exit).
+void finalize();
+int rank();
+int size();
+inline bool is_root() { return rank() == 0; }
+// Ends every rank of the job at once with exit code `code` (MPI_Abort; std::exit without MPI): for an error that
+// only this rank has seen, where the others may be waiting for it.
+[[noreturn]] void abort(int code);
+// Blocks until every rank gets here.
+void barrier();
+// The same bytes on every rank: root's `text` (its length first).
+void broadcast(std::string& text, int root = 0);
+// Logical OR / max / sum of one value over all ranks.
+bool any(bool value);
+double max(double value);
+long long sum(long long value);
+}  // namespace ranks
+
+// An error every rank raised together (the same check on the same inputs, or one rank's error shared by
+// collective()): main prints it once, on rank 0, and every rank exits with code 1.
+struct CollectiveError : Error {
+  using Error::Error;
+};
+
+// Runs `work` on every rank; if it throws Error on any rank, every rank throws CollectiveError with the message of
+// the lowest such rank (so "cannot open FILE" seen by rank 3 alone ends the job with FILE named, not a hang).
+// Without MPI, or on one rank, an Error passes through unchanged.
+void collective(const std::function<void()>& work);
+
+// One grid's block on this rank: its neighbours, and the communicators of its rows and columns of blocks.
+class BlockExchange {
+ public:
+  BlockExchange(const BlockLayout& layout, int rank);
+  ~BlockExchange();
+  BlockExchange(const BlockExchange&) = delete;
+  BlockExchange& operator=(const BlockExchange&) = delete;
+
+  const BlockLayout& layout() const { return layout_; }
+  int rank() const { return rank_; }
+  const NodeRect& owned() const { return owned_; }  // whole-grid rectangles
+  const NodeRect& local() const { return local_; }
+  // Whether a sweep along dir crosses blocks (its lines are split): then halo and line flags are exchanged.
+  bool split(Direction dir) const { return dir == Direction::x ? layout_.px > 1 : layout_.py > 1; }
+  // Before a sweep along dir: the backend's halo nodes along that direction get the neighbours' owned values of
+  // cel, xvel, yvel (kHaloWidth nodes, over this block's owned lines: the sweep reads nothing else).
+  void exchange_halo(Direction dir, Backend& backend);
+  // Pass 0 of a split sweep: wet (per local line index) becomes the OR over the blocks that share each line.
+  void combine_line_flags(Direction dir, std::vector<unsigned char>& wet);
+  // The whole grid's field from every rank's owned part: owned_values (owned().size() values, x fastest) on every
+  // rank -> whole (nx * ny values) on every rank (root < 0) or on rank `root` only.
+  void gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root = -1);
+  // Bytes and messages this rank sent in halo exchanges so far (perf/).
+  long long halo_bytes() const { return halo_bytes_; }
+  long long halo_messages() const { return halo_messages_; }
+  double exchange_seconds() const { return exchange_seconds_; }
+  // Tests only (tests/mpi): halo column (row) number d = 1..kHaloWidth counted from the owned nodes is not
+  // exchanged (0: none; kSkipWholeHalo: none is), the bug a test must see.
+  static constexpr int kSkipWholeHalo = -1;
+  static inline int planted_skipped_column = 0;
+
+ private:
+  struct Comms;
+  BlockLayout layout_;
+  int rank_;
+  NodeRect owned_, local_;
+  std::unique_ptr<Comms> comms_;
+  std::vector<double> send_[2], recv_[2];  // low / high side strips
+  long long halo_bytes_ = 0, halo_messages_ = 0;
+  double exchange_seconds_ = 0;
+};
+
+}  // namespace scarp
