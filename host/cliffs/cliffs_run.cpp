@@ -21,6 +21,7 @@
 #include "../../backends/error.hpp"
 #include "../core/grid.hpp"
 #include "../core/nest_tree.hpp"
+#include "../core/parallel.hpp"
 #include "../core/pass_dump.hpp"
 #include "../core/profile.hpp"
 #include "../core/progress.hpp"
@@ -163,8 +164,11 @@ class CliffsSink final : public NestTree::GridSink {
  public:
   CliffsSink(const std::string& out, const CliffsParams& P, NestTree& tree, std::ostream& log,
              std::vector<std::string>& created)
-      : P_(P), tree_(tree), log_(log), maxwave_(out, tree.grid(0)) {
-    created.push_back(maxwave_.file());
+      : P_(P), tree_(tree), log_(log) {
+    for (auto [I, J] : P.gauges) gauge_nodes_.push_back(global_index(I - 1, J - 1, tree.grid(0).nx));
+    if (!ranks::is_root()) return;  // an MPI run: rank 0 writes; every rank computes what goes in (docs/mpi.md)
+    maxwave_ = std::make_unique<CliffsMaxwaveWriter>(out, tree.grid(0));
+    created.push_back(maxwave_->file());
     if (P.seaout <= P.steps_total) {
       shots_ = std::make_unique<CliffsScreenshotWriter>(out, tree.grid(0), P.lonsub, P.latsub);
       for (auto& f : shots_->files()) created.push_back(f);
@@ -176,25 +180,32 @@ class CliffsSink final : public NestTree::GridSink {
   }
   void stepped(int, long step, double t) override {
     const auto io_start = std::chrono::steady_clock::now();
-    const bool shot = shots_ && step % P_.seaout == 0, gauge = gauges_ && step % P_.gout == 0;
+    const bool shot = P_.seaout <= P_.steps_total && step % P_.seaout == 0;
+    const bool gauge = !P_.gauges.empty() && step % P_.gout == 0;
     const bool max_due = step > 0 && step % P_.maxout == 0;
     if (step != 0 && !shot && !gauge && !max_due) return;  // nothing due: no download from a device backend
-    const State& s = tree_.solver(0).state();
-    const double celmin = tree_.solver(0).celmin();
+    Solver& solver = tree_.solver(0);
+    const double celmin = solver.celmin();
+    if (step != 0 && !shot && !max_due && solver.blocks()) {  // an MPI run's gauges alone: their nodes only
+      const State& at = solver.state_at(gauge_nodes_);
+      if (gauges_) gauges_->write(t, at, celmin);
+      return;
+    }
+    const State& s = solver.state();
     if (step == 0) volume_start = water_volume(tree_.grid(0), s, celmin);
-    if (shot) {
+    if (shot && shots_) {
       shots_->write(t, s, celmin);
       log_ << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots_->records(), t,
                           shots_->last_max_elevation());
     }
-    if (gauge) gauges_->write(t, s, celmin);
-    if (max_due) maxwave_.write(s, s.dep, celmin);
+    if (gauge && gauges_) gauges_->write(t, s, celmin);
+    if (max_due && maxwave_) maxwave_->write(s, s.dep, celmin);
     io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io_start).count();
   }
   void input_ended(int, long step) override { log_ << "bndr feed ended at step " << step << "\n"; }
   void finish() {
     const State& s = tree_.solver(0).state();
-    maxwave_.write(s, s.dep, tree_.solver(0).celmin());
+    if (maxwave_) maxwave_->write(s, s.dep, tree_.solver(0).celmin());
   }
   double volume_start = 0;  // m^3 (m^2 on a grid of one row)
   double io_seconds = 0;    // wall time in the outputs, s
@@ -203,9 +214,11 @@ class CliffsSink final : public NestTree::GridSink {
   const CliffsParams& P_;
   NestTree& tree_;
   std::ostream& log_;
-  CliffsMaxwaveWriter maxwave_;
+  // The writers: null on the ranks other than 0 of an MPI run (and shots_, gauges_ when the case has none).
+  std::unique_ptr<CliffsMaxwaveWriter> maxwave_;
   std::unique_ptr<CliffsScreenshotWriter> shots_;
   std::unique_ptr<CliffsGaugeWriter> gauges_;
+  std::vector<GlobalIndex> gauge_nodes_;  // the gauges' nodes, j*nx + i
 };
 
 // The children's feed files (§10.3), fed by the engine every bndout steps once the wave has arrived.
@@ -213,16 +226,20 @@ std::vector<std::unique_ptr<CliffsFeedWriter>> add_feed_files(const std::string&
                                                         std::ostream& log, std::vector<std::string>& created) {
   std::vector<std::unique_ptr<CliffsFeedWriter>> feeds;
   for (size_t c = 0; c < in.children.size(); ++c) {
-    feeds.push_back(std::make_unique<CliffsFeedWriter>(out, in.children[c]));
-    for (auto& f : feeds.back()->files()) created.push_back(f);
-    CliffsFeedWriter* writer = feeds.back().get();
+    // An MPI run: every rank computes the records (the engine's feed is collective), rank 0 writes them.
+    CliffsFeedWriter* writer = nullptr;
+    if (ranks::is_root()) {
+      feeds.push_back(std::make_unique<CliffsFeedWriter>(out, in.children[c]));
+      for (auto& f : feeds.back()->files()) created.push_back(f);
+      writer = feeds.back().get();
+    }
     auto reached = std::make_shared<bool>(false);
     tree.add_file_feed(0, std::move(in.children[c]), in.P.bndout,
                        [writer, reached, c, &log](double t, const std::vector<double>& w, const std::vector<double>& e,
                                                   const std::vector<double>& s, const std::vector<double>& n) {
                          if (!*reached) log << fmt::format("reached child grid {} at t = {} s\n", c + 1, t);
                          *reached = true;
-                         writer->write(t, w, e, s, n);
+                         if (writer) writer->write(t, w, e, s, n);
                        });
   }
   return feeds;
@@ -268,15 +285,29 @@ void run_loop(const CliffsRunOptions& opt, const CliffsParams& P, NestTree& tree
 }  // namespace
 
 CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
-  const CliffsArgs a = parse_args(opt.args);
-  // Inputs first: every check that can fail does so before an output file exists.
-  CliffsInputs in = read_inputs(a);
-  {
+  CliffsRunOptions options = opt;
+  // An MPI run (docs/mpi.md): every rank reads and checks the inputs (an error of any rank ends every rank with
+  // its message); rank 0 writes the files and shows the progress.
+  const bool root = ranks::is_root();
+  if (!root) options.quiet = true;
+  CliffsArgs a;
+  std::unique_ptr<CliffsInputs> inputs;  // made in place (as read_inputs returns it)
+  std::unique_ptr<NestTree> tree;
+  collective([&] {
+    a = parse_args(options.args);
+    // Inputs first: every check that can fail does so before an output file exists.
+    inputs.reset(new CliffsInputs(read_inputs(a)));
+    CliffsInputs& in = *inputs;
     const SweepGeometry geometry = make_geometry(in.grid, in.P.dt, in.P.min_flow_depth_m, in.P.manning_n_squared);
     const CourantNumber courant = max_courant_number(in.grid, ShortestSpacing(in.grid), in.P.dt, in.initial, geometry.celmin());
     require_courant_at_most_one(courant, in.grid, in.P.dt, in.P.file + ": 'time step'");
-  }
-  std::unique_ptr<NestTree> tree = make_tree(in, opt);
+    tree = make_tree(in, options);
+    if (root) {
+      require_writable_directory(a.outdir, a.out + "_log.txt: cannot create the log");
+      require_replaceable_output(a.out + "_log.txt");
+    }
+  });
+  CliffsInputs& in = *inputs;
   Solver& solver = tree->solver(0);
   const std::unique_ptr<PassDumper> dumper =
       attach_pass_dumper(solver.backend(), opt.dump_dir, opt.dump_steps, solver.grid().nx, solver.grid().ny);
@@ -284,12 +315,10 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   // Outputs. On any failure from here on, every file created is removed.
   std::vector<std::string> created;
   CliffsRunSummary summary;
-  require_writable_directory(a.outdir, a.out + "_log.txt: cannot create the log");
-  require_replaceable_output(a.out + "_log.txt");
-  std::ofstream log(a.out + "_log.txt");
+  std::ofstream log(root ? a.out + "_log.txt" : "/dev/null");
   if (!log) throw Error(a.out + "_log.txt: cannot create the log (does the directory '" + a.outdir + "' exist?)");
   std::printf("*%s_log.txt*\n", a.out.c_str());
-  created.push_back(a.out + "_log.txt");
+  if (root) created.push_back(a.out + "_log.txt");
   bool running = false;  // outputs that cannot be created leave nothing; a run that fails keeps its log
   try {
     log_inputs(log, a, in, solver);
@@ -297,11 +326,11 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
     CliffsSink sink(a.out, in.P, *tree, log, created);
     tree->add_sink(&sink);
     running = true;
-    run_loop(opt, in.P, *tree, sink, log, summary);
+    run_loop(options, in.P, *tree, sink, log, summary);
   } catch (const std::exception& e) {
     log << "error: " << e.what() << "\n";
     log.close();
-    for (size_t k = running ? 1 : 0; k < created.size(); ++k) std::remove(created[k].c_str());
+    for (size_t k = running && root ? 1 : 0; k < created.size(); ++k) std::remove(created[k].c_str());
     throw;
   }
   summary.outputs = created;

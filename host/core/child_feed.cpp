@@ -1,6 +1,7 @@
 // child_feed.cpp — the parent-to-child interpolation, the arrival test and the side records.
 #include "child_feed.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "../../kernels/portable.h"
@@ -34,19 +35,40 @@ ChildFeed::ChildFeed(const std::string& name, const std::vector<double>& xc, con
 
 bool ChildFeed::test_arrival(const State& s, const std::vector<double>& dep) {
   if (arrived_) return true;
+  const NodeRect whole{interp_.i_first(), interp_.k_first(), interp_.i_last() - interp_.i_first() + 1,
+                       interp_.k_last() - interp_.k_first() + 1};
+  arrived_ = arrival_seen(s, dep, whole);
+  return arrived_;
+}
+
+bool ChildFeed::arrival_seen(const State& s, const std::vector<double>& dep, const NodeRect& region) const {
   const double tenth = static_cast<double>(0.1f);
-  for (int k = interp_.k_first(); k <= interp_.k_last() && !arrived_; ++k) {
-    for (int i = interp_.i_first(); i <= interp_.i_last(); ++i) {
+  const int k0 = std::max(interp_.k_first(), region.j0), k1 = std::min(interp_.k_last(), region.j0 + region.ny - 1);
+  const int i0 = std::max(interp_.i_first(), region.i0), i1 = std::min(interp_.i_last(), region.i0 + region.nx - 1);
+  for (int k = k0; k <= k1; ++k) {
+    for (int i = i0; i <= i1; ++i) {
       const size_t n = static_cast<size_t>(k) * static_cast<size_t>(parent_nx_) + static_cast<size_t>(i);
       if (!(dep[n] > min_flow_depth_m_)) continue;
       const double c = s.cel[n];
-      if (std::fabs(surface_elevation(c, dep[n])) > tenth * still_sea_threshold_m_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > still_sea_threshold_m_) {
-        arrived_ = true;
-        break;
-      }
+      if (std::fabs(surface_elevation(c, dep[n])) > tenth * still_sea_threshold_m_ || (std::fabs(s.xvel[n]) + std::fabs(s.yvel[n])) * c > still_sea_threshold_m_)
+        return true;
     }
   }
-  return arrived_;
+  return false;
+}
+
+std::vector<GlobalIndex> ChildFeed::side_nodes() const {
+  std::vector<GlobalIndex> nodes;
+  std::vector<double> w, e, s, n;
+  interp_.sides(
+      [&](int i, int k, double, double out[3]) {
+        nodes.push_back(global_index(i, k, parent_nx_));
+        out[0] = out[1] = out[2] = 0.0;
+      },
+      w, e, s, n);
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return nodes;
 }
 
 void ChildFeed::value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const {

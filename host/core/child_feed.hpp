@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../../backends/backend.hpp"
+#include "decomposition.hpp"
 #include "grid.hpp"
 
 namespace scarp {
@@ -96,6 +97,13 @@ class ChildFeed {
   void restore_arrived(bool arrived) { arrived_ = arrived; }
   // Runs the arrival test if not yet arrived; returns true when the child gets a record now.
   bool test_arrival(const State& s, const std::vector<double>& dep);
+  // The test alone over the parent nodes inside `region` (an MPI rank's owned nodes): whether one of them shows
+  // the wave. The test over the whole footprint is the OR of it over a partition (the caller's), and then
+  // set_arrived() records the answer.
+  bool arrival_seen(const State& s, const std::vector<double>& dep, const NodeRect& region) const;
+  void set_arrived() { arrived_ = true; }
+  // The parent nodes sides() reads (whole-grid indices, ascending, each once).
+  std::vector<GlobalIndex> side_nodes() const;
   // The four sides' (u, v, eta) per child boundary node: west/east l values, south/north m values, [p*3 + c].
   void sides(const State& s, const std::vector<double>& dep, std::vector<double>& west, std::vector<double>& east,
              std::vector<double>& south, std::vector<double>& north) const;

@@ -118,11 +118,28 @@ void NestTree::feed_children(int g) {
   for (Feed& f : p.feeds) {
     if (p.steps % f.every_steps != 0) continue;
     const auto clock_start = std::chrono::steady_clock::now();
-    const State& s = p.solver->state();
-    const bool arrived = f.feed->test_arrival(s, s.dep);
-    if (arrived) {
-      f.feed->sides(s, s.dep, p.fw, p.fe, p.fs, p.fn);
-      f.record(p.t, p.fw, p.fe, p.fs, p.fn);
+    bool arrived = false;
+    if (const BlockExchange* blocks = p.solver->blocks()) {
+      // An MPI run: the arrival test over each rank's part of the child's footprint, combined; then only the
+      // parent nodes the sides read are gathered (not the parent's whole grid).
+      const std::vector<double>& dep = p.solver->grid().dep;
+      arrived = f.feed->arrived();
+      if (!arrived && ranks::any(f.feed->arrival_seen(p.solver->owned_state_in(blocks->owned()), dep, blocks->owned()))) {
+        f.feed->set_arrived();
+        arrived = true;
+      }
+      if (arrived) {
+        if (f.side_nodes.empty()) f.side_nodes = f.feed->side_nodes();
+        f.feed->sides(p.solver->state_at(f.side_nodes), dep, p.fw, p.fe, p.fs, p.fn);
+        f.record(p.t, p.fw, p.fe, p.fs, p.fn);
+      }
+    } else {
+      const State& s = p.solver->state();
+      arrived = f.feed->test_arrival(s, s.dep);
+      if (arrived) {
+        f.feed->sides(s, s.dep, p.fw, p.fe, p.fs, p.fn);
+        f.record(p.t, p.fw, p.fe, p.fs, p.fn);
+      }
     }
     feed_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
     if (arrived && f.child >= 0) advance_child(f.child);
@@ -214,7 +231,7 @@ void NestTree::restore(int g, const GridProgress& p, State state, const std::vec
   n.input_ended_at = p.input_ended_at;
   if (n.started) {
     n.solver->restore(std::move(state), n.steps);
-    n.solver->backend().upload_arrival(arrival_s);
+    n.solver->upload_arrival(arrival_s);
   }
   restored_ = true;
 }

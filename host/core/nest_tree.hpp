@@ -143,6 +143,7 @@ class NestTree {
     int child = -1;                   // the child's grid, or -1
     long every_steps = 1;             // records at the parent's start and after every every_steps of its steps
     FeedRecord record;
+    std::vector<GlobalIndex> side_nodes;  // MPI runs: the parent nodes the sides read (ChildFeed::side_nodes)
   };
   struct Node {
     GridSetup setup;

@@ -19,7 +19,8 @@ namespace {
 std::string temporary(const fs::path& final_path) { return final_path.string() + ".part"; }
 }  // namespace
 
-OutputFiles::OutputFiles(const std::string& directory) : directory_(directory) {
+OutputFiles::OutputFiles(const std::string& directory, bool writes) : directory_(directory), writes_(writes) {
+  if (!writes_) return;
   std::error_code ec;
   if (!fs::exists(directory_, ec)) {
     fs::create_directories(directory_, ec);
@@ -32,19 +33,22 @@ OutputFiles::OutputFiles(const std::string& directory) : directory_(directory) {
 }
 
 OutputFiles::~OutputFiles() {
-  if (committed_ || keep_) return;
+  if (committed_ || keep_ || !writes_) return;
   std::error_code ec;
   for (const auto& n : names_) fs::remove(temporary(fs::path(directory_) / n), ec);
   if (created_directory_ && fs::is_empty(directory_, ec)) fs::remove(directory_, ec);
 }
 
 std::string OutputFiles::add(const std::string& name) {
-  require_replaceable_output((fs::path(directory_) / name).string());
   names_.push_back(name);
+  if (!writes_) return "/dev/null";
+  require_replaceable_output((fs::path(directory_) / name).string());
   return temporary(fs::path(directory_) / name);
 }
 
 void OutputFiles::commit() {
+  committed_ = true;
+  if (!writes_) return;
   for (const auto& n : names_) {
     const fs::path final_path = fs::path(directory_) / n;
     std::error_code ec;
@@ -55,6 +59,7 @@ void OutputFiles::commit() {
 }
 
 void OutputFiles::sync_to_storage() const {
+  if (!writes_) return;
   for (const auto& n : names_) {
     const std::string path = temporary(fs::path(directory_) / n);
     if (fs::exists(path)) native::sync_to_storage(path);

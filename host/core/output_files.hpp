@@ -10,8 +10,10 @@ namespace scarp::native {
 
 class OutputFiles {
  public:
-  // Creates the directory (and its parents) if needed. Throws Error if it cannot.
-  explicit OutputFiles(const std::string& directory);
+  // Creates the directory (and its parents) if needed. Throws Error if it cannot. With `writes` false (the ranks
+  // other than 0 of an MPI run, which write nothing) nothing is created: add() returns /dev/null and commit and
+  // the removal on failure do nothing.
+  explicit OutputFiles(const std::string& directory, bool writes = true);
   ~OutputFiles();  // not committed: removes what was written
   OutputFiles(const OutputFiles&) = delete;
   OutputFiles& operator=(const OutputFiles&) = delete;
@@ -34,6 +36,7 @@ class OutputFiles {
   bool created_directory_ = false;
   bool committed_ = false;
   bool keep_ = false;
+  bool writes_ = true;
 };
 
 // fsync of a file (its data on storage, not only in the kernel's cache: it survives a power cut, not only a kill);

@@ -232,6 +232,23 @@ void BlockExchange::combine_line_flags(Direction dir, std::vector<unsigned char>
 #endif
 }
 
+void BlockExchange::gather_values(const std::vector<double>& mine, std::vector<double>& all) {
+#ifdef SCARP_WITH_MPI
+  const int n = layout_.ranks();
+  if (n > 1) {
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<size_t>(n)), offsets(static_cast<size_t>(n), 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 1; r < n; ++r) offsets[static_cast<size_t>(r)] = offsets[static_cast<size_t>(r) - 1] + counts[static_cast<size_t>(r) - 1];
+    all.resize(static_cast<size_t>(offsets.back() + counts.back()));
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                   MPI_COMM_WORLD);
+    return;
+  }
+#endif
+  all = mine;
+}
+
 void BlockExchange::gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root) {
   const size_t nx = static_cast<size_t>(layout_.nx);
   const int n = layout_.ranks();

@@ -69,6 +69,8 @@ class BlockExchange {
   // The whole grid's field from every rank's owned part: owned_values (owned().size() values, x fastest) on every
   // rank -> whole (nx * ny values) on every rank (root < 0) or on rank `root` only.
   void gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root = -1);
+  // Every rank's `mine` (any count, rank order) concatenated into `all` on every rank.
+  void gather_values(const std::vector<double>& mine, std::vector<double>& all);
   // Bytes and messages this rank sent in halo exchanges so far (perf/).
   long long halo_bytes() const { return halo_bytes_; }
   long long halo_messages() const { return halo_messages_; }

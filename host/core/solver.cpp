@@ -1,6 +1,7 @@
 // solver.cpp — the time step of one grid.
 #include "solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "../../kernels/portable.h"
@@ -104,6 +105,70 @@ const State& Solver::local_state() {
     local_current_ = true;
   }
   return local_;
+}
+
+namespace {
+// Makes `host` a whole-grid state of the grid's size (block mode: filled node by node as asked for).
+void ensure_whole(State& host, const Grid& grid) {
+  if (host.cel.size() == grid.size()) return;
+  host.cel.assign(grid.size(), 0.0);
+  host.xvel.assign(grid.size(), 0.0);
+  host.yvel.assign(grid.size(), 0.0);
+}
+}  // namespace
+
+const State& Solver::state_at(const std::vector<GlobalIndex>& nodes) {
+  if (!exchange_ || host_current_) return state();
+  ensure_whole(host_, grid_);
+  const State& local = local_state();
+  const BlockLayout& l = exchange_->layout();
+  const NodeRect h = exchange_->local();
+  // Every rank packs (cel, xvel, yvel) of the listed nodes it owns, in list order; the gathered values are then
+  // the list's nodes grouped by owner, in list order within each owner.
+  std::vector<double> mine;
+  std::vector<int> owner(nodes.size());
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    const int i = static_cast<int>(nodes[n] % l.nx), j = static_cast<int>(nodes[n] / l.nx);
+    int bx = 0, by = 0;
+    while (l.start_x(bx + 1) <= i) ++bx;
+    while (l.start_y(by + 1) <= j) ++by;
+    owner[n] = l.rank_of(bx, by);
+    if (owner[n] != exchange_->rank()) continue;
+    const size_t k = static_cast<size_t>(j - h.j0) * h.nx + static_cast<size_t>(i - h.i0);
+    mine.insert(mine.end(), {local.cel[k], local.xvel[k], local.yvel[k]});
+  }
+  std::vector<double> all;
+  exchange_->gather_values(mine, all);
+  std::vector<size_t> offset(static_cast<size_t>(l.ranks()) + 1, 0);
+  for (size_t n = 0; n < nodes.size(); ++n) offset[static_cast<size_t>(owner[n]) + 1] += 3;
+  for (size_t r = 1; r < offset.size(); ++r) offset[r] += offset[r - 1];
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    size_t& at = offset[static_cast<size_t>(owner[n])];
+    const size_t k = static_cast<size_t>(nodes[n]);
+    host_.cel[k] = all[at];
+    host_.xvel[k] = all[at + 1];
+    host_.yvel[k] = all[at + 2];
+    at += 3;
+  }
+  return host_;
+}
+
+const State& Solver::owned_state_in(const NodeRect& region) {
+  if (!exchange_ || host_current_) return state();
+  ensure_whole(host_, grid_);
+  const State& local = local_state();
+  const NodeRect o = exchange_->owned(), h = exchange_->local();
+  const int i0 = std::max(o.i0, region.i0), i1 = std::min(o.i0 + o.nx, region.i0 + region.nx);
+  const int j0 = std::max(o.j0, region.j0), j1 = std::min(o.j0 + o.ny, region.j0 + region.ny);
+  for (int j = j0; j < j1; ++j)
+    for (int i = i0; i < i1; ++i) {
+      const size_t k = static_cast<size_t>(j - h.j0) * h.nx + static_cast<size_t>(i - h.i0);
+      const size_t w = grid_.at(i, j);
+      host_.cel[w] = local.cel[k];
+      host_.xvel[w] = local.xvel[k];
+      host_.yvel[w] = local.yvel[k];
+    }
+  return host_;
 }
 
 void Solver::download_arrival(std::vector<double>& arrival) {

@@ -43,6 +43,12 @@ class Solver {
   // node (i, j) of the whole grid at (j - local.j0) * local.nx + (i - local.i0)). Without blocks: state().
   const BlockExchange* blocks() const { return exchange_.get(); }
   const State& local_state();
+  // What a few nodes need without gathering the whole grid (block mode; without blocks both are state()): the
+  // whole-grid state whose cel, xvel and yvel are current at `nodes` (whole-grid indices j*nx + i, a collective
+  // call: every rank gives the same list), or at this rank's owned nodes inside `region` (no communication). Other
+  // nodes hold older values: read only those asked for.
+  const State& state_at(const std::vector<GlobalIndex>& nodes);
+  const State& owned_state_in(const NodeRect& region);
   // The first-arrival times of the whole grid (Backend::download_arrival; gathered in block mode, collective),
   // and their inverse; update_arrival as the backend's.
   void download_arrival(std::vector<double>& arrival);

@@ -266,7 +266,7 @@ void capture_tree(NestTree& tree, Checkpoint& c) {
     k.progress = tree.progress(g);
     if (!tree.started(g)) continue;
     k.state = tree.solver(g).state();
-    tree.solver(g).backend().download_arrival(k.arrival_s);
+    tree.solver(g).download_arrival(k.arrival_s);
   }
 }
 

@@ -24,6 +24,7 @@
 #include "../core/start_up.hpp"
 #include "../core/pass_dump.hpp"
 #include "../core/nest_tree.hpp"
+#include "../core/parallel.hpp"
 #include "../core/profile.hpp"
 #include "../core/progress.hpp"
 #include "../core/solver.hpp"
@@ -421,6 +422,10 @@ struct GridOutputs {
   std::unique_ptr<CfFramesWriter> frames;
   std::unique_ptr<CfMaximaWriter> maxima;
   std::unique_ptr<CfGaugesWriter> gauges;  // null: no gauge in this grid
+  // (frames, maxima, gauges are null on the ranks other than 0 of an MPI run: rank 0 writes)
+  bool has_gauges = false;                 // the grid has gauges
+  std::vector<GlobalIndex> gauge_nodes;    // their nodes, j*nx + i
+  size_t frames_written = 0;               // frame records so far (every rank counts them)
   std::vector<double> arrival_s;  // host copy of the backend's first-arrival times, s (NaN: not arrived)
   Cadence frames_due, maxima_due, gauges_due, arrival_due;
   double dt = 0;  // the grid's time step, s
@@ -445,11 +450,16 @@ class NativeSink final : public NestTree::GridSink {
       const Grid& grid = tree.grid(g);
       const std::string& name = gi.spec->name;
       GridOutputs& o = out_[static_cast<size_t>(g)];
-      o.frames = std::make_unique<CfFramesWriter>(files.add(frames_file(name)), grid, gi.frame_variables,
-                                                c.output.subsample_x, c.output.subsample_y, cf);
-      o.maxima = std::make_unique<CfMaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
-      if (!gi.gauges.empty())
-        o.gauges = std::make_unique<CfGaugesWriter>(files.add(gauges_file(name)), grid, gi.gauges, cf);
+      o.has_gauges = !gi.gauges.empty();
+      for (const GaugeNode& n : gi.gauges) o.gauge_nodes.push_back(global_index(n.i, n.j, grid.nx));
+      // An MPI run: rank 0 writes the files; every rank computes what goes into them (docs/mpi.md).
+      if (ranks::is_root()) {
+        o.frames = std::make_unique<CfFramesWriter>(files.add(frames_file(name)), grid, gi.frame_variables,
+                                                  c.output.subsample_x, c.output.subsample_y, cf);
+        o.maxima = std::make_unique<CfMaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
+        if (o.has_gauges)
+          o.gauges = std::make_unique<CfGaugesWriter>(files.add(gauges_file(name)), grid, gi.gauges, cf);
+      }
       o.frames_due = Cadence(static_cast<double>(c.output.frames_every_steps) * dt_root);
       o.maxima_due = Cadence(static_cast<double>(c.output.maxima_every_steps) * dt_root);
       o.gauges_due = Cadence(static_cast<double>(c.output.gauges_every_steps) * dt_root);
@@ -480,8 +490,8 @@ class NativeSink final : public NestTree::GridSink {
     if (!now && clock - last_sync_ < std::chrono::seconds(5)) return;
     last_sync_ = clock;
     for (GridOutputs& o : out_) {
-      o.frames->sync();
-      o.maxima->sync();
+      if (o.frames) o.frames->sync();
+      if (o.maxima) o.maxima->sync();
       if (o.gauges) o.gauges->sync();
     }
   }
@@ -492,7 +502,7 @@ class NativeSink final : public NestTree::GridSink {
     p.cadence_next = {o.frames_due.next(), o.maxima_due.next(), o.gauges_due.next(), o.arrival_due.next()};
     p.start_s = o.start_s;
     p.volume_start = o.volume_start;
-    p.frames = static_cast<long>(o.frames->records());
+    p.frames = static_cast<long>(o.frames_written);
     p.gauge_records = o.gauges ? static_cast<long>(o.gauges->records()) : 0;
     return p;
   }
@@ -508,27 +518,28 @@ class NativeSink final : public NestTree::GridSink {
       o.volume_start = p.volume_start;
       const EarlierOutputs& e = earlier[static_cast<size_t>(g)];
       o.frames->copy_records(e.frames, static_cast<size_t>(p.frames));
+      o.frames_written = static_cast<size_t>(p.frames);
       if (o.gauges) o.gauges->copy_records(e.gauges, static_cast<size_t>(p.gauge_records));
       if (!tree_.started(g)) continue;
-      tree_.solver(g).backend().download_arrival(o.arrival_s);
+      tree_.solver(g).download_arrival(o.arrival_s);
       o.maxima->write(tree_.solver(g).state(), tree_.solver(g).celmin(), o.arrival_s);
     }
   }
   // The last maxima of a started grid; its summary's volumes and frames.
   void finish_grid(int g, GridSummary& s) {
     GridOutputs& o = out_[static_cast<size_t>(g)];
-    s.frames = o.frames->records();
+    s.frames = o.frames_written;
     if (!s.started) return;
     const State& now = tree_.solver(g).state();
-    tree_.solver(g).backend().download_arrival(o.arrival_s);
-    o.maxima->write(now, tree_.solver(g).celmin(), o.arrival_s);
+    tree_.solver(g).download_arrival(o.arrival_s);
+    if (o.maxima) o.maxima->write(now, tree_.solver(g).celmin(), o.arrival_s);
     s.volume_start = o.volume_start;
     s.volume_end = water_volume(tree_.grid(g), now, tree_.solver(g).celmin());
   }
   void close() {
     for (GridOutputs& o : out_) {
-      o.frames->close();
-      o.maxima->close();
+      if (o.frames) o.frames->close();
+      if (o.maxima) o.maxima->close();
       if (o.gauges) o.gauges->close();
     }
   }
@@ -551,24 +562,29 @@ class NativeSink final : public NestTree::GridSink {
     o.volume_start = water_volume(tree_.grid(g), now, celmin);
     write_frame(g, t);
     if (o.gauges) o.gauges->write(t, now, celmin);
-    tree_.solver(g).backend().update_arrival(t, in_.c.output.arrival_threshold_m);
+    tree_.solver(g).update_arrival(t, in_.c.output.arrival_threshold_m);
   }
   void after_step(int g, long step, double t) {
     GridOutputs& o = out_[static_cast<size_t>(g)];
-    Backend& backend = tree_.solver(g).backend();
+    Solver& solver = tree_.solver(g);
     // The arrival check runs on the backend; the state is fetched only when an output is due.
     const double elapsed = o.elapsed_s(step);
-    if (o.arrival_due.due(elapsed)) backend.update_arrival(t, in_.c.output.arrival_threshold_m);
+    if (o.arrival_due.due(elapsed)) solver.update_arrival(t, in_.c.output.arrival_threshold_m);
     const bool frame = o.frames_due.due(elapsed), maxima = o.maxima_due.due(elapsed);
-    const bool gauges = o.gauges_due.due(elapsed) && o.gauges;
+    const bool gauges = o.gauges_due.due(elapsed) && o.has_gauges;
     if (!frame && !gauges && !maxima) return;
-    const State& now = tree_.solver(g).state();
-    const double celmin = tree_.solver(g).celmin();
+    const double celmin = solver.celmin();
+    if (!frame && !maxima && solver.blocks()) {  // an MPI run's gauges alone: their nodes only are gathered
+      const State& at = solver.state_at(o.gauge_nodes);
+      if (o.gauges) o.gauges->write(t, at, celmin);
+      return;
+    }
+    const State& now = solver.state();
     if (frame) write_frame(g, t);
-    if (gauges) o.gauges->write(t, now, celmin);
+    if (gauges && o.gauges) o.gauges->write(t, now, celmin);
     if (maxima) {
-      backend.download_arrival(o.arrival_s);
-      o.maxima->write(now, celmin, o.arrival_s);
+      solver.download_arrival(o.arrival_s);
+      if (o.maxima) o.maxima->write(now, celmin, o.arrival_s);
     }
   }
   // A frame, its mass balance in the file and the log, a finiteness check.
@@ -579,9 +595,10 @@ class NativeSink final : public NestTree::GridSink {
     if (const UnsoundNode bad = first_unsound_node(now); blow_up.empty() && bad.node >= 0)
       blow_up = unsound_message(in_, g, tree_.grid(g), bad.node, bad.what, t);
     const double volume = water_volume(tree_.grid(g), now, tree_.solver(g).celmin());
-    o.frames->write(t, now, tree_.solver(g).celmin(), volume);
+    if (o.frames) o.frames->write(t, now, tree_.solver(g).celmin(), volume);
+    ++o.frames_written;
     log_ << fmt::format("{}frame {} at t = {} s: water volume {:.10g} (relative change since its start {:.3e})\n",
-                        tree_.size() > 1 ? "grid '" + spec.name + "' " : "", o.frames->records(), t, volume,
+                        tree_.size() > 1 ? "grid '" + spec.name + "' " : "", o.frames_written, t, volume,
                         relative_change(o.volume_start, volume));
   }
 
@@ -628,7 +645,8 @@ double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, Nati
   loop.stop_when_input_ends = c.stop_when_input_ends;
   loop.stop_requested = [&] {
     if (!sink.blow_up.empty()) return true;
-    if (InterruptGuard::requested()) {
+    // Every rank of an MPI run stops at the same step: when any of them got the signal.
+    if (ranks::any(InterruptGuard::requested())) {
       summary.interrupted = true;
       summary.interrupt_signal = InterruptGuard::signal_number();
     }
@@ -733,7 +751,7 @@ void log_end(std::ostream& log, const RunSummary& summary, const std::string& bl
 // log), an unsound node stops the run as a blow-up found at a frame does.
 std::unique_ptr<StateMonitor> attach_monitor(const RunInputs& in, NestTree& tree, NativeSink& sink, std::ostream& log) {
   auto warn = [&log](const std::string& message) {
-    fmt::print(stderr, "scarp: warning: {}\n", message);
+    if (ranks::is_root()) fmt::print(stderr, "scarp: warning: {}\n", message);
     log << "warning: " << message << "\n";
   };
   auto fail = [&in, &tree, &sink](int g, long long node, const char* what, double t) {
@@ -899,12 +917,28 @@ std::string case_hash(const RunOptions& opt, const std::string& path) {
 
 RunSummary run_case(const RunOptions& opt) {
   RunOptions options = opt;
-  std::optional<Checkpoint> resume = read_resume(options);
-  RunInputs in = read_inputs(options);  // every check of the inputs, before any output exists
-  in.case_hash = case_hash(options, in.c.path);
+  // An MPI run (docs/mpi.md): every rank reads and checks the inputs; an error of any rank ends every rank with its
+  // message. Rank 0 writes the outputs and shows the progress.
+  const bool mpi = ranks::size() > 1;
+  if (mpi && !ranks::is_root()) options.quiet = true;
+  std::optional<Checkpoint> resume;
+  std::unique_ptr<RunInputs> inputs;  // made in place: RunInputs holds pointers into itself (not movable)
+  std::unique_ptr<NestTree> tree;
+  std::optional<OutputFiles> output_files;
+  collective([&] {
+    resume = read_resume(options);
+    inputs.reset(new RunInputs(read_inputs(options)));  // every check of the inputs, before any output exists
+    RunInputs& in = *inputs;
+    in.case_hash = case_hash(options, in.c.path);
+    if (mpi && (resume || CheckpointCadence(in.c).enabled()))
+      throw Error(in.c.path + ": checkpoints and --resume are not available in MPI runs yet (docs/mpi.md); run "
+                              "without [run] checkpoint_every_steps/_s");
+    tree = make_tree(in, options);
+    if (resume) restore_run(in, *resume, *tree);  // checked before any output changes
+    output_files.emplace(in.directory, ranks::is_root());
+  });
+  RunInputs& in = *inputs;
   const Case& c = in.c;
-  std::unique_ptr<NestTree> tree = make_tree(in, options);
-  if (resume) restore_run(in, *resume, *tree);  // checked before any output changes
   const auto dumpers = attach_dumpers(options, *tree);
 
   RunSummary summary;
@@ -918,12 +952,12 @@ RunSummary run_case(const RunOptions& opt) {
   // Outputs: under temporary names, renamed at the end (also after Ctrl-C); removed if anything fails before a
   // checkpoint exists.
   InterruptGuard interrupt;
-  OutputFiles files(in.directory);
+  OutputFiles& files = *output_files;
   std::vector<EarlierOutputs> earlier;
   if (resume) {
     files.keep_on_failure();
     earlier = set_aside_outputs(in);
-  } else {
+  } else if (ranks::is_root()) {
     remove_earlier_run(in);
   }
   const std::string log_path = files.add("log.txt");
@@ -965,7 +999,7 @@ RunSummary run_case(const RunOptions& opt) {
   log.close();
   if (!log) throw Error(log_path + ": cannot write the log");
   files.commit();
-  if (!summary.interrupted) remove_checkpoint(in);  // the run ended: nothing to resume
+  if (!summary.interrupted && ranks::is_root()) remove_checkpoint(in);  // the run ended: nothing to resume
   if (!blow_up.empty()) throw Error(blow_up);  // after the commit: the outputs up to it stay readable
   summary.outputs = files.names();
   return summary;
