@@ -165,4 +165,11 @@ if(SCARP_WITH_MPI)
     set_tests_properties(mpi_solver_blocks_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${scarp_mpi_env}"
                          PROCESSORS ${np} TIMEOUT 300)
   endforeach()
+  # Whole runs on 2..4 ranks against the one-process run, file by file (tests/mpi/run_equal.py).
+  foreach(mpi_case bp01 beach2d bp06c bp09 cliffs errors)
+    add_test(NAME mpi_run_${mpi_case}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_equal.py $<TARGET_FILE:scarp>
+                     ${PROJECT_SOURCE_DIR} ${mpi_case})
+    set_tests_properties(mpi_run_${mpi_case} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 900)
+  endforeach()
 endif()

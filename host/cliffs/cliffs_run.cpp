@@ -137,6 +137,7 @@ void log_inputs(std::ostream& log, const CliffsArgs& a, const CliffsInputs& in, 
                      P.min_flow_depth_m, P.manning_n_squared, P.itopo, P.dwall, P.dt, P.steps_total, P.quake, P.freeze_flag, P.seaout,
                      P.lonsub, P.latsub, P.bndout, P.maxout, P.gauges.size());
   log << fmt::format("grid {} x {}\n", solver.grid().nx, solver.grid().ny);
+  if (const std::string b = block_summary(solver.blocks()); !b.empty()) log << b << "\n";
   auto [s1lo, s1hi] = solver.metric_ranges().s1;
   auto [s2lo, s2hi] = solver.metric_ranges().s2;
   log << fmt::format("x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m\n", s1lo, s1hi, s2lo, s2hi);
@@ -294,6 +295,8 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
   std::unique_ptr<CliffsInputs> inputs;  // made in place (as read_inputs returns it)
   std::unique_ptr<NestTree> tree;
   collective([&] {
+    if (ranks::size() > 1 && !options.dump_dir.empty())
+      throw Error("--dump-dir is not available in MPI runs (run the case on one process to trace its passes)");
     a = parse_args(options.args);
     // Inputs first: every check that can fail does so before an output file exists.
     inputs.reset(new CliffsInputs(read_inputs(a)));

@@ -34,6 +34,8 @@ std::string layout_problem(const BlockLayout& l, int ranks, const std::string& g
   if (l.ranks() != ranks)
     return fmt::format("decomposition {} has {} blocks but the job has {} ranks (PX * PY must equal the rank count)",
                        l.text(), l.ranks(), ranks);
+  if (l.px > 1 && l.nx <= 2) return fmt::format("decomposition {}: grid \"{}\" has no x-sweep to split", l.text(), grid_name);
+  if (l.py > 1 && l.ny <= 2) return fmt::format("decomposition {}: grid \"{}\" has no y-sweep to split", l.text(), grid_name);
   // Along an axis that is split, the smallest block (the last ones: n / p nodes) must hold the halo.
   if (l.px > 1 && l.nx / l.px < kHaloWidth)
     return fmt::format("decomposition {}: grid \"{}\" has {} columns, so its blocks would be {} nodes wide, fewer than "
@@ -43,8 +45,6 @@ std::string layout_problem(const BlockLayout& l, int ranks, const std::string& g
     return fmt::format("decomposition {}: grid \"{}\" has {} rows, so its blocks would be {} nodes tall, fewer than the "
                        "halo of {} (use fewer blocks along y)",
                        l.text(), grid_name, l.ny, l.ny / l.py, kHaloWidth);
-  if (l.px > 1 && l.nx <= 2) return fmt::format("decomposition {}: grid \"{}\" has no x-sweep to split", l.text(), grid_name);
-  if (l.py > 1 && l.ny <= 2) return fmt::format("decomposition {}: grid \"{}\" has no y-sweep to split", l.text(), grid_name);
   return "";
 }
 

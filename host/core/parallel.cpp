@@ -87,6 +87,21 @@ long long sum(long long value) { return value; }
 #endif
 }  // namespace ranks
 
+std::string block_summary(const BlockExchange* blocks) {
+  if (!blocks) return "";
+  const BlockLayout& l = blocks->layout();
+  size_t lo = SIZE_MAX, hi = 0;
+  double total = 0;
+  for (int r = 0; r < l.ranks(); ++r) {
+    const size_t n = l.owned(r).size();
+    lo = std::min(lo, n);
+    hi = std::max(hi, n);
+    total += static_cast<double>(n);
+  }
+  return fmt::format("MPI: {} blocks over {} ranks (halo {}), owned nodes per rank {} .. {} (largest / mean {:.3f})",
+                     l.text(), l.ranks(), kHaloWidth, lo, hi, static_cast<double>(hi) / (total / l.ranks()));
+}
+
 void collective(const std::function<void()>& work) {
   if (ranks::size() == 1) return work();
   std::string message;
@@ -232,7 +247,7 @@ void BlockExchange::combine_line_flags(Direction dir, std::vector<unsigned char>
 #endif
 }
 
-void BlockExchange::gather_values(const std::vector<double>& mine, std::vector<double>& all) {
+void BlockExchange::gather_values(const std::vector<double>& mine, std::vector<double>& all) const {
 #ifdef SCARP_WITH_MPI
   const int n = layout_.ranks();
   if (n > 1) {

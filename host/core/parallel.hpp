@@ -70,7 +70,7 @@ class BlockExchange {
   // rank -> whole (nx * ny values) on every rank (root < 0) or on rank `root` only.
   void gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root = -1);
   // Every rank's `mine` (any count, rank order) concatenated into `all` on every rank.
-  void gather_values(const std::vector<double>& mine, std::vector<double>& all);
+  void gather_values(const std::vector<double>& mine, std::vector<double>& all) const;
   // Bytes and messages this rank sent in halo exchanges so far (perf/).
   long long halo_bytes() const { return halo_bytes_; }
   long long halo_messages() const { return halo_messages_; }
@@ -90,5 +90,9 @@ class BlockExchange {
   long long halo_bytes_ = 0, halo_messages_ = 0;
   double exchange_seconds_ = 0;
 };
+
+// The log line of a grid split over ranks: "MPI: PXxPY blocks over N ranks, owned nodes per rank MIN .. MAX
+// (largest / mean B)", "" for a grid not split.
+std::string block_summary(const BlockExchange* blocks);
 
 }  // namespace scarp

@@ -100,16 +100,18 @@ ShortestSpacing::ShortestSpacing(const Grid& g) : spherical_(g.spherical) {
   }
 }
 
-CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& dx, double dt, const State& s, double celmin) {
+CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& dx, double dt, const State& s, double celmin,
+                                 const NodeRect* region) {
+  const NodeRect r = region ? *region : NodeRect{0, 0, grid.nx, grid.ny};
   // Rows in parallel on large grids (static blocks of rows, in thread order), each thread keeping the first largest
   // of its rows; merged in thread order, the node found is the serial loop's, the first largest in memory order.
   std::vector<CourantNumber> best(static_cast<size_t>(omp_get_max_threads()));
-#pragma omp parallel if (grid.size() >= kParallelScanNodes)
+#pragma omp parallel if (r.size() >= kParallelScanNodes)
   {
     CourantNumber& mine = best[static_cast<size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
-    for (int j = 0; j < grid.ny; ++j) {
-      for (int i = 0; i < grid.nx; ++i) {
+    for (int j = r.j0; j < r.j0 + r.ny; ++j) {
+      for (int i = r.i0; i < r.i0 + r.nx; ++i) {
         const size_t k = grid.at(i, j);
         if (!(s.cel[k] > celmin)) continue;
         double courant = 0, speed = 0, spacing = 0;

@@ -95,9 +95,10 @@ class ShortestSpacing {
 // smaller ones by one: starting a parallel region costs more than their scan (much more on a loaded machine: a
 // 2-thread region on a 384-node line made a run 10 times slower).
 constexpr size_t kParallelScanNodes = size_t{1} << 16;
-// `dt` is the time step, s; `celmin` the celerity of h_min.
+// `dt` is the time step, s; `celmin` the celerity of h_min. With `region`, only its nodes are scanned (an MPI
+// rank's own nodes; the state is then read there only).
 CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& spacing, double dt, const State& state,
-                                 double celmin);
+                                 double celmin, const NodeRect* region = nullptr);
 
 // Throws Error("<where_dt> <dt> s gives Courant number ... > 1 at wet node (i, j) ...") when the number is > 1.
 // `where_dt` names the time-step field, e.g. "params.txt: 'time step'".

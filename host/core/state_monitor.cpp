@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "parallel.hpp"
+
 namespace scarp {
 
 UnsoundNode first_unsound_node(const State& s) {
@@ -19,6 +21,51 @@ UnsoundNode first_unsound_node(const State& s) {
   return {first, finite(static_cast<size_t>(first)) ? "has a negative flow depth (celerity < 0)" : "is not finite"};
 }
 
+UnsoundNode first_unsound_node(const State& s, int nx, const NodeRect& r) {
+  for (int j = r.j0; j < r.j0 + r.ny; ++j)
+    for (int i = r.i0; i < r.i0 + r.nx; ++i) {
+      const size_t k = static_cast<size_t>(j) * static_cast<size_t>(nx) + static_cast<size_t>(i);
+      const bool finite = std::isfinite(s.cel[k]) && std::isfinite(s.xvel[k]) && std::isfinite(s.yvel[k]);
+      if (!finite || s.cel[k] < 0)
+        return {static_cast<long long>(k), finite ? "has a negative flow depth (celerity < 0)" : "is not finite"};
+    }
+  return {};
+}
+
+namespace {
+// An MPI run: the monitor's two scans over each rank's own nodes, merged so that the answers are the one-process
+// scans' (the first unsound node in memory order; the largest Courant number, the first in memory order of equals).
+struct BlockScan {
+  UnsoundNode bad;
+  CourantNumber courant;
+};
+BlockScan scan_blocks(Solver& solver, const Grid& grid, const ShortestSpacing& spacing) {
+  const BlockExchange& b = *solver.blocks();
+  const State& s = solver.owned_state_in(b.owned());
+  BlockScan out;
+  const UnsoundNode bad = first_unsound_node(s, grid.nx, b.owned());
+  const CourantNumber c = max_courant_number(grid, spacing, solver.scalars().dt, s, solver.celmin(), &b.owned());
+  // Per rank: the unsound node (-1: none) and its kind, then the Courant number and its node and figures; node
+  // indices travel as doubles (exact below 2^53).
+  const std::vector<double> mine = {static_cast<double>(bad.node), bad.node >= 0 && bad.what[0] == 'i' ? 1.0 : 0.0,
+                                    c.value, static_cast<double>(c.i), static_cast<double>(c.j), c.stable_dt, c.speed,
+                                    c.spacing};
+  std::vector<double> all;
+  b.gather_values(mine, all);
+  const size_t per = mine.size();
+  auto node_of = [&](const double* v) { return static_cast<long long>(v[4]) * grid.nx + static_cast<long long>(v[3]); };
+  const double* best = nullptr;
+  for (size_t r = 0; r * per < all.size(); ++r) {
+    const double* v = all.data() + r * per;
+    if (v[0] >= 0 && (out.bad.node < 0 || static_cast<long long>(v[0]) < out.bad.node))
+      out.bad = {static_cast<long long>(v[0]), v[1] != 0 ? "is not finite" : "has a negative flow depth (celerity < 0)"};
+    if (v[3] >= 0 && (!best || v[2] > best[2] || (v[2] == best[2] && node_of(v) < node_of(best)))) best = v;
+  }
+  if (best) out.courant = {best[2], static_cast<int>(best[3]), static_cast<int>(best[4]), best[5], best[6], best[7]};
+  return out;
+}
+}  // namespace
+
 StateMonitor::StateMonitor(NestTree& tree, long every_steps, std::function<void(const std::string&)> warn,
                            std::function<void(int, long long, const char*, double)> fail)
     : tree_(tree), every_steps_(every_steps), warn_(std::move(warn)), fail_(std::move(fail)),
@@ -30,15 +77,22 @@ void StateMonitor::stepped(int g, long step, double t) {
   if (failed_ || step % every_steps_ != 0) return;
   ++samples_;
   Solver& solver = tree_.solver(g);
-  const State& s = solver.state();
   const Grid& grid = tree_.grid(g);
-  if (const UnsoundNode bad = first_unsound_node(s); bad.node >= 0) {
+  BlockScan scan;
+  if (solver.blocks()) {
+    scan = scan_blocks(solver, grid, spacing_[static_cast<size_t>(g)]);
+  } else {
+    const State& s = solver.state();
+    scan.bad = first_unsound_node(s);
+    if (scan.bad.node < 0)
+      scan.courant = max_courant_number(grid, spacing_[static_cast<size_t>(g)], solver.scalars().dt, s, solver.celmin());
+  }
+  if (const UnsoundNode bad = scan.bad; bad.node >= 0) {
     failed_ = true;
     fail_(g, bad.node, bad.what, t);
     return;
   }
-  const CourantNumber now = max_courant_number(grid, spacing_[static_cast<size_t>(g)], solver.scalars().dt, s,
-                                               solver.celmin());
+  const CourantNumber now = scan.courant;
   Peak& peak = peaks_[static_cast<size_t>(g)];
   if (now.value > peak.courant.value) peak = {now, t};
   if (now.value > 1 && !warned_[static_cast<size_t>(g)]) {

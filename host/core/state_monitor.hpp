@@ -21,6 +21,8 @@ struct UnsoundNode {
   const char* what = "";  // "is not finite" or "has a negative flow depth (celerity < 0)"
 };
 UnsoundNode first_unsound_node(const State& state);
+// The same over the nodes of `region` of a grid of nx columns (an MPI rank's own nodes).
+UnsoundNode first_unsound_node(const State& state, int nx, const NodeRect& region);
 
 class StateMonitor final : public NestTree::GridSink {
  public:

@@ -241,6 +241,7 @@ void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const Solve
   log << fmt::format("  x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m, depth {:.8g} .. {:.8g} m{}\n", s1lo,
                      s1hi, s2lo, s2hi, dlo, dhi,
                      spec.walls_at_depth_m ? fmt::format(" (walls at depth <= {} m)", *spec.walls_at_depth_m) : "");
+  if (const std::string b = block_summary(solver.blocks()); !b.empty()) log << "  " << b << "\n";
   const GridPhysics& ph = spec.physics;
   log << fmt::format("  dt {} s, h_min {} m, manning_n_squared {}, still-sea threshold {} m; largest Courant number "
                      "at the start {:.4g}\n",
@@ -718,6 +719,20 @@ std::string peak_courant_text(const GridSummary& g) {
 }
 
 // The end of the log: how the run ended, and each grid's steps, runup and mass balance.
+// An MPI run: rank 0's halo traffic per grid (every rank's is alike but for the blocks at the grid's edges).
+void log_exchanges(std::ostream& log, NestTree& tree) {
+  for (int g = 0; g < tree.size(); ++g) {
+    const BlockExchange* b = tree.solver(g).blocks();
+    if (!b || tree.steps(g) == 0) continue;
+    const double steps = static_cast<double>(tree.steps(g));
+    log << fmt::format("MPI: grid '{}', rank 0: {:.0f} halo bytes in {:.1f} messages per step, {:.3f} s in halo "
+                       "exchanges and line-flag reductions ({:.1f}% of its steps)\n",
+                       tree.name(g), static_cast<double>(b->halo_bytes()) / steps,
+                       static_cast<double>(b->halo_messages()) / steps, b->exchange_seconds(),
+                       tree.step_seconds(g) > 0 ? 100 * b->exchange_seconds() / tree.step_seconds(g) : 0.0);
+  }
+}
+
 void log_end(std::ostream& log, const RunSummary& summary, const std::string& blow_up) {
   const bool nest = summary.grids.size() > 1;
   if (!blow_up.empty()) log << "error: " << blow_up << "\n";
@@ -930,6 +945,8 @@ RunSummary run_case(const RunOptions& opt) {
     inputs.reset(new RunInputs(read_inputs(options)));  // every check of the inputs, before any output exists
     RunInputs& in = *inputs;
     in.case_hash = case_hash(options, in.c.path);
+    if (mpi && !options.dump_dir.empty())
+      throw Error("--dump-dir is not available in MPI runs (run the case on one process to trace its passes)");
     if (mpi && (resume || CheckpointCadence(in.c).enabled()))
       throw Error(in.c.path + ": checkpoints and --resume are not available in MPI runs yet (docs/mpi.md); run "
                               "without [run] checkpoint_every_steps/_s");
@@ -994,6 +1011,7 @@ RunSummary run_case(const RunOptions& opt) {
     record_peak_courant(*monitor, *tree, summary);
     blow_up = sink.blow_up;
     log_end(log, summary, blow_up);
+    log_exchanges(log, *tree);
     sink.close();
   }
   log.close();

@@ -4,8 +4,18 @@ import shutil
 import tempfile
 import warnings
 
-from . import _engine
-from .results import open_outputs
+import sys
+
+# The engine of an MPI build links netCDF-C's MPI build and parallel HDF5; netCDF4 (imported by xarray) loads the
+# serial ones, whose functions have the same names. RTLD_DEEPBIND makes the engine and its libraries find their
+# own first, whichever was imported before.
+_flags = sys.getdlopenflags()
+sys.setdlopenflags(_flags | getattr(os, "RTLD_DEEPBIND", 0))
+try:
+    from . import _engine
+finally:
+    sys.setdlopenflags(_flags)
+from .results import open_outputs  # noqa: E402
 
 Error = _engine.Error
 Error.__doc__ = ("Bad input or a failed run: the message is the command line's error line without 'scarp: error: ' "

@@ -1,0 +1,197 @@
+#!/usr/bin/python3
+"""MPI runs give the same files as one process (docs/mpi.md): `mpiexec -n N scarp run CASE` and `scarp cliffs`
+for N = 2, 3, 4 and explicit --decomposition layouts, every variable of every output file compared bit for bit
+with the one-process run (perf/compare_outputs.py), and the logs line for line (wall-clock lines aside).
+
+  bp01     BP1 solitary wave on a 1:19.85 beach (1-D, split along its line), 400 steps
+  beach2d  a 2-D basin with beaches, an island, friction, gauges: moving wet/dry fronts cross the cuts
+  bp06c    BP6 case C, the nested conical island (inputs from validation/prepare_bp06.py), 320 outer steps
+  bp09     BP9 Okushiri, five nested grids, the first 180 s
+  cliffs   `scarp cliffs` on BP9's OK30 with Cliffs' parameter file (120 steps, the child's feed files)
+  errors   a layout of the wrong size, of a 1-D grid across its line, of bad text, and a missing grid file: one
+           error line (from rank 0), exit 1, no output directory
+
+Usage: run_equal.py SCARP_BINARY REPO_DIR CASE
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "perf"))
+from compare_outputs import compare  # noqa: E402
+
+SCARP, REPO = str(Path(sys.argv[1]).resolve()), Path(sys.argv[2]).resolve()
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+MPIEXEC = shutil.which("mpiexec") or shutil.which("mpirun")
+TIMING = re.compile(r"wall|node-steps|started|finished|seconds|\d\d:\d\d:\d\d| s in |steps/s|MPI: ")
+failures = []
+
+
+def mpirun(n, args, cwd, check=True):
+    cmd = [MPIEXEC, "--oversubscribe", "-n", str(n), SCARP] + args
+    p = subprocess.run(cmd, cwd=cwd, env=ENV, capture_output=True, text=True, timeout=900)
+    if check and p.returncode != 0:
+        raise SystemExit(f"FAIL: {' '.join(cmd)} exited {p.returncode}:\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
+    return p
+
+
+def same_logs(a, b):
+    la = [l for l in Path(a).read_text().splitlines() if not TIMING.search(l)]
+    lb = [l for l in Path(b).read_text().splitlines() if not TIMING.search(l)]
+    return la == lb
+
+
+def check_same(ref, got, what):
+    files = sorted(p.relative_to(ref) for p in Path(ref).rglob("*.nc"))
+    if not files:
+        failures.append(f"{what}: the reference wrote no NetCDF file")
+    for f in files:
+        if not (Path(got) / f).exists():
+            failures.append(f"{what}: {f} missing")
+            continue
+        problems = compare(str(Path(ref) / f), str(Path(got) / f))
+        if problems:
+            failures.append(f"{what}: {f}: {'; '.join(problems)}")
+    for log in sorted(Path(ref).rglob("*log.txt")):
+        other = Path(got) / log.relative_to(ref)
+        if not other.exists() or not same_logs(log, other):
+            failures.append(f"{what}: {log.name} differs")
+    print(f"{'ok  ' if not any(x.startswith(what + ':') for x in failures) else 'FAIL'} {what}: {len(files)} files")
+
+
+def native(case_text, name, runs, tmp):
+    case = Path(tmp) / f"{name}.toml"
+    case.write_text(case_text)
+    mpirun(1, ["run", str(case), "--quiet", "--out", str(Path(tmp) / "np1")], tmp)
+    for n, layout in runs:
+        out = Path(tmp) / f"np{n}-{layout or 'auto'}"
+        mpirun(n, ["run", str(case), "--quiet", "--out", str(out)] + (["--decomposition", layout] if layout else []), tmp)
+        check_same(Path(tmp) / "np1", out, f"{name} on {n} ranks ({layout or 'automatic layout'})")
+
+
+def absolute_data(text):
+    return text.replace('"../data/', f'"{REPO}/data/')
+
+
+def case_bp01(tmp):
+    text = absolute_data((REPO / "cases/bp01.toml").read_text())
+    text = re.sub(r"(?m)^steps = 2000.*$", "steps = 400", text)
+    native(text, "bp01", [(2, None), (3, None), (4, "4x1")], tmp)
+
+
+def case_beach2d(tmp):
+    import numpy as np
+    import netCDF4
+    nx, ny = 64, 48
+    x, y = np.arange(nx) * 500.0, np.arange(ny) * 500.0
+    X, Y = np.meshgrid(x / x[-1], y / y[-1])
+    dep = 40.0 - 60.0 * np.clip((X - 0.65) / 0.35, 0, None) - 50.0 * np.clip((Y - 0.7) / 0.3, 0, None)
+    dep -= 55.0 * np.exp(-((X - 0.45) ** 2 + (Y - 0.45) ** 2) / 0.006)
+    with netCDF4.Dataset(Path(tmp) / "basin.nc", "w") as nc:
+        nc.createDimension("x", nx)
+        nc.createDimension("y", ny)
+        nc.createVariable("x", "f8", ("x",))[:] = x
+        nc.createVariable("y", "f8", ("y",))[:] = y
+        nc.createVariable("depth", "f8", ("y", "x"))[:] = dep
+        nc.createVariable("eta0", "f8", ("y", "x"))[:] = 4.0 * np.exp(-((X - 0.3) ** 2 + (Y - 0.5) ** 2) / 0.01)
+    text = f'''title = "MPI test basin"
+[run]
+steps = 150
+[physics]
+min_flow_depth_m = 0.01
+manning_n_squared = 0.000625
+[[grid]]
+name = "basin"
+file = "{tmp}/basin.nc"
+time_step_s = 4.0
+coordinates = "cartesian"
+x_variable = "x"
+y_variable = "y"
+depth_variable = "depth"
+[initial]
+surface_deformation = {{ file = "{tmp}/basin.nc", variable = "eta0" }}
+[output.frames]
+every_steps = 25
+[output.maxima]
+every_steps = 50
+arrival_threshold_m = 0.05
+[output.gauges]
+every_steps = 1
+[[gauge]]
+name = "shore"
+x = 28000.0
+y = 12000.0
+[[gauge]]
+name = "island"
+x = 14500.0
+y = 10500.0
+'''
+    native(text, "beach2d", [(2, "2x1"), (2, "1x2"), (3, None), (4, "2x2"), (4, "4x1"), (4, "1x4")], tmp)
+
+
+def case_bp06c(tmp):
+    subprocess.run(["/usr/bin/python3", str(REPO / "validation/prepare_bp06.py"), "C", str(Path(tmp) / "bp06c-inputs")],
+                   check=True, capture_output=True)
+    text = (REPO / "cases/bp06c.toml").read_text().replace('"bp06c-inputs/', f'"{tmp}/bp06c-inputs/')
+    text = re.sub(r"(?m)^steps = 610.*$", "steps = 320", text)
+    native(text, "bp06c", [(2, None), (3, None), (4, "2x2")], tmp)
+
+
+def case_bp09(tmp):
+    text = absolute_data((REPO / "cases/bp09.toml").read_text())
+    text = re.sub(r"(?m)^duration_s = 3600.*$", "duration_s = 180", text)
+    native(text, "bp09", [(2, None), (3, None)], tmp)
+
+
+def case_cliffs(tmp):
+    g = REPO / "data/bp09_okushiri/cliffs_grids"
+    params = Path(tmp) / "params"
+    params.mkdir()
+    for f in g.glob("*.nc"):
+        (params / f.name).symlink_to(f)
+    lines = (g / "paramsOK30s.txt").read_text().splitlines(keepends=True)
+    lines[10] = re.sub(r"^\d+", "120", lines[10])
+    (params / "paramsOK30s.txt").write_text("".join(lines))
+    for n in (1, 2, 4):
+        run = Path(tmp) / f"np{n}"
+        run.mkdir()
+        shutil.copy(REPO / "data/bp09_okushiri/bottomdefBP9_h.nc", run)
+        mpirun(n, ["cliffs", "--quiet", "./OK30", "./", "0", "bottomdefBP9", str(params / "paramsOK30s.txt")], run)
+        if n > 1:
+            check_same(Path(tmp) / "np1", run, f"cliffs OK30 on {n} ranks")
+
+
+def case_errors(tmp):
+    text = absolute_data((REPO / "cases/bp01.toml").read_text())
+    case = Path(tmp) / "bp01.toml"
+    case.write_text(text)
+    missing = Path(tmp) / "missing.toml"
+    missing.write_text(text.replace("slpbeach1D.nc", "no_such_grid.nc"))
+    for n, layout, expect in [(3, "2x2", "PX * PY must equal"), (2, "1x2", "no y-sweep to split"),
+                              (4, "2by2", "expected PXxPY"), (3, None, "no_such_grid.nc")]:
+        out = Path(tmp) / f"out{n}"
+        args = ["run", str(case if layout else missing), "--quiet", "--out", str(out)]
+        p = mpirun(n, args + (["--decomposition", layout] if layout else []), tmp, check=False)
+        errors = [l for l in p.stderr.splitlines() if l.startswith("scarp: error")]
+        ok = p.returncode != 0 and len(errors) == 1 and expect in errors[0] and not out.exists()
+        if not ok:
+            failures.append(f"errors: -n {n} --decomposition {layout}: exit {p.returncode}, stderr {p.stderr[-600:]!r}")
+        print(f"{'ok  ' if ok else 'FAIL'} -n {n} --decomposition {layout}: {errors[0] if errors else p.stderr[-200:]}")
+
+
+def main():
+    name = sys.argv[3]
+    with tempfile.TemporaryDirectory(prefix=f"scarp-mpi-{name}-") as tmp:
+        globals()[f"case_{name}"](tmp)
+    if failures:
+        print("\n".join(failures))
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
