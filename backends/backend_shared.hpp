@@ -24,6 +24,9 @@ struct PassCopies {
 void report_pass(PassObserver& observer, const SweepGeometry& g, Direction dir, const char* pass,
                  const PassCopies& copies);
 
+// Throws Error("<backend> backend: ...") unless rectangle r lies inside the grid (read_rect / write_rect).
+void check_rect(const NodeRect& r, const SweepGeometry& g, const char* backend);
+
 // Rounds a sweep's boundary forcing (SweepForcing: 3 values per line at each end, `lines` lines) into the
 // staging arrays `low` and `high` (3*lines values each) of a float build.
 void stage_forcing(const SweepForcing& forcing, size_t lines, scarp_real* low, scarp_real* high);

@@ -20,7 +20,7 @@ SweepLines sweep_lines(const SweepGeometry& g, Direction dir) {
   SweepLines L;
   L.along_x = (dir == Direction::x);
   L.first = L.along_x ? g.first_row() : g.first_column();
-  L.count = (L.along_x ? g.last_row() : g.last_column()) - L.first + 1;
+  L.count = std::max(0, (L.along_x ? g.last_row() : g.last_column()) - L.first + 1);  // last < first: none
   L.n = L.along_x ? g.nx : g.ny;
   L.line_step = L.along_x ? g.nx : 1;
   L.stride = L.along_x ? 1 : g.nx;
@@ -33,6 +33,13 @@ void check_state_size(const State& s, const SweepGeometry& g, const char* backen
   for (auto* a : {&s.dep, &s.cel, &s.xvel, &s.yvel, &s.hmax, &s.velmax})
     if (a->size() != n)
       throw Error(std::string(backend) + " backend: state array size does not match the grid");
+}
+
+void check_rect(const NodeRect& r, const SweepGeometry& g, const char* backend) {
+  if (r.i0 < 0 || r.j0 < 0 || r.nx < 0 || r.ny < 0 || r.i0 + r.nx > g.nx || r.j0 + r.ny > g.ny)
+    throw Error(std::string(backend) + " backend: rectangle of " + std::to_string(r.nx) + " x " + std::to_string(r.ny) +
+                " nodes from node (" + std::to_string(r.i0) + ", " + std::to_string(r.j0) + ") is not inside the " +
+                std::to_string(g.nx) + " x " + std::to_string(g.ny) + " grid");
 }
 
 void arrival_to_host(const scarp_real* arrival, size_t n, std::vector<double>& out) {

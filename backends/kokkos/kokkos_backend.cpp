@@ -35,10 +35,13 @@ struct KokkosBackend::Impl {
   RealView arrival;                             // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet)
   RealView::HostMirror arrival_h;               // its host copy for download_arrival (the view itself on host spaces)
   RealView fc, fu, fv;                          // post-front scratch, grid layout
-  ByteView flg, line_wet;                       // per-node flags; per-line "has a wet node"
+  ByteView flg, line_wet;                       // per-node flags; per swept line l (line first+l): "has a wet node"
+  ByteView::HostMirror line_wet_h;              // host side of line_wet (given flags in, line_flags out)
   RealView s1, s2, zeta, zeros;                 // metrics (as SweepGeometry); zeros: x-sweep curvature
   RealView force_low, force_high;               // 3 per line
   RealView::HostMirror force_low_h, force_high_h;  // float build: host staging of the forcing as scarp_real
+  RealView rect;                                // read_rect/write_rect: the packed strip (Backend's packing), grown
+  RealView::HostMirror rect_h;                  // its host side
 };
 
 namespace {
@@ -86,6 +89,7 @@ KokkosBackend::KokkosBackend(const SweepGeometry& geometry) : impl_(std::make_un
   m.fv = RealView("front_v", n);
   m.flg = ByteView("front_flags", n);
   m.line_wet = ByteView("line_wet", longest);
+  m.line_wet_h = Kokkos::create_mirror_view(m.line_wet);
   m.arrival = RealView("arrival", n);
   Kokkos::deep_copy(m.arrival, SCARP_NOT_ARRIVED);
   m.arrival_h = Kokkos::create_mirror_view(m.arrival);
@@ -143,13 +147,83 @@ void report(KokkosBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, D
 }
 }  // namespace
 
-// TODO(block support, issue 12): not yet implemented on this backend.
-void KokkosBackend::line_flags(Direction, std::vector<unsigned char>&) { throw Error("kokkos backend: blocks (MPI) not supported yet"); }
-void KokkosBackend::read_rect(const NodeRect&, double*) { throw Error("kokkos backend: blocks (MPI) not supported yet"); }
-void KokkosBackend::write_rect(const NodeRect&, const double*) { throw Error("kokkos backend: blocks (MPI) not supported yet"); }
+namespace {
+// Pass 0 (§14.1): wet[l] = 1 if swept line first+l has a wet node (the lines as `lines` gives them).
+void flag_lines(KokkosBackend::Impl& m, const SweepLines& lines, scarp_real celmin) {
+  const int first = lines.first, n = lines.n;
+  const scarp_index line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
+  const scarp_real* cel = m.cel.data();
+  unsigned char* wet = m.line_wet.data();
+  Kokkos::parallel_for("scarp_line_flag", Kokkos::RangePolicy<>(0, lines.count), KOKKOS_LAMBDA(const int l) {
+    scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
+    wet[l] = static_cast<unsigned char>(scarp_line_is_wet(cel, L, celmin));
+  });
+}
 
+// The given flags of the swept lines (per line index, Backend::sweep's line_wet) into the device's line_wet.
+void set_line_flags(KokkosBackend::Impl& m, const SweepLines& lines, const unsigned char* given) {
+  for (int l = 0; l < lines.count; ++l) m.line_wet_h(l) = given[lines.first + l] != 0;
+  Kokkos::deep_copy(m.line_wet, m.line_wet_h);
+}
+
+// m.rect (and its host side) with room for the three arrays of rectangle r.
+void ensure_rect(KokkosBackend::Impl& m, const NodeRect& r) {
+  if (m.rect.extent(0) >= 3 * r.size()) return;
+  m.rect = RealView("rect", 3 * r.size());
+  m.rect_h = Kokkos::create_mirror_view(m.rect);
+}
+
+// Copies the rectangle r of cel, xvel, yvel into (pack) or out of (!pack) m.rect, packed as Backend::read_rect.
+void pack_rect(KokkosBackend::Impl& m, int nx, const NodeRect& r, bool pack) {
+  const long size = static_cast<long>(r.size());
+  scarp_real *cel = m.cel.data(), *xvel = m.xvel.data(), *yvel = m.yvel.data(), *packed = m.rect.data();
+  const int i0 = r.i0, j0 = r.j0, rnx = r.nx;
+  Kokkos::parallel_for("scarp_rect", Kokkos::RangePolicy<>(0, 3 * size), KOKKOS_LAMBDA(const long p) {
+    const long a = p / size, node = p % size;
+    scarp_real* array = a == 0 ? cel : (a == 1 ? xvel : yvel);
+    const scarp_index k = static_cast<scarp_index>(j0 + node / rnx) * nx + (i0 + node % rnx);
+    if (pack)
+      packed[p] = array[k];
+    else
+      array[k] = packed[p];
+  });
+  Kokkos::fence();
+}
+}  // namespace
+
+void KokkosBackend::line_flags(Direction dir, std::vector<unsigned char>& wet) {
+  const bool along_x = (dir == Direction::x);
+  wet.assign(static_cast<size_t>(along_x ? geo_.ny : geo_.nx), 0);
+  if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
+  Impl& m = *impl_;
+  const SweepLines lines = sweep_lines(geo_, dir);
+  flag_lines(m, lines, sweep_params(geo_).celmin);
+  Kokkos::deep_copy(m.line_wet_h, m.line_wet);
+  for (int l = 0; l < lines.count; ++l) wet[static_cast<size_t>(lines.first + l)] = m.line_wet_h(l);
+}
+
+void KokkosBackend::read_rect(const NodeRect& r, double* values) {
+  check_rect(r, geo_, "kokkos");
+  if (r.size() == 0) return;
+  Impl& m = *impl_;
+  ensure_rect(m, r);
+  pack_rect(m, geo_.nx, r, true);
+  Kokkos::deep_copy(m.rect_h, m.rect);
+  for (size_t p = 0; p < 3 * r.size(); ++p) values[p] = static_cast<double>(m.rect_h(p));
+}
+
+void KokkosBackend::write_rect(const NodeRect& r, const double* values) {
+  check_rect(r, geo_, "kokkos");
+  if (r.size() == 0) return;
+  Impl& m = *impl_;
+  ensure_rect(m, r);
+  for (size_t p = 0; p < 3 * r.size(); ++p) m.rect_h(p) = static_cast<scarp_real>(values[p]);
+  Kokkos::deep_copy(m.rect, m.rect_h);
+  pack_rect(m, geo_.nx, r, false);
+}
+
+// A block (geo_.block) sweeps its own lines, and runs the edge pass only at the ends that are the grid's edge.
 void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
-  if (line_wet || geo_.block) throw Error("kokkos backend: blocks (MPI) not supported yet");
   const bool along_x = (dir == Direction::x);
   if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
   Impl& m = *impl_;
@@ -175,6 +249,7 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
 #endif
   }
   const int along = along_x ? 0 : 1;
+  const bool low_edge = geo_.low_edge(along_x), high_edge = geo_.high_edge(along_x);
   // Raw pointers into the Views: the kernels take plain arrays.
   scarp_real* cel = m.cel.data();
   scarp_real* un = along_x ? m.xvel.data() : m.yvel.data();
@@ -193,10 +268,10 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
     if (observer_ && pass != PassTimes::line_flag) report(m, geo_, observer_, dir, PassTimes::names[pass]);
   };
 
-  Kokkos::parallel_for("scarp_line_flag", Kokkos::RangePolicy<>(0, nlines), KOKKOS_LAMBDA(const int l) {
-    scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
-    wet[l] = static_cast<unsigned char>(scarp_line_is_wet(cel, L, sp.celmin));
-  });
+  if (line_wet)
+    set_line_flags(m, lines, line_wet);
+  else
+    flag_lines(m, lines, sp.celmin);
   finished(PassTimes::line_flag);
   Kokkos::parallel_for("scarp_front", Kokkos::RangePolicy<>(0, total), KOKKOS_LAMBDA(const long i) {
     const int l = static_cast<int>(i / n), k = static_cast<int>(i % n);
@@ -221,7 +296,7 @@ void KokkosBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
   finished(PassTimes::shore);
   Kokkos::parallel_for("scarp_edge", Kokkos::RangePolicy<>(0, 2 * nlines), KOKKOS_LAMBDA(const int i) {
     const int l = i / 2, end = i % 2;
-    if (!wet[l]) return;
+    if (!wet[l] || !(end ? high_edge : low_edge)) return;
     scarp_line L = scarp_grid_line(first + l, line_step, stride, ds_line_step, n);
     scarp_forcing b = {0, 0, 0};
     if (has_forcing) b = scarp_line_forcing(end ? fhigh : flow, first + l, along);

@@ -120,6 +120,8 @@ struct OpenCLBackend::Impl {
   RealVector staging;                    // upload/download/report: one state array as scarp_real, nx*ny
   RealVector arrival_h;                  // download_arrival: the arrival times as stored, nx*ny
   RealVector force_low_h, force_high_h;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny)
+  RealVector rect_h;                     // float build: read_rect/write_rect's strip as scarp_real, 3*size
+  std::vector<unsigned char> line_wet_h;  // line flags of the swept lines on the host (given in, line_flags out)
 
   ~Impl() {
     for (cl_mem m : {cel, xvel, yvel, dep, hmax, velmax, arrival, fc, fu, fv, flg, line_wet, s1, s2, zeta, zeros,
@@ -190,7 +192,9 @@ void set_args(cl_kernel k, const char* name, A... args) {
   (one(args), ...);
 }
 
+// An empty range (a block with no line to sweep) launches nothing: OpenCL refuses a zero global size.
 void launch(cl_command_queue q, cl_kernel k, const char* name, size_t g0, size_t g1 = 0) {
+  if (g0 == 0) return;
   size_t global[2] = {g0, g1};
   check(clEnqueueNDRangeKernel(q, k, g1 ? 2 : 1, nullptr, global, nullptr, 0, nullptr, nullptr),
         std::string("clEnqueueNDRangeKernel ") + name);
@@ -285,6 +289,7 @@ OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& s
   for (cl_mem* b : {&m.cel, &m.xvel, &m.yvel, &m.dep, &m.hmax, &m.velmax, &m.fc, &m.fu, &m.fv}) *b = m.buffer(bytes);
   m.flg = m.buffer(nodes);
   m.line_wet = m.buffer(longest);
+  m.line_wet_h.assign(longest, 0);
   {
     const RealVector none(nodes, SCARP_NOT_ARRIVED);
     m.arrival = m.buffer(bytes, none.data());
@@ -351,13 +356,74 @@ void report(OpenCLBackend::Impl& m, const SweepGeometry& g, PassObserver* obs, D
 }
 }  // namespace
 
-// TODO(block support, issue 12): not yet implemented on this backend.
-void OpenCLBackend::line_flags(Direction, std::vector<unsigned char>&) { throw Error("opencl backend: blocks (MPI) not supported yet"); }
-void OpenCLBackend::read_rect(const NodeRect&, double*) { throw Error("opencl backend: blocks (MPI) not supported yet"); }
-void OpenCLBackend::write_rect(const NodeRect&, const double*) { throw Error("opencl backend: blocks (MPI) not supported yet"); }
+namespace {
+// Pass 0 (§14.1) into the device's line_wet: flag l = 1 if swept line first+l has a wet node.
+void flag_lines(OpenCLBackend::Impl& m, const SweepLines& lines, scarp_real celmin) {
+  const cl_long line_step = lines.line_step, stride = lines.stride, ds_line_step = lines.ds_line_step;
+  set_args(m.k_flag, "scarp_cl_line_flag", m.cel, m.line_wet, lines.first, lines.count, line_step, stride,
+           ds_line_step, lines.n, celmin);
+  launch(m.queue, m.k_flag, "scarp_cl_line_flag", static_cast<size_t>(lines.count));
+}
 
+// One array's part of read_rect / write_rect: the rectangle r of buffer `b` (a grid of nx columns of
+// scarp_real) to or from `host` (r.nx * r.ny values, rows of r.nx). Only the rectangle's rows move.
+void copy_rect(OpenCLBackend::Impl& m, cl_mem b, int nx, const NodeRect& r, scarp_real* host, bool read) {
+  const size_t w = sizeof(scarp_real);
+  const size_t origin[3] = {static_cast<size_t>(r.i0) * w, static_cast<size_t>(r.j0), 0};
+  const size_t host_origin[3] = {0, 0, 0};
+  const size_t region[3] = {static_cast<size_t>(r.nx) * w, static_cast<size_t>(r.ny), 1};
+  const size_t pitch = static_cast<size_t>(nx) * w, host_pitch = static_cast<size_t>(r.nx) * w;
+  if (read)
+    check(clEnqueueReadBufferRect(m.queue, b, CL_TRUE, origin, host_origin, region, pitch, 0, host_pitch, 0, host, 0,
+                                  nullptr, nullptr),
+          "clEnqueueReadBufferRect");
+  else
+    check(clEnqueueWriteBufferRect(m.queue, b, CL_TRUE, origin, host_origin, region, pitch, 0, host_pitch, 0, host, 0,
+                                   nullptr, nullptr),
+          "clEnqueueWriteBufferRect");
+}
+
+// read_rect (read) / write_rect (!read) of cel, xvel, yvel, packed as Backend::read_rect. The double build copies
+// straight to or from `values`; the float build through m.rect_h, rounding on the way in.
+void transfer_rect(OpenCLBackend::Impl& m, int nx, const NodeRect& r, double* values, bool read) {
+  if (r.size() == 0) return;  // OpenCL refuses an empty region
+  const cl_mem arrays[3] = {m.cel, m.xvel, m.yvel};
+#if defined(SCARP_REAL_FLOAT)
+  m.rect_h.resize(3 * r.size());
+  if (!read)
+    for (size_t p = 0; p < m.rect_h.size(); ++p) m.rect_h[p] = static_cast<scarp_real>(values[p]);
+  for (int a = 0; a < 3; ++a) copy_rect(m, arrays[a], nx, r, m.rect_h.data() + a * r.size(), read);
+  if (read)
+    for (size_t p = 0; p < m.rect_h.size(); ++p) values[p] = static_cast<double>(m.rect_h[p]);
+#else
+  for (int a = 0; a < 3; ++a) copy_rect(m, arrays[a], nx, r, values + a * r.size(), read);
+#endif
+}
+}  // namespace
+
+void OpenCLBackend::line_flags(Direction dir, std::vector<unsigned char>& wet) {
+  const bool along_x = (dir == Direction::x);
+  wet.assign(static_cast<size_t>(along_x ? geo_.ny : geo_.nx), 0);
+  if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
+  Impl& m = *impl_;
+  const SweepLines lines = sweep_lines(geo_, dir);
+  if (lines.count <= 0) return;
+  flag_lines(m, lines, sweep_params(geo_).celmin);
+  m.read(m.line_wet, wet.data() + lines.first, static_cast<size_t>(lines.count));
+}
+
+void OpenCLBackend::read_rect(const NodeRect& r, double* values) {
+  check_rect(r, geo_, "opencl");
+  transfer_rect(*impl_, geo_.nx, r, values, true);
+}
+
+void OpenCLBackend::write_rect(const NodeRect& r, const double* values) {
+  check_rect(r, geo_, "opencl");
+  transfer_rect(*impl_, geo_.nx, r, const_cast<double*>(values), false);
+}
+
+// A block (geo_.block) sweeps its own lines, and runs the edge pass only at the ends that are the grid's edge.
 void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
-  if (line_wet || geo_.block) throw Error("opencl backend: blocks (MPI) not supported yet");
   const bool along_x = (dir == Direction::x);
   if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
   Impl& m = *impl_;
@@ -384,6 +450,7 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
 #endif
   }
   const int along = along_x ? 0 : 1;
+  const int low_edge = geo_.low_edge(along_x) ? 1 : 0, high_edge = geo_.high_edge(along_x) ? 1 : 0;
   PassClock clock(timer_);
   auto finished = [&](int pass) {  // after a pass: its time (with a timer) and its fields (with an observer)
     if (timer_) check(clFinish(m.queue), std::string("clFinish after ") + PassTimes::names[pass]);
@@ -391,8 +458,12 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
     if (observer_ && pass != PassTimes::line_flag) report(m, geo_, observer_, dir, PassTimes::names[pass]);
   };
 
-  set_args(m.k_flag, "scarp_cl_line_flag", m.cel, m.line_wet, first, nlines, line_step, stride, ds_line_step, n, celmin);
-  launch(m.queue, m.k_flag, "scarp_cl_line_flag", static_cast<size_t>(nlines));
+  if (line_wet) {  // the given flags (a block's, combined over the blocks of each line) replace pass 0
+    for (int l = 0; l < nlines; ++l) m.line_wet_h[static_cast<size_t>(l)] = line_wet[first + l] != 0;
+    if (nlines > 0) m.write(m.line_wet, m.line_wet_h.data(), static_cast<size_t>(nlines));
+  } else {
+    flag_lines(m, lines, celmin);
+  }
   finished(PassTimes::line_flag);
   set_args(m.k_front, "scarp_cl_front", m.cel, un, ut, m.dep, m.fc, m.fu, m.fv, m.flg, m.line_wet, first, nlines,
            line_step, stride, ds_line_step, n, dt, celmin, min_flow_depth_m, manning_n_squared);
@@ -406,8 +477,8 @@ void OpenCLBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
   launch(m.queue, m.k_shore, "scarp_cl_shore", static_cast<size_t>(nlines), static_cast<size_t>(n));
   finished(PassTimes::shore);
   set_args(m.k_edge, "scarp_cl_edge", m.fc, m.fu, m.fv, m.flg, m.dep, ds, curv, m.cel, un, ut, m.line_wet, m.force_low,
-           m.force_high, has_forcing, along, first, nlines, line_step, stride, ds_line_step, n, dt, celmin, min_flow_depth_m,
-           manning_n_squared);
+           m.force_high, has_forcing, along, low_edge, high_edge, first, nlines, line_step, stride, ds_line_step, n, dt,
+           celmin, min_flow_depth_m, manning_n_squared);
   launch(m.queue, m.k_edge, "scarp_cl_edge", static_cast<size_t>(nlines), 2);
   check(clFinish(m.queue), "clFinish after the sweep");
   finished(PassTimes::edge);

@@ -652,8 +652,12 @@ void copy_rect(StateT& s, int nx, const NodeRect& r, double* values, bool out) {
 }
 }  // namespace
 
-void OpenMPBackend::read_rect(const NodeRect& r, double* values) { copy_rect(s_, geo_.nx, r, values, true); }
+void OpenMPBackend::read_rect(const NodeRect& r, double* values) {
+  check_rect(r, geo_, "openmp");
+  copy_rect(s_, geo_.nx, r, values, true);
+}
 void OpenMPBackend::write_rect(const NodeRect& r, const double* values) {
+  check_rect(r, geo_, "openmp");
   copy_rect(s_, geo_.nx, r, const_cast<double*>(values), false);
 }
 

@@ -44,15 +44,17 @@ __kernel void scarp_cl_shore(__global const uchar* flg, __global scarp_real* cel
   scarp_shore_node(flg, cel, un, L, k);
 }
 
-/* gid(1) = 0: low end (west/south), 1: high end (east/north). has_forcing = 0: still water outside. */
+/* gid(1) = 0: low end (west/south), 1: high end (east/north). has_forcing = 0: still water outside.
+ * low_edge / high_edge = 0: that end is not the grid's edge (a block's end inside the whole grid): not run. */
 __kernel void scarp_cl_edge(__global const scarp_real* fc, __global const scarp_real* fu, __global const scarp_real* fv,
                             __global const uchar* flg, __global const scarp_real* dep, __global const scarp_real* ds,
                             __global const scarp_real* curv, __global scarp_real* cel, __global scarp_real* un,
                             __global scarp_real* ut, __global const uchar* line_wet, __global const scarp_real* force_low,
-                            __global const scarp_real* force_high, int has_forcing, int along, SCARP_CL_LINE_ARGS,
+                            __global const scarp_real* force_high, int has_forcing, int along, int low_edge,
+                            int high_edge, SCARP_CL_LINE_ARGS,
                             scarp_real dt, scarp_real celmin, scarp_real min_flow_depth_m, scarp_real manning_n_squared) {
   int l = (int)get_global_id(0), end = (int)get_global_id(1);
-  if (l >= nlines || end > 1 || !line_wet[l]) return;
+  if (l >= nlines || end > 1 || !line_wet[l] || !(end ? high_edge : low_edge)) return;
   scarp_sweep_params sp = {dt, celmin, min_flow_depth_m, manning_n_squared};
   int line = first_line + l;
   scarp_line L = scarp_grid_line(line, line_step, stride, ds_line_step, n);
