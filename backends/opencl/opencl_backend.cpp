@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -200,6 +201,14 @@ void launch(cl_command_queue q, cl_kernel k, const char* name, size_t g0, size_t
         std::string("clEnqueueNDRangeKernel ") + name);
 }
 
+// This process's rank among the ranks of an MPI job on its node (OpenMPI, Slurm, MPICH / Intel MPI set it in the
+// environment), 0 outside one.
+int local_rank() {
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_RANK", "SLURM_LOCALID", "MPI_LOCALRANKID", "PMI_LOCAL_RANK"})
+    if (const char* v = std::getenv(name)) return std::max(0, std::atoi(v));
+  return 0;
+}
+
 }  // namespace
 
 OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& spec)
@@ -209,12 +218,13 @@ OpenCLBackend::OpenCLBackend(const SweepGeometry& geometry, const std::string& s
   const DeviceRef* chosen = nullptr;
   int P = -1, D = -1;
   if (spec.empty()) {
+    // One device per rank of an MPI job on a node: the local rank's turn among the usable devices (rank 0, and a
+    // run without MPI, gets the first).
+    std::vector<const DeviceRef*> usable;
     for (auto& d : devices)
-      if (!kRealIsDouble || has_fp64(d.did)) {
-        chosen = &d;
-        break;
-      }
-    if (!chosen) throw Error("OpenCL: no device supports double precision (cl_khr_fp64); scarp needs it");
+      if (!kRealIsDouble || has_fp64(d.did)) usable.push_back(&d);
+    if (usable.empty()) throw Error("OpenCL: no device supports double precision (cl_khr_fp64); scarp needs it");
+    chosen = usable[static_cast<size_t>(local_rank()) % usable.size()];
   } else if (std::sscanf(spec.c_str(), "%d:%d", &P, &D) == 2) {
     for (auto& d : devices)
       if (d.platform == P && d.device == D) chosen = &d;

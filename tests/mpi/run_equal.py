@@ -4,7 +4,8 @@ for N = 2, 3, 4 and explicit --decomposition layouts, every variable of every ou
 with the one-process run (perf/compare_outputs.py), and the logs line for line (wall-clock lines aside).
 
   bp01     BP1 solitary wave on a 1:19.85 beach (1-D, split along its line), 400 steps
-  beach2d  a 2-D basin with beaches, an island, friction, gauges: moving wet/dry fronts cross the cuts
+  beach2d  a 2-D basin with beaches, an island, friction, gauges: moving wet/dry fronts cross the cuts; also with
+           each rank's block on the kokkos and the opencl backend (one OpenCL device per rank by local rank)
   bp06c    BP6 case C, the nested conical island (inputs from validation/prepare_bp06.py), 320 outer steps
   bp09     BP9 Okushiri, five nested grids, the first 180 s
   cliffs   `scarp cliffs` on BP9's OK30 with Cliffs' parameter file (120 steps, the child's feed files)
@@ -28,8 +29,10 @@ SCARP, REPO = str(Path(sys.argv[1]).resolve()), Path(sys.argv[2]).resolve()
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 MPIEXEC = shutil.which("mpiexec") or shutil.which("mpirun")
-TIMING = re.compile(r"wall|node-steps|started|finished|seconds|\d\d:\d\d:\d\d| s in |steps/s|MPI: ")
+TIMING = re.compile(r"wall|node-steps|started|finished|seconds|\d\d:\d\d:\d\d| s in |steps/s|MPI: |^backend ")
 failures = []
+# The backends of this binary (`scarp info`), for the runs that put each rank's block on kokkos or opencl.
+BACKENDS = subprocess.run([SCARP, "info"], capture_output=True, text=True, env=ENV).stdout
 
 
 def mpirun(n, args, cwd, check=True):
@@ -65,13 +68,16 @@ def check_same(ref, got, what):
 
 
 def native(case_text, name, runs, tmp):
+    """runs: (ranks, layout or None[, backend]) against the one-process openmp run."""
     case = Path(tmp) / f"{name}.toml"
     case.write_text(case_text)
     mpirun(1, ["run", str(case), "--quiet", "--out", str(Path(tmp) / "np1")], tmp)
-    for n, layout in runs:
-        out = Path(tmp) / f"np{n}-{layout or 'auto'}"
-        mpirun(n, ["run", str(case), "--quiet", "--out", str(out)] + (["--decomposition", layout] if layout else []), tmp)
-        check_same(Path(tmp) / "np1", out, f"{name} on {n} ranks ({layout or 'automatic layout'})")
+    for n, layout, *backend in runs:
+        out = Path(tmp) / f"np{n}-{layout or 'auto'}-{'-'.join(backend) or 'openmp'}"
+        args = ["run", str(case), "--quiet", "--out", str(out)] + (["--decomposition", layout] if layout else [])
+        mpirun(n, args + (["--backend", backend[0]] if backend else []), tmp)
+        check_same(Path(tmp) / "np1", out,
+                   f"{name} on {n} ranks ({layout or 'automatic layout'}, {backend[0] if backend else 'openmp'})")
 
 
 def absolute_data(text):
@@ -131,7 +137,11 @@ name = "island"
 x = 14500.0
 y = 10500.0
 '''
-    native(text, "beach2d", [(2, "2x1"), (2, "1x2"), (3, None), (4, "2x2"), (4, "4x1"), (4, "1x4")], tmp)
+    runs = [(2, "2x1"), (2, "1x2"), (3, None), (4, "2x2"), (4, "4x1"), (4, "1x4"), (2, "2x1", "kokkos"),
+            (3, "1x3", "kokkos")]
+    if BACKENDS and "opencl" in BACKENDS:
+        runs += [(2, "1x2", "opencl"), (4, "2x2", "opencl")]
+    native(text, "beach2d", runs, tmp)
 
 
 def case_bp06c(tmp):
