@@ -273,6 +273,7 @@ void run_loop(const CliffsRunOptions& opt, const CliffsParams& P, NestTree& tree
                      summary.steps, wall, summary.node_steps_per_second);
   log << fmt::format("water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", summary.volume_start,
                      summary.volume_end, relative_change(summary.volume_start, summary.volume_end));
+  if (const BlockExchange* b = solver.blocks()) log << "MPI: " << exchange_summary(*b, summary.steps, tree.step_seconds(0)) << "\n";
   if (opt.profile) {
     profile.nesting = tree.feed_seconds();
     profile.io = sink.io_seconds;

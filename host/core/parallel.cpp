@@ -102,6 +102,14 @@ std::string block_summary(const BlockExchange* blocks) {
                      l.text(), l.ranks(), kHaloWidth, lo, hi, static_cast<double>(hi) / (total / l.ranks()));
 }
 
+std::string exchange_summary(const BlockExchange& b, long steps, double step_seconds) {
+  const double n = steps > 0 ? static_cast<double>(steps) : 1.0;
+  return fmt::format("rank {}: {:.0f} halo bytes in {:.1f} messages per step, {:.3f} s in halo exchanges and "
+                     "line-flag reductions ({:.1f}% of its steps)",
+                     b.rank(), static_cast<double>(b.halo_bytes()) / n, static_cast<double>(b.halo_messages()) / n,
+                     b.exchange_seconds(), step_seconds > 0 ? 100 * b.exchange_seconds() / step_seconds : 0.0);
+}
+
 void collective(const std::function<void()>& work) {
   if (ranks::size() == 1) return work();
   std::string message;

@@ -94,5 +94,8 @@ class BlockExchange {
 // The log line of a grid split over ranks: "MPI: PXxPY blocks over N ranks, owned nodes per rank MIN .. MAX
 // (largest / mean B)", "" for a grid not split.
 std::string block_summary(const BlockExchange* blocks);
+// This rank's halo traffic after `steps` steps that took `step_seconds`: "rank R: B halo bytes in M messages per
+// step, T s in halo exchanges and line-flag reductions (P% of its steps)".
+std::string exchange_summary(const BlockExchange& blocks, long steps, double step_seconds);
 
 }  // namespace scarp

@@ -724,12 +724,7 @@ void log_exchanges(std::ostream& log, NestTree& tree) {
   for (int g = 0; g < tree.size(); ++g) {
     const BlockExchange* b = tree.solver(g).blocks();
     if (!b || tree.steps(g) == 0) continue;
-    const double steps = static_cast<double>(tree.steps(g));
-    log << fmt::format("MPI: grid '{}', rank 0: {:.0f} halo bytes in {:.1f} messages per step, {:.3f} s in halo "
-                       "exchanges and line-flag reductions ({:.1f}% of its steps)\n",
-                       tree.name(g), static_cast<double>(b->halo_bytes()) / steps,
-                       static_cast<double>(b->halo_messages()) / steps, b->exchange_seconds(),
-                       tree.step_seconds(g) > 0 ? 100 * b->exchange_seconds() / tree.step_seconds(g) : 0.0);
+    log << "MPI: grid '" << tree.name(g) << "', " << exchange_summary(*b, tree.steps(g), tree.step_seconds(g)) << "\n";
   }
 }
 
