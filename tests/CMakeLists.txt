@@ -165,4 +165,13 @@ if(SCARP_WITH_MPI)
     set_tests_properties(mpi_solver_blocks_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${scarp_mpi_env}"
                          PROCESSORS ${np} TIMEOUT 300)
   endforeach()
+  # The block writers (each rank writes its block) against the one-process writers: the same files.
+  add_executable(mpi_parallel_output mpi/parallel_output.cpp)
+  target_link_libraries(mpi_parallel_output PRIVATE scarp_lib)
+  foreach(np 1 2 3 4)
+    add_test(NAME mpi_parallel_output_np${np}
+             COMMAND ${SCARP_MPIEXEC} --oversubscribe -n ${np} $<TARGET_FILE:mpi_parallel_output>)
+    set_tests_properties(mpi_parallel_output_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${scarp_mpi_env}"
+                         PROCESSORS ${np} TIMEOUT 300)
+  endforeach()
 endif()

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../../kernels/portable.h"
+#include "../core/parallel.hpp"
 #include "../core/solver.hpp"
 #include "cliffs_inputs.hpp"
 #include "../../backends/error.hpp"
@@ -30,21 +31,40 @@ double eta_of(const State& s, const std::vector<double>& dep, size_t k) {
   return surface_elevation(s.cel[k], dep[k]);
 }
 
+// Runs work on every rank of a block-mode writer through collective() (rank 0's file errors end every rank), or
+// simply in a one-process writer.
+void on_every_rank(const BlockExchange* block, const std::function<void()>& work) {
+  if (block)
+    collective(work);
+  else
+    work();
+}
+
+// 0, 1, ..., n - 1.
+std::vector<int> all_nodes(int n) {
+  std::vector<int> k(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) k[static_cast<size_t>(i)] = i;
+  return k;
+}
+
 }  // namespace
 
 // ---- Screenshots ----------------------------------------------------------------------------------------
 
-CliffsScreenshotWriter::CliffsScreenshotWriter(const std::string& out, const Grid& grid, long lonsub, long latsub)
-    : grid_(grid), lonsub_(grid.nx <= 2 ? 1 : lonsub), latsub_(grid.ny <= 2 ? 1 : latsub),
-      has_u_(grid.nx > 2), has_v_(grid.ny > 2) {
+CliffsScreenshotWriter::CliffsScreenshotWriter(const std::string& out, const Grid& grid, long lonsub, long latsub,
+                                               const BlockExchange* block)
+    : block_(block), nodes_(OutputBlock::of(block, grid)), root_(!block || block->rank() == 0),
+      lonsub_(grid.nx <= 2 ? 1 : lonsub), latsub_(grid.ny <= 2 ? 1 : latsub), has_u_(grid.nx > 2),
+      has_v_(grid.ny > 2) {
   for (int i = 0; i < grid.nx; i += static_cast<int>(lonsub_)) is_.push_back(i);
   for (int j = 0; j < grid.ny; j += static_cast<int>(latsub_)) js_.push_back(j);
   std::vector<double> xs, ys;
   for (int i : is_) xs.push_back(grid.x[i]);
   for (int j : js_) ys.push_back(grid.y[j]);
   auto create = [&](Out& o, const std::string& path, const char* var, const char* long_name, const char* units) {
-    o.file = NcFile(path, NcFile::Mode::create_classic);
     files_.push_back(path);
+    if (!root_) return;
+    o.file = NcFile(path, NcFile::Mode::create_classic);
     int dx = o.file.def_dim(x_name(grid), xs.size());
     int dy = o.file.def_dim(y_name(grid), ys.size());
     int dt = o.file.def_dim("time", 0);
@@ -60,44 +80,52 @@ CliffsScreenshotWriter::CliffsScreenshotWriter(const std::string& out, const Gri
     o.file.write_double(vx, {0}, {xs.size()}, xs.data());
     o.file.write_double(vy, {0}, {ys.size()}, ys.data());
   };
-  create(h_, out + "_sea_h.nc", "ha", "Surface Displacement", "meters");
-  if (has_u_) create(u_, out + "_sea_u.nc", "ua", "U (zonal) Velocity", "meters/second");
-  if (has_v_) create(v_, out + "_sea_v.nc", "va", "V (meridional) Velocity", "meters/second");
-  buf_.resize(is_.size() * std::min(js_.size(), kRowsPerWrite));
+  on_every_rank(block, [&] {
+    create(h_, out + "_sea_h.nc", "ha", "Surface Displacement", "meters");
+    if (has_u_) create(u_, out + "_sea_u.nc", "ua", "U (zonal) Velocity", "meters/second");
+    if (has_v_) create(v_, out + "_sea_v.nc", "va", "V (meridional) Velocity", "meters/second");
+  });
 }
 
 void CliffsScreenshotWriter::write(double t, const State& s, double celmin) {
-  // A block of kRowsPerWrite sampled rows at a time: the buffer stays small on large grids (same file contents).
+  // Part by part (bands of kRowsPerWrite sampled rows, or one rank's block at a time): the buffer stays small on
+  // large grids (same file contents).
   bool first_value = true;
   auto put = [&](Out& o, bool track_max, auto value) {
-    for (size_t r0 = 0; r0 < js_.size(); r0 += kRowsPerWrite) {
-      const size_t rows = std::min(kRowsPerWrite, js_.size() - r0);
-      size_t n = 0;
-      for (size_t r = r0; r < r0 + rows; ++r)
-        for (int i : is_) {
-          const size_t k = grid_.at(i, js_[r]);
-          buf_[n++] = s.cel[k] > celmin ? static_cast<float>(value(k)) : kFill;
-        }
+    auto fill = [&](const KeptBlock& part, std::vector<float>& values) {
+      kept_values(
+          part, is_, js_, nodes_, [&](size_t k) { return s.cel[k] > celmin ? static_cast<float>(value(k)) : kFill; },
+          values);
+    };
+    auto write_part = [&](const KeptBlock& part, const std::vector<float>& values) {
+      if (part.size() == 0) return;
       if (track_max) {
-        const float m = *std::max_element(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(n));
+        const float m = *std::max_element(values.begin(), values.end());
         last_max_ = first_value ? m : std::max(last_max_, m);
         first_value = false;
       }
-      o.file.write_float(o.data_var, {record_, r0, 0}, {1, rows, is_.size()}, buf_.data());
-    }
+      o.file.write_float(o.data_var, {record_, part.y.begin, part.x.begin}, {1, part.y.count(), part.x.count()},
+                         values.data());
+    };
+    write_field_in_parts(block_, is_, js_, kRowsPerWrite, buf_, fill, write_part);
+    if (!root_) return;
     o.file.write_double(o.time_var, {record_}, {1}, &t);
     o.file.sync();
   };
-  put(h_, true, [&](size_t k) { return eta_of(s, s.dep, k); });
-  if (has_u_) put(u_, false, [&](size_t k) { return s.xvel[k]; });
-  if (has_v_) put(v_, false, [&](size_t k) { return s.yvel[k]; });
+  on_every_rank(block_, [&] {
+    put(h_, true, [&](size_t k) { return eta_of(s, s.dep, k); });
+    if (has_u_) put(u_, false, [&](size_t k) { return s.xvel[k]; });
+    if (has_v_) put(v_, false, [&](size_t k) { return s.yvel[k]; });
+  });
+  // Rank 0 saw every value: the others get its maximum (-inf contributes nothing; float -> double -> float is exact).
+  if (block_) last_max_ = static_cast<float>(ranks::max(root_ ? last_max_ : -INFINITY));
   ++record_;
 }
 
 // ---- Gauges ---------------------------------------------------------------------------------------------
 
 CliffsGaugeWriter::CliffsGaugeWriter(const std::string& out, const Grid& grid, const std::vector<std::pair<int, int>>& gauges)
-    : grid_(grid), file_(out + "_gages.nc", NcFile::Mode::create_classic) {
+    : file_(out + "_gages.nc", NcFile::Mode::create_classic) {
   std::vector<double> gx, gy;
   for (auto [I, J] : gauges) {
     nodes_.push_back(grid.at(I - 1, J - 1));
@@ -129,60 +157,75 @@ CliffsGaugeWriter::CliffsGaugeWriter(const std::string& out, const Grid& grid, c
   buf_.resize(nodes_.size());
 }
 
+CliffsGaugeWriter::Sample CliffsGaugeWriter::sample(const State& s, size_t k, double celmin) {
+  return {s.cel[k] > celmin ? eta_of(s, s.dep, k) : kFillDouble, s.xvel[k], s.yvel[k]};
+}
+
 void CliffsGaugeWriter::write(double t, const State& s, double celmin) {
+  samples_.clear();
+  for (size_t k : nodes_) samples_.push_back(sample(s, k, celmin));
+  write(t, samples_);
+}
+
+void CliffsGaugeWriter::write(double t, const std::vector<Sample>& samples) {
+  if (samples.size() != nodes_.size())
+    throw Error(file_.path() + ": " + std::to_string(samples.size()) + " gauge samples for " +
+                std::to_string(nodes_.size()) + " gauges");
   const std::vector<size_t> start = {record_, 0}, count = {1, nodes_.size()};
   file_.write_double(time_var_, {record_}, {1}, &t);
-  for (size_t g = 0; g < nodes_.size(); ++g)
-    buf_[g] = s.cel[nodes_[g]] > celmin ? eta_of(s, s.dep, nodes_[g]) : kFillDouble;
-  file_.write_double(gage_var_, start, count, buf_.data());
-  if (u_var_ >= 0) {
-    for (size_t g = 0; g < nodes_.size(); ++g) buf_[g] = s.xvel[nodes_[g]];
-    file_.write_double(u_var_, start, count, buf_.data());
-  }
-  if (v_var_ >= 0) {
-    for (size_t g = 0; g < nodes_.size(); ++g) buf_[g] = s.yvel[nodes_[g]];
-    file_.write_double(v_var_, start, count, buf_.data());
-  }
+  auto put = [&](int var, double Sample::*value) {
+    if (var < 0) return;
+    for (size_t g = 0; g < nodes_.size(); ++g) buf_[g] = samples[g].*value;
+    file_.write_double(var, start, count, buf_.data());
+  };
+  put(gage_var_, &Sample::eta);
+  put(u_var_, &Sample::u);
+  put(v_var_, &Sample::v);
   file_.sync();
   ++record_;
 }
 
 // ---- Max wave -------------------------------------------------------------------------------------------
 
-CliffsMaxwaveWriter::CliffsMaxwaveWriter(const std::string& out, const Grid& grid)
-    : grid_(grid), file_(out + "_maxwave.nc", NcFile::Mode::create_classic) {
-  int dx = file_.def_dim(x_name(grid), static_cast<size_t>(grid.nx));
-  int dy = file_.def_dim(y_name(grid), static_cast<size_t>(grid.ny));
-  int vx = file_.def_var(x_name(grid), NC_DOUBLE, {dx});
-  int vy = file_.def_var(y_name(grid), NC_DOUBLE, {dy});
-  e_var_ = file_.def_var("MaxE", NC_FLOAT, {dy, dx});
-  v_var_ = file_.def_var("MaxV", NC_FLOAT, {dy, dx});
-  describe(file_, e_var_, "Maximal Water Elevation", "m");
-  describe(file_, v_var_, "Maximal Current", "m/s");
-  describe(file_, vx, grid.spherical ? "longitude" : "x-axis", grid.spherical ? "degrees East" : "meters");
-  describe(file_, vy, grid.spherical ? "latitude" : "y-axis", grid.spherical ? "degrees North" : "meters");
-  file_.enddef();
-  file_.write_double(vx, {0}, {grid.x.size()}, grid.x.data());
-  file_.write_double(vy, {0}, {grid.y.size()}, grid.y.data());
-  const size_t block = static_cast<size_t>(grid.nx) * std::min(static_cast<size_t>(grid.ny), kRowsPerWrite);
-  e_.resize(block);
-  v_.resize(block);
+CliffsMaxwaveWriter::CliffsMaxwaveWriter(const std::string& out, const Grid& grid, const BlockExchange* block)
+    : block_(block), nodes_(OutputBlock::of(block, grid)), all_x_(all_nodes(grid.nx)), all_y_(all_nodes(grid.ny)),
+      path_(out + "_maxwave.nc") {
+  on_every_rank(block, [&] {
+    if (block && block->rank() != 0) return;  // rank 0 alone has the file
+    file_ = NcFile(path_, NcFile::Mode::create_classic);
+    int dx = file_.def_dim(x_name(grid), static_cast<size_t>(grid.nx));
+    int dy = file_.def_dim(y_name(grid), static_cast<size_t>(grid.ny));
+    int vx = file_.def_var(x_name(grid), NC_DOUBLE, {dx});
+    int vy = file_.def_var(y_name(grid), NC_DOUBLE, {dy});
+    e_var_ = file_.def_var("MaxE", NC_FLOAT, {dy, dx});
+    v_var_ = file_.def_var("MaxV", NC_FLOAT, {dy, dx});
+    describe(file_, e_var_, "Maximal Water Elevation", "m");
+    describe(file_, v_var_, "Maximal Current", "m/s");
+    describe(file_, vx, grid.spherical ? "longitude" : "x-axis", grid.spherical ? "degrees East" : "meters");
+    describe(file_, vy, grid.spherical ? "latitude" : "y-axis", grid.spherical ? "degrees North" : "meters");
+    file_.enddef();
+    file_.write_double(vx, {0}, {grid.x.size()}, grid.x.data());
+    file_.write_double(vy, {0}, {grid.y.size()}, grid.y.data());
+  });
 }
 
 void CliffsMaxwaveWriter::write(const State& s, const std::vector<double>& dep, double celmin) {
-  const size_t nx = static_cast<size_t>(grid_.nx), ny = static_cast<size_t>(grid_.ny);
-  for (size_t j0 = 0; j0 < ny; j0 += kRowsPerWrite) {  // a block of rows at a time (small buffers)
-    const size_t rows = std::min(kRowsPerWrite, ny - j0);
-    for (size_t n = 0; n < rows * nx; ++n) {
-      const size_t k = j0 * nx + n;
-      const bool wet = s.hmax[k] > celmin;
-      e_[n] = wet ? static_cast<float>(surface_elevation(s.hmax[k], dep[k])) : kFill;
-      v_[n] = wet ? static_cast<float>(std::sqrt(s.velmax[k])) : kFill;
-    }
-    file_.write_float(e_var_, {j0, 0}, {rows, nx}, e_.data());
-    file_.write_float(v_var_, {j0, 0}, {rows, nx}, v_.data());
-  }
-  file_.sync();
+  // Part by part (bands of kRowsPerWrite rows, or one rank's block at a time): small buffers.
+  auto put = [&](int var, std::vector<float>& buf, auto value) {
+    auto fill = [&](const KeptBlock& part, std::vector<float>& values) {
+      kept_values(
+          part, all_x_, all_y_, nodes_, [&](size_t k) { return s.hmax[k] > celmin ? value(k) : kFill; }, values);
+    };
+    auto write_part = [&](const KeptBlock& part, const std::vector<float>& values) {
+      file_.write_float(var, part.start(), part.count(), values.data());
+    };
+    write_field_in_parts(block_, all_x_, all_y_, kRowsPerWrite, buf, fill, write_part);
+  };
+  on_every_rank(block_, [&] {
+    put(e_var_, e_, [&](size_t k) { return static_cast<float>(surface_elevation(s.hmax[k], dep[k])); });
+    put(v_var_, v_, [&](size_t k) { return static_cast<float>(std::sqrt(s.velmax[k])); });
+    if (file_.is_open()) file_.sync();
+  });
 }
 
 CliffsFeedWriter::CliffsFeedWriter(const std::string& out, const ChildFeed& child) : CliffsFeedWriter(out, child.name(), child.m(), child.l()) {}

@@ -10,6 +10,11 @@
 
 #include <fmt/format.h>
 
+#ifdef SCARP_WITH_MPI
+#include <mpi.h>
+#include <netcdf_par.h>
+#endif
+
 #include "input_checks.hpp"
 #include "netcdf_classic.hpp"
 
@@ -48,6 +53,18 @@ void require_sound_classic_file(const std::string& path) {
   }
 }
 
+// Whether MPI is running (an MPI build, between MPI_Init and MPI_Finalize): then a parallel file can be created.
+bool mpi_started() {
+#ifdef SCARP_WITH_MPI
+  int on = 0, off = 0;
+  MPI_Initialized(&on);
+  MPI_Finalized(&off);
+  return on && !off;
+#else
+  return false;
+#endif
+}
+
 }  // namespace
 
 NcFile::NcFile(const std::string& path, Mode mode) : path_(path) {
@@ -67,6 +84,18 @@ NcFile::NcFile(const std::string& path, Mode mode) : path_(path) {
       require_replaceable_output(path);
       check(nc_create(path.c_str(), NC_CLOBBER | NC_NETCDF4, &id), "cannot create");
       break;
+    case Mode::create_netcdf4_parallel:
+      require_replaceable_output(path);
+      if (mpi_started()) {
+#ifdef SCARP_WITH_MPI
+        check(nc_create_par(path.c_str(), NC_CLOBBER | NC_NETCDF4, MPI_COMM_WORLD, MPI_INFO_NULL, &id),
+              "cannot create (parallel NetCDF-4)");
+        parallel_ = true;
+#endif
+      } else {
+        check(nc_create(path.c_str(), NC_CLOBBER | NC_NETCDF4, &id), "cannot create");
+      }
+      break;
   }
   id_ = id;
 }
@@ -75,13 +104,14 @@ NcFile::~NcFile() {
   if (id_ >= 0) nc_close(id_);
 }
 
-NcFile::NcFile(NcFile&& o) noexcept : id_(o.id_), path_(std::move(o.path_)) { o.id_ = -1; }
+NcFile::NcFile(NcFile&& o) noexcept : id_(o.id_), path_(std::move(o.path_)), parallel_(o.parallel_) { o.id_ = -1; }
 
 NcFile& NcFile::operator=(NcFile&& o) noexcept {
   if (this != &o) {
     if (id_ >= 0) nc_close(id_);
     id_ = o.id_;
     path_ = std::move(o.path_);
+    parallel_ = o.parallel_;
     o.id_ = -1;
   }
   return *this;
@@ -235,15 +265,28 @@ void NcFile::def_var_fill(int varid, double value) {
   }
 }
 void NcFile::enddef() { check(nc_enddef(id_), "cannot leave define mode"); }
+void NcFile::set_collective_access() {
+  if (!parallel_) return;
+#ifdef SCARP_WITH_MPI
+  for (int v = 0; v < nvars(); ++v)
+    check(nc_var_par_access(id_, v, NC_COLLECTIVE), "cannot make access to '" + var_name(v) + "' collective");
+#endif
+}
 void NcFile::redef() { check(nc_redef(id_), "cannot enter define mode"); }
 void NcFile::sync() { check(nc_sync(id_), "cannot sync"); }
+// A zero-count write (a rank with no node of a parallel file's hyperslab) may pass an empty vector's data(), which
+// may be null: netCDF-C is given a valid pointer all the same.
 void NcFile::write_double(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
                           const double* data) {
-  check(nc_put_vara_double(id_, varid, start.data(), count.data(), data), "cannot write '" + var_name(varid) + "'");
+  const double none = 0;
+  check(nc_put_vara_double(id_, varid, start.data(), count.data(), data ? data : &none),
+        "cannot write '" + var_name(varid) + "'");
 }
 void NcFile::write_float(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
                          const float* data) {
-  check(nc_put_vara_float(id_, varid, start.data(), count.data(), data), "cannot write '" + var_name(varid) + "'");
+  const float none = 0;
+  check(nc_put_vara_float(id_, varid, start.data(), count.data(), data ? data : &none),
+        "cannot write '" + var_name(varid) + "'");
 }
 
 void NcFile::write_int(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,

@@ -1,5 +1,10 @@
 // netcdf.hpp — a thin RAII wrapper over netCDF-C. Every call is checked; a failure throws scarp::Error
 // with the library message, what was being done and the file name.
+//
+// Parallel NetCDF-4 (MPI runs, docs/mpi.md "Output files"): a file created with Mode::create_netcdf4_parallel is
+// created by every rank of MPI_COMM_WORLD together (nc_create_par); every define-mode call must then be made on
+// every rank with the same arguments, and every write is collective (set_collective_access): each rank calls it,
+// a rank with nothing to write with a zero count. Without MPI (or before MPI_Init) that mode is create_netcdf4.
 #pragma once
 
 #include <netcdf.h>
@@ -17,7 +22,7 @@ void nc_check(int status, const std::string& what, const std::string& file);
 
 class NcFile {
  public:
-  enum class Mode { read, create_classic, create_netcdf4, write };
+  enum class Mode { read, create_classic, create_netcdf4, write, create_netcdf4_parallel };
   NcFile() = default;
   NcFile(const std::string& path, Mode mode);
   ~NcFile();
@@ -27,6 +32,8 @@ class NcFile {
   NcFile& operator=(NcFile&& o) noexcept;
 
   bool is_open() const { return id_ >= 0; }
+  // Whether the file was opened by every rank together (create_netcdf4_parallel in an MPI run).
+  bool parallel() const { return parallel_; }
   int id() const { return id_; }
   const std::string& path() const { return path_; }
   void close();
@@ -65,6 +72,9 @@ class NcFile {
   // NetCDF-4 only (define mode): the _FillValue attribute, in the variable's own type (float or double).
   void def_var_fill(int varid, double value);
   void enddef();
+  // A parallel file (data mode): every variable's reads and writes become collective (nc_var_par_access
+  // NC_COLLECTIVE: compressed variables and records of an unlimited dimension need it). No-op on a serial file.
+  void set_collective_access();
   void redef();
   void sync();
   void write_double(int varid, const std::vector<size_t>& start, const std::vector<size_t>& count,
@@ -80,6 +90,7 @@ class NcFile {
   std::string reading(int varid) const;
   int id_ = -1;
   std::string path_;
+  bool parallel_ = false;
 };
 
 // The number of values of a variable of this shape, saturated at SIZE_MAX (declared dimensions may multiply past

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "../../kernels/portable.h"
+#include "../core/parallel.hpp"
 #include "../core/solver.hpp"
 #include "../core/run_log.hpp"
 #include "../core/start_up.hpp"
@@ -18,19 +19,30 @@ namespace {
 constexpr size_t kMaxChunkValues = size_t{1} << 22;  // at most 4 Mi values (16 MiB of float) per chunk
 constexpr size_t kTimeChunk = 1024;                   // records per chunk of a time series
 
-// A new NetCDF-4 file with the global attributes every scarp output has.
-NcFile create_cf_file(const std::string& path, const CfContext& cf, const std::string& what) {
-  NcFile f(path, NcFile::Mode::create_netcdf4);
+// A new NetCDF-4 file with the global attributes every scarp output has; created by every rank together if
+// `parallel` (block mode: the attributes must then be the same on every rank). The history line holds a clock
+// reading, which may differ between ranks: rank 0's is written; the rest of cf comes from the case.
+NcFile create_cf_file(const std::string& path, const CfContext& cf, const std::string& what, bool parallel = false) {
+  std::string history = cf.history;
+  if (parallel) ranks::broadcast(history);
+  NcFile f(path, parallel ? NcFile::Mode::create_netcdf4_parallel : NcFile::Mode::create_netcdf4);
   f.put_att(NC_GLOBAL, "Conventions", "CF-1.8");
   f.put_att(NC_GLOBAL, "title", cf.title.empty() ? what : cf.title + ": " + what);
   f.put_att(NC_GLOBAL, "source", std::string("scarp ") + SCARP_VERSION +
                                      " (the Cliffs tsunami model: VTCS-2 on Riemann invariants, moving shoreline)");
-  f.put_att(NC_GLOBAL, "history", cf.history);
+  f.put_att(NC_GLOBAL, "history", history);
   f.put_att(NC_GLOBAL, "scarp_case_file", cf.case_file);
   f.put_att(NC_GLOBAL, "references", "E. Tolkova (2014), Cliffs; scarp docs/scheme.md");
   f.put_att(NC_GLOBAL, "comment", "NaN (the _FillValue) marks dry nodes, or nodes never wet in the maxima");
   return f;
 }
+
+// Rank 0's part of a 1-D variable that rank 0 alone writes in block mode: n values from `first`, and a zero count
+// (every rank takes part in a parallel file's collective writes) on the other ranks.
+struct RootSlab {
+  std::vector<size_t> start, count;
+  RootSlab(bool root, size_t first, size_t n) : start{root ? first : 0}, count{root ? n : 0} {}
+};
 
 // Standard attributes of a data variable.
 struct FieldAttributes {
@@ -60,9 +72,11 @@ int define_field(NcFile& f, const std::string& name, nc_type type, const std::ve
 struct Axes {
   int xdim = -1, ydim = -1, xvar = -1, yvar = -1;
   std::vector<double> xs, ys;  // values kept
-  void write(NcFile& f) const {
-    f.write_double(xvar, {0}, {xs.size()}, xs.data());
-    f.write_double(yvar, {0}, {ys.size()}, ys.data());
+  // root: this process writes them (the others of a parallel file take part with a zero count).
+  void write(NcFile& f, bool root = true) const {
+    const RootSlab x(root, 0, xs.size()), y(root, 0, ys.size());
+    f.write_double(xvar, x.start, x.count, xs.data());
+    f.write_double(yvar, y.start, y.count, ys.data());
   }
 };
 
@@ -113,7 +127,6 @@ std::vector<int> every(int n, long step) {
   return k;
 }
 
-double eta_of(const State& s, size_t k) { return elevation(s, k); }
 
 const FieldAttributes kEta = {"sea_surface_height_above_geoid",
                               "water surface elevation eta above the still-water datum", "m", nullptr};
@@ -192,9 +205,10 @@ void write_deformation_file(const std::string& path, const Grid& grid, const Gri
 // ---- Frames ---------------------------------------------------------------------------------------------
 
 CfFramesWriter::CfFramesWriter(const std::string& path, const Grid& grid, const std::vector<std::string>& variables,
-                           long subsample_x, long subsample_y, const CfContext& cf)
-    : grid_(grid), is_(every(grid.nx, grid.nx <= 2 ? 1 : subsample_x)),
-      js_(every(grid.ny, grid.ny <= 2 ? 1 : subsample_y)), file_(create_cf_file(path, cf, "sea-state frames")) {
+                               long subsample_x, long subsample_y, const CfContext& cf, const BlockExchange* block)
+    : is_(every(grid.nx, grid.nx <= 2 ? 1 : subsample_x)), js_(every(grid.ny, grid.ny <= 2 ? 1 : subsample_y)),
+      block_(OutputBlock::of(block, grid)), kept_(kept_block(block_.owned, is_, js_)),
+      root_(!block || block->rank() == 0), file_(create_cf_file(path, cf, "sea-state frames", block != nullptr)) {
   const Axes axes = define_axes(file_, grid, is_, js_);
   const int tdim = file_.def_dim("time", 0);
   time_var_ = define_time(file_, tdim, cf);
@@ -213,45 +227,49 @@ CfFramesWriter::CfFramesWriter(const std::string& path, const Grid& grid, const 
                              cf);
   if (one_line) file_.put_att(volume_var_, "comment", "per metre of width: the grid has one row or column");
   file_.enddef();
-  axes.write(file_);
-  buf_.resize(nxs * nys);
+  file_.set_collective_access();
+  axes.write(file_, root_);
+}
+
+std::vector<size_t> CfFramesWriter::frame_start(size_t record) const {
+  const std::vector<size_t> yx = kept_.start();
+  return {record, yx[0], yx[1]};
 }
 
 void CfFramesWriter::write(double t, const State& s, double celmin, double water_volume) {
-  const std::vector<size_t> start = {record_, 0, 0}, count = {1, js_.size(), is_.size()};
+  const std::vector<size_t> start = frame_start(record_), count = frame_count();
   auto put = [&](int var, auto value_at) {
     if (var < 0) return;
-    size_t n = 0;
-    for (int j : js_)
-      for (int i : is_) {
-        const size_t k = grid_.at(i, j);
-        buf_[n++] = s.cel[k] > celmin ? static_cast<float>(value_at(k)) : NAN;
-      }
+    kept_values(
+        kept_, is_, js_, block_, [&](size_t k) { return s.cel[k] > celmin ? static_cast<float>(value_at(k)) : NAN; },
+        buf_);
     file_.write_float(var, start, count, buf_.data());
   };
-  file_.write_double(time_var_, {record_}, {1}, &t);
-  put(eta_var_, [&](size_t k) { return eta_of(s, k); });
+  const RootSlab record(root_, record_, 1);
+  file_.write_double(time_var_, record.start, record.count, &t);
+  put(eta_var_, [&](size_t k) { return elevation(s, k); });
   put(u_var_, [&](size_t k) { return s.xvel[k]; });
   put(v_var_, [&](size_t k) { return s.yvel[k]; });
-  file_.write_double(volume_var_, {record_}, {1}, &water_volume);
+  file_.write_double(volume_var_, record.start, record.count, &water_volume);
   ++record_;
 }
 
 void CfFramesWriter::copy_records(const std::string& earlier, size_t n) {
   const NcFile f(earlier, NcFile::Mode::read);
   const int time = earlier_variable(f, "time", 0, n), volume = earlier_variable(f, "water_volume", 0, n);
-  const std::vector<size_t> count = {1, js_.size(), is_.size()};
   std::vector<std::pair<int, int>> fields;  // (earlier, this file)
   const std::pair<const char*, int> named[] = {{"eta", eta_var_}, {"u", u_var_}, {"v", v_var_}};
   for (const auto& [name, var] : named)
     if (var >= 0) fields.emplace_back(earlier_variable(f, name, 0, n), var);
   for (size_t r = 0; r < n; ++r) {
-    const std::vector<double> t = f.read_double(time, {r}, {1}), w = f.read_double(volume, {r}, {1});
-    file_.write_double(time_var_, {r}, {1}, t.data());
-    file_.write_double(volume_var_, {r}, {1}, w.data());
+    const RootSlab record(root_, r, 1);
+    const std::vector<double> t = f.read_double(time, record.start, record.count),
+                              w = f.read_double(volume, record.start, record.count);
+    file_.write_double(time_var_, record.start, record.count, t.data());
+    file_.write_double(volume_var_, record.start, record.count, w.data());
     for (const auto& [from, to] : fields) {
-      const std::vector<float> values = f.read_float(from, {r, 0, 0}, count);
-      file_.write_float(to, {r, 0, 0}, count, values.data());
+      const std::vector<float> values = f.read_float(from, frame_start(r), frame_count());
+      file_.write_float(to, frame_start(r), frame_count(), values.data());
     }
   }
   record_ = n;
@@ -260,8 +278,9 @@ void CfFramesWriter::copy_records(const std::string& earlier, size_t n) {
 // ---- Arrival and maxima ---------------------------------------------------------------------------------
 
 CfMaximaWriter::CfMaximaWriter(const std::string& path, const Grid& grid, double arrival_threshold_m,
-                           const CfContext& cf)
-    : grid_(grid), file_(create_cf_file(path, cf, "maxima and first arrival")) {
+                               const CfContext& cf, const BlockExchange* block)
+    : block_(OutputBlock::of(block, grid)), root_(!block || block->rank() == 0),
+      file_(create_cf_file(path, cf, "maxima and first arrival", block != nullptr)) {
   const Axes axes = define_axes(file_, grid, every(grid.nx, 1), every(grid.ny, 1));
   const std::vector<int> dims = {axes.ydim, axes.xdim};
   const size_t nx = static_cast<size_t>(grid.nx), ny = static_cast<size_t>(grid.ny);
@@ -292,35 +311,52 @@ CfMaximaWriter::CfMaximaWriter(const std::string& path, const Grid& grid, double
   file_.put_att(arrival_var_, "comment", "seconds after " + cf.event_start + " (the event start); NaN: not reached");
   file_.put_att(arrival_var_, "threshold_m", NC_DOUBLE, {arrival_threshold_m});
   file_.enddef();
-  axes.write(file_);
-  buf_.resize(grid.size());
-  for (size_t k = 0; k < grid.size(); ++k) buf_[k] = static_cast<float>(grid.dep[k]);
-  file_.write_float(depth_var, {0, 0}, {ny, nx}, buf_.data());
+  file_.set_collective_access();
+  axes.write(file_, root_);
+  // The depth from the whole grid (every rank holds it, for now): node (i, j) at grid.at(i, j).
+  const NodeRect& o = block_.owned;
+  buf_.resize(o.size());
+  for (int j = 0; j < o.ny; ++j)
+    for (int i = 0; i < o.nx; ++i)
+      buf_[static_cast<size_t>(j) * o.nx + i] = static_cast<float>(grid.dep[grid.at(o.i0 + i, o.j0 + j)]);
+  file_.write_float(depth_var, owned_start(), owned_count(), buf_.data());
+}
+
+template <class T, class F>
+void CfMaximaWriter::owned_values(std::vector<T>& buf, F value_at) const {
+  const NodeRect& o = block_.owned;
+  buf.resize(o.size());
+  size_t n = 0;
+  for (int j = o.j0; j < o.j0 + o.ny; ++j)
+    for (int i = o.i0; i < o.i0 + o.nx; ++i) buf[n++] = value_at(block_.at(i, j));
 }
 
 void CfMaximaWriter::write(const State& s, double celmin, const std::vector<double>& arrival_s) {
-  const std::vector<size_t> start = {0, 0};
-  const std::vector<size_t> count = {static_cast<size_t>(grid_.ny), static_cast<size_t>(grid_.nx)};
   auto put = [&](int var, auto value_at) {
-    for (size_t k = 0; k < grid_.size(); ++k) {
+    owned_values(buf_, [&](size_t k) {
       const bool ever_wet = s.hmax[k] > celmin;  // as Cliffs' MaxE / MaxV mask (§8)
-      buf_[k] = ever_wet ? value_at(k) : NAN;
-    }
-    file_.write_float(var, start, count, buf_.data());
+      return ever_wet ? value_at(k) : NAN;
+    });
+    file_.write_float(var, owned_start(), owned_count(), buf_.data());
   };
   put(elevation_var_, [&](size_t k) { return static_cast<float>(surface_elevation(s.hmax[k], s.dep[k])); });
   put(inundation_var_, [&](size_t k) {
     return s.dep[k] <= 0 ? static_cast<float>((s.hmax[k] * s.hmax[k]) / SCARP_G) : NAN;
   });
   put(speed_var_, [&](size_t k) { return static_cast<float>(std::sqrt(s.velmax[k])); });
-  file_.write_double(arrival_var_, start, count, arrival_s.data());
+  if (block_.owned_is_local()) {  // a one-process run: the whole array, without a copy
+    file_.write_double(arrival_var_, owned_start(), owned_count(), arrival_s.data());
+    return;
+  }
+  owned_values(arrival_buf_, [&](size_t k) { return arrival_s[k]; });
+  file_.write_double(arrival_var_, owned_start(), owned_count(), arrival_buf_.data());
 }
 
 // ---- Gauges ---------------------------------------------------------------------------------------------
 
 CfGaugesWriter::CfGaugesWriter(const std::string& path, const Grid& grid, const std::vector<GaugeNode>& gauges,
-                           const CfContext& cf)
-    : grid_(grid), file_(create_cf_file(path, cf, "gauge time series")) {
+                               const CfContext& cf)
+    : file_(create_cf_file(path, cf, "gauge time series")) {
   file_.put_att(NC_GLOBAL, "featureType", "timeSeries");
   const size_t n = gauges.size();
   const int sdim = file_.def_dim("station", n);
@@ -381,14 +417,25 @@ CfGaugesWriter::CfGaugesWriter(const std::string& path, const Grid& grid, const 
   file_.write_double(dvar, {0}, {n}, depth.data());
 }
 
+GaugeSample gauge_sample(const State& s, size_t k, double celmin) {
+  if (!(s.cel[k] > celmin)) return {};
+  return {elevation(s, k), s.xvel[k], s.yvel[k]};
+}
+
 void CfGaugesWriter::write(double t, const State& s, double celmin) {
+  samples_.clear();
+  for (size_t k : nodes_) samples_.push_back(gauge_sample(s, k, celmin));
+  write(t, samples_);
+}
+
+void CfGaugesWriter::write(double t, const std::vector<GaugeSample>& samples) {
+  if (samples.size() != nodes_.size())
+    throw Error(fmt::format("{}: {} gauge samples for {} gauges", file_.path(), samples.size(), nodes_.size()));
   pending_time_.push_back(t);
-  for (size_t g = 0; g < nodes_.size(); ++g) {
-    const size_t k = nodes_[g];
-    const bool wet = s.cel[k] > celmin;
-    pending_[0].push_back(wet ? eta_of(s, k) : NAN);
-    pending_[1].push_back(wet ? s.xvel[k] : NAN);
-    pending_[2].push_back(wet ? s.yvel[k] : NAN);
+  for (const GaugeSample& g : samples) {
+    pending_[0].push_back(g.eta);
+    pending_[1].push_back(g.u);
+    pending_[2].push_back(g.v);
   }
   if (pending_time_.size() >= kTimeChunk) flush();
 }
