@@ -3,7 +3,8 @@
 // (spherical and Cartesian) and 41 x 1, a synthetic state whose values differ at every node (dry nodes, nodes never
 // wet, nodes not reached) is written by rank 0 alone with the serial writers, then by all ranks with the block
 // writers (each rank given only its local rectangle of the state) for every PX x PY layout of N blocks: frames
-// (2 records, subsampling 1, 3 and 13: the last leaves some blocks without a kept node), maxima (written twice),
+// (2 records, subsampling 1, 3 and 13: the last leaves some blocks without a kept node; and a resumed run's copy of
+// them, copy_records), maxima (written twice),
 // the Cliffs screenshots (2 records, subsampling 1 and 3) and max wave (written twice). Rank 0 reads both files back
 // and compares the format, dimensions, every variable's type, shape, storage (chunking, compression, fill) and values,
 // and every attribute, byte for byte. A planted bug (the local arrays read as if they had no halo) must be seen.
@@ -130,6 +131,12 @@ std::vector<std::string> write_all(const std::string& prefix, const Grid& g, con
     native::CfFramesWriter w(files.back(), g, {"eta", "u", "v"}, sub[0], sub[1], cf, block);
     for (int r = 0; r < 2; ++r) w.write(100.0 * r + 0.5, states[r], kCelmin, 1e9 + 12345.678 * r);
     w.close();
+    // A resumed run's frames file: its records copied from the one just written.
+    const std::string earlier = files.back();
+    files.push_back(fmt::format("{}_frames_{}x{}_resumed.nc", prefix, sub[0], sub[1]));
+    native::CfFramesWriter resumed(files.back(), g, {"eta", "u", "v"}, sub[0], sub[1], cf, block);
+    resumed.copy_records(earlier, 2);
+    resumed.close();
   }
   files.push_back(prefix + "_maxima.nc");
   {
