@@ -157,21 +157,17 @@ if(SCARP_WITH_MPI)
   find_program(SCARP_MPIEXEC NAMES mpiexec mpirun REQUIRED)
   set(scarp_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
       OMP_NUM_THREADS=1)
-  add_executable(mpi_solver_blocks mpi/solver_blocks.cpp)
-  target_link_libraries(mpi_solver_blocks PRIVATE scarp_lib)
-  foreach(np 1 2 3 4)
-    add_test(NAME mpi_solver_blocks_np${np}
-             COMMAND ${SCARP_MPIEXEC} --oversubscribe -n ${np} $<TARGET_FILE:mpi_solver_blocks>)
-    set_tests_properties(mpi_solver_blocks_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${scarp_mpi_env}"
-                         PROCESSORS ${np} TIMEOUT 300)
-  endforeach()
+  # scarp_mpi_test(NAME SRC): a program (a plain main) run under mpiexec with 1 to 4 ranks, tests NAME_np<N>.
+  function(scarp_mpi_test name src)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE scarp_lib)
+    foreach(np 1 2 3 4)
+      add_test(NAME ${name}_np${np} COMMAND ${SCARP_MPIEXEC} --oversubscribe -n ${np} $<TARGET_FILE:${name}>)
+      set_tests_properties(${name}_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${scarp_mpi_env}"
+                           PROCESSORS ${np} TIMEOUT 300)
+    endforeach()
+  endfunction()
+  scarp_mpi_test(mpi_solver_blocks mpi/solver_blocks.cpp)
   # The block writers (each rank writes its block) against the one-process writers: the same files.
-  add_executable(mpi_parallel_output mpi/parallel_output.cpp)
-  target_link_libraries(mpi_parallel_output PRIVATE scarp_lib)
-  foreach(np 1 2 3 4)
-    add_test(NAME mpi_parallel_output_np${np}
-             COMMAND ${SCARP_MPIEXEC} --oversubscribe -n ${np} $<TARGET_FILE:mpi_parallel_output>)
-    set_tests_properties(mpi_parallel_output_np${np} PROPERTIES LABELS mpi ENVIRONMENT "${scarp_mpi_env}"
-                         PROCESSORS ${np} TIMEOUT 300)
-  endforeach()
+  scarp_mpi_test(mpi_parallel_output mpi/parallel_output.cpp)
 endif()
