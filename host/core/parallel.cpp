@@ -25,8 +25,16 @@ bool started() {
   return on && !off;
 }
 }  // namespace
+// Whether an MPI launcher (mpiexec/mpirun, srun, hydra) started this process: only then is MPI initialised. A
+// program started alone stays one rank without MPI_Init, which in OpenMPI would start a singleton daemon (about
+// 0.1 s and a process more for every command a user or a test runs).
+bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(name)) return true;
+  return false;
+}
 void init(int* argc, char*** argv) {
-  if (!started()) MPI_Init(argc, argv);
+  if (!started() && launched_by_mpi()) MPI_Init(argc, argv);
 }
 void finalize() {
   if (started()) MPI_Finalize();
@@ -301,6 +309,7 @@ void BlockExchange::gather(const std::vector<double>& owned_values, std::vector<
     all = owned_values;
   }
 #else
+  (void)root;
   all = owned_values;
 #endif
   whole.resize(nx * static_cast<size_t>(layout_.ny));

@@ -16,7 +16,8 @@ namespace scarp {
 
 // The ranks of the job (MPI_COMM_WORLD).
 namespace ranks {
-// MPI_Init (from main, before anything else; a no-op without MPI). Safe to call more than once.
+// MPI_Init (from main, before anything else) when an MPI launcher started the process (mpiexec, srun: their
+// environment variables); a no-op otherwise and without MPI. Safe to call more than once.
 void init(int* argc, char*** argv);
 // MPI_Finalize (from main at exit).
 void finalize();
