@@ -167,14 +167,18 @@ class CliffsSink final : public NestTree::GridSink {
              std::vector<std::string>& created)
       : P_(P), tree_(tree), log_(log) {
     for (auto [I, J] : P.gauges) gauge_nodes_.push_back(global_index(I - 1, J - 1, tree.grid(0).nx));
-    if (!ranks::is_root()) return;  // an MPI run: rank 0 writes; every rank computes what goes in (docs/mpi.md)
-    maxwave_ = std::make_unique<CliffsMaxwaveWriter>(out, tree.grid(0));
-    created.push_back(maxwave_->file());
+    // An MPI run (docs/mpi.md): the screenshots and the max wave are made by every rank (rank 0 writes them, one
+    // block at a time), the gauges by rank 0 from their nodes gathered.
+    const bool root = ranks::is_root();
+    const BlockExchange* blocks = tree.solver(0).blocks();
+    maxwave_ = std::make_unique<CliffsMaxwaveWriter>(out, tree.grid(0), blocks);
+    if (root) created.push_back(maxwave_->file());
     if (P.seaout <= P.steps_total) {
-      shots_ = std::make_unique<CliffsScreenshotWriter>(out, tree.grid(0), P.lonsub, P.latsub);
-      for (auto& f : shots_->files()) created.push_back(f);
+      shots_ = std::make_unique<CliffsScreenshotWriter>(out, tree.grid(0), P.lonsub, P.latsub, blocks);
+      if (root)
+        for (auto& f : shots_->files()) created.push_back(f);
     }
-    if (!P.gauges.empty()) {
+    if (!P.gauges.empty() && root) {
       gauges_ = std::make_unique<CliffsGaugeWriter>(out, tree.grid(0), P.gauges);
       created.push_back(gauges_->file());
     }
@@ -187,26 +191,27 @@ class CliffsSink final : public NestTree::GridSink {
     if (step != 0 && !shot && !gauge && !max_due) return;  // nothing due: no download from a device backend
     Solver& solver = tree_.solver(0);
     const double celmin = solver.celmin();
-    if (step != 0 && !shot && !max_due && solver.blocks()) {  // an MPI run's gauges alone: their nodes only
-      const State& at = solver.state_at(gauge_nodes_);
-      if (gauges_) gauges_->write(t, at, celmin);
-      return;
-    }
-    const State& s = solver.state();
-    if (step == 0) volume_start = water_volume(tree_.grid(0), s, celmin);
-    if (shot && shots_) {
-      shots_->write(t, s, celmin);
+    // In an MPI run the writers take each rank's own state, the gauges their nodes only: nothing is gathered whole.
+    const bool blocks = solver.blocks() != nullptr;
+    if (step == 0) volume_start = water_volume(solver);
+    if (shot) {
+      shots_->write(t, blocks ? solver.local_state() : solver.state(), celmin);
       log_ << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots_->records(), t,
                           shots_->last_max_elevation());
     }
-    if (gauge && gauges_) gauges_->write(t, s, celmin);
-    if (max_due && maxwave_) maxwave_->write(s, s.dep, celmin);
+    if (gauge) {
+      const State& at = blocks ? solver.state_at(gauge_nodes_) : solver.state();
+      if (gauges_) gauges_->write(t, at, celmin);
+    }
+    if (max_due) write_maxwave();
     io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io_start).count();
   }
   void input_ended(int, long step) override { log_ << "bndr feed ended at step " << step << "\n"; }
-  void finish() {
-    const State& s = tree_.solver(0).state();
-    if (maxwave_) maxwave_->write(s, s.dep, tree_.solver(0).celmin());
+  void finish() { write_maxwave(); }
+  void write_maxwave() {
+    Solver& solver = tree_.solver(0);
+    const State& s = solver.blocks() ? solver.local_state() : solver.state();
+    maxwave_->write(s, s.dep, solver.celmin());
   }
   double volume_start = 0;  // m^3 (m^2 on a grid of one row)
   double io_seconds = 0;    // wall time in the outputs, s
@@ -215,7 +220,7 @@ class CliffsSink final : public NestTree::GridSink {
   const CliffsParams& P_;
   NestTree& tree_;
   std::ostream& log_;
-  // The writers: null on the ranks other than 0 of an MPI run (and shots_, gauges_ when the case has none).
+  // The writers (shots_ and gauges_ null when the case has none; gauges_ also on the ranks other than 0).
   std::unique_ptr<CliffsMaxwaveWriter> maxwave_;
   std::unique_ptr<CliffsScreenshotWriter> shots_;
   std::unique_ptr<CliffsGaugeWriter> gauges_;
@@ -268,7 +273,7 @@ void run_loop(const CliffsRunOptions& opt, const CliffsParams& P, NestTree& tree
   summary.wall_seconds = wall;
   summary.node_steps_per_second = wall > 0 ? static_cast<double>(grid.size()) * summary.steps / wall : 0;
   summary.volume_start = sink.volume_start;
-  summary.volume_end = water_volume(grid, solver.state(), solver.celmin());
+  summary.volume_end = water_volume(solver);
   log << fmt::format("end at t = {} s after {} steps; {:.3f} s in the time loop, {:.4g} node-steps/s\n", summary.t_end,
                      summary.steps, wall, summary.node_steps_per_second);
   log << fmt::format("water volume {:.10g} at start, {:.10g} at end (relative change {:.3e})\n", summary.volume_start,

@@ -41,8 +41,7 @@ OutputFiles::~OutputFiles() {
 
 std::string OutputFiles::add(const std::string& name) {
   names_.push_back(name);
-  if (!writes_) return "/dev/null";
-  require_replaceable_output((fs::path(directory_) / name).string());
+  if (writes_) require_replaceable_output((fs::path(directory_) / name).string());
   return temporary(fs::path(directory_) / name);
 }
 

@@ -11,8 +11,9 @@ namespace scarp::native {
 class OutputFiles {
  public:
   // Creates the directory (and its parents) if needed. Throws Error if it cannot. With `writes` false (the ranks
-  // other than 0 of an MPI run, which write nothing) nothing is created: add() returns /dev/null and commit and
-  // the removal on failure do nothing.
+  // other than 0 of an MPI run) nothing is created, checked, renamed or removed: add() gives the same temporary
+  // path as rank 0's (the files written by every rank together are opened there), commit and the removal on
+  // failure do nothing.
   explicit OutputFiles(const std::string& directory, bool writes = true);
   ~OutputFiles();  // not committed: removes what was written
   OutputFiles(const OutputFiles&) = delete;

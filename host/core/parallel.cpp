@@ -280,6 +280,19 @@ void BlockExchange::gather_values(const std::vector<double>& mine, std::vector<d
   all = mine;
 }
 
+void BlockExchange::gather_u64(const std::vector<std::uint64_t>& mine, std::vector<std::uint64_t>& all) const {
+#ifdef SCARP_WITH_MPI
+  const int n = layout_.ranks();
+  if (n > 1) {
+    all.resize(mine.size() * static_cast<size_t>(n));  // the same count on every rank
+    MPI_Allgather(mine.data(), static_cast<int>(mine.size()), MPI_UINT64_T, all.data(), static_cast<int>(mine.size()),
+                  MPI_UINT64_T, MPI_COMM_WORLD);
+    return;
+  }
+#endif
+  all = mine;
+}
+
 void BlockExchange::gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root) {
   const size_t nx = static_cast<size_t>(layout_.nx);
   const int n = layout_.ranks();

@@ -3,6 +3,7 @@
 // or a program not started by mpirun) the job is one rank and every call here is a no-op or a copy.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -72,6 +73,7 @@ class BlockExchange {
   void gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root = -1);
   // Every rank's `mine` (any count, rank order) concatenated into `all` on every rank.
   void gather_values(const std::vector<double>& mine, std::vector<double>& all) const;
+  void gather_u64(const std::vector<std::uint64_t>& mine, std::vector<std::uint64_t>& all) const;  // the same
   // Bytes and messages this rank sent in halo exchanges so far (perf/).
   long long halo_bytes() const { return halo_bytes_; }
   long long halo_messages() const { return halo_messages_; }

@@ -6,6 +6,7 @@
 
 #include "../../kernels/portable.h"
 #include "../../backends/error.hpp"
+#include "exact_sum.hpp"
 #include "parallel.hpp"
 #include "run_log.hpp"
 
@@ -254,15 +255,43 @@ State make_state(const Grid& grid, const std::vector<double>& eta, const std::ve
 }
 
 
-double water_volume(const Grid& grid, const State& s, double celmin) {
-  const NodeAreas area(grid);
-  double total = 0;
-  for (int j = 0; j < grid.ny; ++j)
-    for (int i = 0; i < grid.nx; ++i) {
-      const size_t k = grid.at(i, j);
-      if (s.cel[k] > celmin) total += (s.cel[k] * s.cel[k]) / SCARP_G * area.at(i, j);
+namespace {
+// The wet nodes' water h * area in `region`, into `sum`; the state indexed by whole-grid node (k_of(i, j)).
+template <class Index>
+void add_water(const Grid& grid, const NodeAreas& area, const State& s, double celmin, const NodeRect& region,
+               Index k_of, ExactSum& sum) {
+  for (int j = region.j0; j < region.j0 + region.ny; ++j)
+    for (int i = region.i0; i < region.i0 + region.nx; ++i) {
+      const size_t k = k_of(i, j);
+      if (s.cel[k] > celmin) sum.add((s.cel[k] * s.cel[k]) / SCARP_G * area.at(i, j));
     }
-  return total;
+  (void)grid;
+}
+}  // namespace
+
+// The sum is exact until one final rounding (ExactSum), so that an MPI run's, summed block by block, has the
+// same bits.
+double water_volume(const Grid& grid, const State& s, double celmin) {
+  ExactSum sum;
+  add_water(grid, NodeAreas(grid), s, celmin, NodeRect{0, 0, grid.nx, grid.ny},
+            [&](int i, int j) { return grid.at(i, j); }, sum);
+  return sum.value();
+}
+
+double water_volume(Solver& solver) {
+  const Grid& grid = solver.grid();
+  const BlockExchange* b = solver.blocks();
+  if (!b) return water_volume(grid, solver.state(), solver.celmin());
+  const State& local = solver.local_state();
+  const NodeRect h = b->local();
+  ExactSum mine;
+  add_water(grid, NodeAreas(grid), local, solver.celmin(), b->owned(),
+            [&](int i, int j) { return static_cast<size_t>(j - h.j0) * h.nx + static_cast<size_t>(i - h.i0); }, mine);
+  std::vector<std::uint64_t> all;
+  b->gather_u64(std::vector<std::uint64_t>(mine.limbs().begin(), mine.limbs().end()), all);
+  ExactSum total;
+  for (size_t r = 0; r * ExactSum::kLimbs < all.size(); ++r) total.add(ExactSum::from_limbs(all.data() + r * ExactSum::kLimbs));
+  return total.value();
 }
 
 }  // namespace scarp

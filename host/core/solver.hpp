@@ -53,6 +53,8 @@ class Solver {
   // and their inverse; update_arrival as the backend's.
   void download_arrival(std::vector<double>& arrival);
   void upload_arrival(const std::vector<double>& arrival);
+  // Block mode: the arrival times of this rank's local nodes (local_state's layout); else download_arrival's.
+  void local_arrival(std::vector<double>& arrival) { backend_->download_arrival(arrival); }
   void update_arrival(double t, double threshold_m) { backend_->update_arrival(t, threshold_m); }
   // The ranges of the spacings (the logs).
   struct MetricRanges {
@@ -103,6 +105,8 @@ inline double elevation(const State& s, size_t k) { return surface_elevation(s.c
 
 // Total water volume sum(h * area) over wet nodes (c > celmin), m^3 (per unit width in 1-D grids).
 double water_volume(const Grid& grid, const State& s, double celmin);
+// The same of a solver's current state; in block mode summed per rank and combined (collective), the same bits.
+double water_volume(Solver& solver);
 // The relative change (to - from) / from of a water volume, 0 when `from` is not > 0 (logs and summaries).
 inline double relative_change(double from, double to) { return from > 0 ? (to - from) / from : 0.0; }
 

@@ -66,6 +66,19 @@ BlockScan scan_blocks(Solver& solver, const Grid& grid, const ShortestSpacing& s
 }
 }  // namespace
 
+UnsoundNode first_unsound_node(Solver& solver) {
+  const BlockExchange* b = solver.blocks();
+  if (!b) return first_unsound_node(solver.state());
+  const UnsoundNode mine = first_unsound_node(solver.owned_state_in(b->owned()), solver.grid().nx, b->owned());
+  std::vector<double> all;
+  b->gather_values({static_cast<double>(mine.node), mine.node >= 0 && mine.what[0] == 'i' ? 1.0 : 0.0}, all);
+  UnsoundNode first;
+  for (size_t r = 0; 2 * r < all.size(); ++r)
+    if (all[2 * r] >= 0 && (first.node < 0 || static_cast<long long>(all[2 * r]) < first.node))
+      first = {static_cast<long long>(all[2 * r]), all[2 * r + 1] != 0 ? "is not finite" : "has a negative flow depth (celerity < 0)"};
+  return first;
+}
+
 StateMonitor::StateMonitor(NestTree& tree, long every_steps, std::function<void(const std::string&)> warn,
                            std::function<void(int, long long, const char*, double)> fail)
     : tree_(tree), every_steps_(every_steps), warn_(std::move(warn)), fail_(std::move(fail)),

@@ -23,6 +23,9 @@ struct UnsoundNode {
 UnsoundNode first_unsound_node(const State& state);
 // The same over the nodes of `region` of a grid of nx columns (an MPI rank's own nodes).
 UnsoundNode first_unsound_node(const State& state, int nx, const NodeRect& region);
+// The same of a solver's current state; in block mode each rank scans its own nodes and the first of them is taken
+// (collective).
+UnsoundNode first_unsound_node(Solver& solver);
 
 class StateMonitor final : public NestTree::GridSink {
  public:

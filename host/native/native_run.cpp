@@ -423,7 +423,7 @@ struct GridOutputs {
   std::unique_ptr<CfFramesWriter> frames;
   std::unique_ptr<CfMaximaWriter> maxima;
   std::unique_ptr<CfGaugesWriter> gauges;  // null: no gauge in this grid
-  // (frames, maxima, gauges are null on the ranks other than 0 of an MPI run: rank 0 writes)
+  // (gauges is null on the ranks other than 0 of an MPI run: rank 0 writes it)
   bool has_gauges = false;                 // the grid has gauges
   std::vector<GlobalIndex> gauge_nodes;    // their nodes, j*nx + i
   size_t frames_written = 0;               // frame records so far (every rank counts them)
@@ -453,13 +453,16 @@ class NativeSink final : public NestTree::GridSink {
       GridOutputs& o = out_[static_cast<size_t>(g)];
       o.has_gauges = !gi.gauges.empty();
       for (const GaugeNode& n : gi.gauges) o.gauge_nodes.push_back(global_index(n.i, n.j, grid.nx));
-      // An MPI run: rank 0 writes the files; every rank computes what goes into them (docs/mpi.md).
-      if (ranks::is_root()) {
-        o.frames = std::make_unique<CfFramesWriter>(files.add(frames_file(name)), grid, gi.frame_variables,
-                                                  c.output.subsample_x, c.output.subsample_y, cf);
-        o.maxima = std::make_unique<CfMaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m, cf);
-        if (o.has_gauges)
-          o.gauges = std::make_unique<CfGaugesWriter>(files.add(gauges_file(name)), grid, gi.gauges, cf);
+      // An MPI run (docs/mpi.md): frames and maxima are written by every rank together, each its own block; the
+      // gauges by rank 0, from the gauges' nodes gathered.
+      const BlockExchange* blocks = tree.solver(g).blocks();
+      o.frames = std::make_unique<CfFramesWriter>(files.add(frames_file(name)), grid, gi.frame_variables,
+                                                c.output.subsample_x, c.output.subsample_y, cf, blocks);
+      o.maxima = std::make_unique<CfMaximaWriter>(files.add(name + "_maxima.nc"), grid, c.output.arrival_threshold_m,
+                                                  cf, blocks);
+      if (o.has_gauges) {
+        const std::string path = files.add(gauges_file(name));
+        if (ranks::is_root()) o.gauges = std::make_unique<CfGaugesWriter>(path, grid, gi.gauges, cf);
       }
       o.frames_due = Cadence(static_cast<double>(c.output.frames_every_steps) * dt_root);
       o.maxima_due = Cadence(static_cast<double>(c.output.maxima_every_steps) * dt_root);
@@ -488,11 +491,13 @@ class NativeSink final : public NestTree::GridSink {
   // otherwise: an HDF5 flush per record would cost more than the time step of a small grid.
   void sync(bool now) {
     const auto clock = std::chrono::steady_clock::now();
-    if (!now && clock - last_sync_ < std::chrono::seconds(5)) return;
+    bool due = now || clock - last_sync_ >= std::chrono::seconds(5);
+    if (ranks::size() > 1) due = ranks::any(ranks::is_root() && due);  // a collective sync: rank 0's clock decides
+    if (!due) return;
     last_sync_ = clock;
     for (GridOutputs& o : out_) {
-      if (o.frames) o.frames->sync();
-      if (o.maxima) o.maxima->sync();
+      o.frames->sync();
+      o.maxima->sync();
       if (o.gauges) o.gauges->sync();
     }
   }
@@ -531,16 +536,14 @@ class NativeSink final : public NestTree::GridSink {
     GridOutputs& o = out_[static_cast<size_t>(g)];
     s.frames = o.frames_written;
     if (!s.started) return;
-    const State& now = tree_.solver(g).state();
-    tree_.solver(g).download_arrival(o.arrival_s);
-    if (o.maxima) o.maxima->write(now, tree_.solver(g).celmin(), o.arrival_s);
+    write_maxima(g);
     s.volume_start = o.volume_start;
-    s.volume_end = water_volume(tree_.grid(g), now, tree_.solver(g).celmin());
+    s.volume_end = water_volume(tree_.solver(g));
   }
   void close() {
     for (GridOutputs& o : out_) {
-      if (o.frames) o.frames->close();
-      if (o.maxima) o.maxima->close();
+      o.frames->close();
+      o.maxima->close();
       if (o.gauges) o.gauges->close();
     }
   }
@@ -558,45 +561,54 @@ class NativeSink final : public NestTree::GridSink {
       log_ << fmt::format("grid '{}' starts at t = {} s: the wave reached it\n", tree_.name(g), t);
     }
     for (Cadence* k : {&o.frames_due, &o.maxima_due, &o.gauges_due, &o.arrival_due}) k->start(o.start_s);
-    const State& now = tree_.solver(g).state();
-    const double celmin = tree_.solver(g).celmin();
-    o.volume_start = water_volume(tree_.grid(g), now, celmin);
+    o.volume_start = water_volume(tree_.solver(g));
     write_frame(g, t);
-    if (o.gauges) o.gauges->write(t, now, celmin);
+    write_gauges(g, t);
     tree_.solver(g).update_arrival(t, in_.c.output.arrival_threshold_m);
   }
   void after_step(int g, long step, double t) {
     GridOutputs& o = out_[static_cast<size_t>(g)];
     Solver& solver = tree_.solver(g);
-    // The arrival check runs on the backend; the state is fetched only when an output is due.
+    // The arrival check runs on the backend; the state is fetched only when an output is due (and in an MPI run
+    // never gathered whole: each rank writes its block).
     const double elapsed = o.elapsed_s(step);
     if (o.arrival_due.due(elapsed)) solver.update_arrival(t, in_.c.output.arrival_threshold_m);
     const bool frame = o.frames_due.due(elapsed), maxima = o.maxima_due.due(elapsed);
     const bool gauges = o.gauges_due.due(elapsed) && o.has_gauges;
-    if (!frame && !gauges && !maxima) return;
-    const double celmin = solver.celmin();
-    if (!frame && !maxima && solver.blocks()) {  // an MPI run's gauges alone: their nodes only are gathered
-      const State& at = solver.state_at(o.gauge_nodes);
-      if (o.gauges) o.gauges->write(t, at, celmin);
+    if (frame) write_frame(g, t);
+    if (gauges) write_gauges(g, t);
+    if (maxima) write_maxima(g);
+  }
+  // The gauges' record: in an MPI run only their nodes are gathered (Solver::state_at).
+  void write_gauges(int g, double t) {
+    GridOutputs& o = out_[static_cast<size_t>(g)];
+    if (!o.has_gauges) return;
+    Solver& solver = tree_.solver(g);
+    const State& at = solver.blocks() ? solver.state_at(o.gauge_nodes) : solver.state();
+    if (o.gauges) o.gauges->write(t, at, solver.celmin());
+  }
+  // The maxima file rewritten: in an MPI run every rank writes its block, from its own state and arrival times.
+  void write_maxima(int g) {
+    GridOutputs& o = out_[static_cast<size_t>(g)];
+    Solver& solver = tree_.solver(g);
+    if (solver.blocks()) {
+      solver.local_arrival(o.arrival_s);
+      o.maxima->write(solver.local_state(), solver.celmin(), o.arrival_s);
       return;
     }
-    const State& now = solver.state();
-    if (frame) write_frame(g, t);
-    if (gauges && o.gauges) o.gauges->write(t, now, celmin);
-    if (maxima) {
-      solver.download_arrival(o.arrival_s);
-      if (o.maxima) o.maxima->write(now, celmin, o.arrival_s);
-    }
+    solver.download_arrival(o.arrival_s);
+    o.maxima->write(solver.state(), solver.celmin(), o.arrival_s);
   }
   // A frame, its mass balance in the file and the log, a finiteness check.
   void write_frame(int g, double t) {
     GridOutputs& o = out_[static_cast<size_t>(g)];
-    const State& now = tree_.solver(g).state();
+    Solver& solver = tree_.solver(g);
     const GridSpec& spec = *in_.grids[static_cast<size_t>(g)].spec;
-    if (const UnsoundNode bad = first_unsound_node(now); blow_up.empty() && bad.node >= 0)
+    if (const UnsoundNode bad = first_unsound_node(solver); blow_up.empty() && bad.node >= 0)
       blow_up = unsound_message(in_, g, tree_.grid(g), bad.node, bad.what, t);
-    const double volume = water_volume(tree_.grid(g), now, tree_.solver(g).celmin());
-    if (o.frames) o.frames->write(t, now, tree_.solver(g).celmin(), volume);
+    const double volume = water_volume(solver);
+    // An MPI run: every rank writes its block of the frame from its own state.
+    o.frames->write(t, solver.blocks() ? solver.local_state() : solver.state(), solver.celmin(), volume);
     ++o.frames_written;
     log_ << fmt::format("{}frame {} at t = {} s: water volume {:.10g} (relative change since its start {:.3e})\n",
                         tree_.size() > 1 ? "grid '" + spec.name + "' " : "", o.frames_written, t, volume,
@@ -973,7 +985,9 @@ RunSummary run_case(const RunOptions& opt) {
     remove_earlier_run(in);
   }
   const std::string log_path = files.add("log.txt");
-  std::ofstream log = open_log(in.directory, log_path, resume ? &*resume : nullptr);
+  // An MPI run: rank 0 writes the log.
+  std::ofstream log = ranks::is_root() ? open_log(in.directory, log_path, resume ? &*resume : nullptr)
+                                       : std::ofstream("/dev/null");
   if (!log) throw Error(log_path + ": cannot create the log");
   if (resume)
     log << fmt::format("resumed at step {} (t = {} s) from {}, {}\n", tree->steps(0), tree->time(0),

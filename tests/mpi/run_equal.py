@@ -8,7 +8,8 @@ with the one-process run (perf/compare_outputs.py), and the logs line for line (
            each rank's block on the kokkos and the opencl backend (one OpenCL device per rank by local rank)
   bp06c    BP6 case C, the nested conical island (inputs from validation/prepare_bp06.py), 320 outer steps
   bp09     BP9 Okushiri, five nested grids, the first 180 s
-  cliffs   `scarp cliffs` on BP9's OK30 with Cliffs' parameter file (120 steps, the child's feed files)
+  cliffs   `scarp cliffs` on BP9's OK30 with Cliffs' parameter file (120 steps; screenshots, max wave, gauge and
+           the child's feed files)
   errors   a layout of the wrong size, of a 1-D grid across its line, of bad text, and a missing grid file: one
            error line (from rank 0), exit 1, no output directory
 
@@ -165,7 +166,10 @@ def case_cliffs(tmp):
     for f in g.glob("*.nc"):
         (params / f.name).symlink_to(f)
     lines = (g / "paramsOK30s.txt").read_text().splitlines(keepends=True)
-    lines[10] = re.sub(r"^\d+", "120", lines[10])
+    lines[10] = re.sub(r"^\d+", "120", lines[10])  # steps
+    lines[13] = re.sub(r"^\d+", "50", lines[13])   # a screenshot every 50 steps, subsampled 1 x 2
+    lines[15] = re.sub(r"^\d+", "2", lines[15])
+    lines[17] = re.sub(r"^\d+", "40", lines[17])   # max wave every 40 steps
     (params / "paramsOK30s.txt").write_text("".join(lines))
     for n in (1, 2, 4):
         run = Path(tmp) / f"np{n}"
