@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <tuple>
 
 #include "../../backends/error.hpp"
 #include "../core/input_checks.hpp"
 #include "../core/netcdf.hpp"
+#include "../core/parallel.hpp"
 
 namespace scarp {
 
@@ -35,7 +37,17 @@ SourceLayout read_layout(const NcFile& f) {
   return L;
 }
 
-IcField read_ic_field(const std::string& path, const SourceLayout& primary, int record) {
+// One field's log figures (docs/scheme.md §9.4) over the whole field.
+struct FieldFigures {
+  double max = -INFINITY, min = INFINITY;
+};
+
+// The record's values of the field in `path` (through float32; below -1e10 -> 0) for the source nodes `box`. The
+// check of finite values and the figures cover the whole field: with `split`, each rank reads its band of the
+// field's rows for them and the answers are combined over the ranks (a collective call; every rank reads the
+// same file), so that no rank reads the whole field.
+IcField read_ic_field(const std::string& path, const SourceLayout& primary, int record, const NodeRect& box, bool split,
+                      FieldFigures& figures) {
   NcFile f(path, NcFile::Mode::read);
   SourceLayout L = read_layout(f);
   if (L.nx != primary.nx || L.ny != primary.ny || L.nt != primary.nt)
@@ -48,28 +60,45 @@ IcField read_ic_field(const std::string& path, const SourceLayout& primary, int 
   nc_type t = f.var_type(var);
   if (t == NC_CHAR || t == NC_STRING)
     throw Error(path + ": data variable '" + f.var_name(var) + "' is not numeric");
-  auto slab = f.read_float(var, {static_cast<size_t>(record), 0, 0}, {1, L.ny, L.nx});  // through float32
+  auto value_of = [](float v) { return static_cast<double>(v) < kMissingBelow ? 0.0 : static_cast<double>(v); };
+  // The check and the figures: this rank's band of rows (all of them without split).
+  const size_t n = split ? static_cast<size_t>(ranks::size()) : 1, r = split ? static_cast<size_t>(ranks::rank()) : 0;
+  const size_t row0 = L.ny * r / n, row1 = L.ny * (r + 1) / n;
+  // A read error of one rank's part ends every rank here, before the combined check (collective()).
+  std::vector<float> band, slab;
+  collective([&] {
+    band = f.read_float(var, {static_cast<size_t>(record), row0, 0}, {1, row1 - row0, L.nx});
+    slab = f.read_float(var, {static_cast<size_t>(record), static_cast<size_t>(box.j0), static_cast<size_t>(box.i0)},
+                        {1, static_cast<size_t>(box.ny), static_cast<size_t>(box.nx)});
+  });
+  bool finite = true;
+  for (float v : band) {
+    if (!std::isfinite(v)) {
+      finite = false;
+      break;
+    }
+    figures.max = std::max(figures.max, value_of(v));
+    figures.min = std::min(figures.min, value_of(v));
+  }
+  std::vector<float>().swap(band);  // before the values are widened: the start-up's peak holds one of them
+  if (split) {
+    finite = !ranks::any(!finite);
+    figures.max = ranks::max(figures.max);
+    figures.min = -ranks::max(-figures.min);
+  }
+  if (!finite) throw Error(path + ": data variable '" + f.var_name(var) + "' has non-finite values (NaN or Inf)");
   IcField field;
   field.path = path;
+  field.box = box;
   field.values.resize(slab.size());
-  for (size_t k = 0; k < slab.size(); ++k) {
-    double v = static_cast<double>(slab[k]);
-    if (!std::isfinite(v))
-      throw Error(path + ": data variable '" + f.var_name(var) + "' has non-finite values (NaN or Inf)");
-    field.values[k] = v < kMissingBelow ? 0.0 : v;
-  }
+  for (size_t k = 0; k < slab.size(); ++k) field.values[k] = value_of(slab[k]);
   return field;
-}
-
-void min_max(const std::optional<IcField>& f, double& mx, double& mn) {
-  if (!f) return;
-  mx = *std::max_element(f->values.begin(), f->values.end());
-  mn = *std::min_element(f->values.begin(), f->values.end());
 }
 
 }  // namespace
 
-std::optional<InitialConditions> read_initial_conditions(const std::string& base, std::optional<double> t_start) {
+std::optional<InitialConditions> read_initial_conditions(const std::string& base, std::optional<double> t_start,
+                                                         const Grid* grid) {
   const std::string ph = base + "_h.nc", pu = base + "_u.nc", pv = base + "_v.nc";
   const bool has_h = input_file_exists(ph), has_u = input_file_exists(pu), has_v = input_file_exists(pv);
   if (!has_h && !has_u && !has_v) return std::nullopt;
@@ -86,12 +115,16 @@ std::optional<InitialConditions> read_initial_conditions(const std::string& base
   // Record: the first one without boundary input; else the left bracket of the boundary start time, which
   // picks the previous record on an exact match (docs/scheme.md §4.1, quirk 7).
   ic.record = t_start ? locate(ic.ts, *t_start).ip : 0;
-  if (has_h) ic.h = read_ic_field(ph, L, ic.record);
-  if (has_u) ic.u = read_ic_field(pu, L, ic.record);
-  if (has_v) ic.v = read_ic_field(pv, L, ic.record);
-  min_max(ic.u, ic.max_u, ic.min_u);
-  min_max(ic.v, ic.max_v, ic.min_v);
-  min_max(ic.h, ic.max_h, ic.min_h);
+  // What is read: the part the grid's held nodes interpolate from, or the whole lattice.
+  const NodeRect box = grid ? source_box(ic, *grid) : NodeRect{0, 0, static_cast<int>(L.nx), static_cast<int>(L.ny)};
+  const bool split = grid && grid->block;
+  FieldFigures h, u, v;
+  if (has_h) ic.h = read_ic_field(ph, L, ic.record, box, split, h);
+  if (has_u) ic.u = read_ic_field(pu, L, ic.record, box, split, u);
+  if (has_v) ic.v = read_ic_field(pv, L, ic.record, box, split, v);
+  if (has_u) std::tie(ic.max_u, ic.min_u) = std::make_pair(u.max, u.min);
+  if (has_v) std::tie(ic.max_v, ic.min_v) = std::make_pair(v.max, v.min);
+  if (has_h) std::tie(ic.max_h, ic.min_h) = std::make_pair(h.max, h.min);
   return ic;
 }
 

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -65,11 +66,17 @@ struct CliffsInputs {
   State initial;                              // §4.2
 };
 
-CliffsInputs read_inputs(const CliffsArgs& a) {
+CliffsInputs read_inputs(const CliffsArgs& a, const CliffsRunOptions& opt) {
   CliffsInputs in;
   CliffsParams& P = in.P;
   P = read_cliffs_params(a.param_file);
-  in.grid = read_cliffs_grid(P.indir + P.master_grid, P.spherical());
+  // An MPI run: only this rank's block (and halo) of the grid and the initial fields is read (docs/mpi.md).
+  const std::string decomposition = opt.backend_options.decomposition;
+  in.grid = read_cliffs_grid(P.indir + P.master_grid, P.spherical(), [&](int nx, int ny) -> std::optional<NodeRect> {
+    const auto layout = run_layout(nx, ny, decomposition, P.master_stem());
+    if (!layout) return std::nullopt;
+    return held_rect(layout, nx, ny);
+  });
   Grid& grid = in.grid;
   {
     NcFile grid_file(grid.path, NcFile::Mode::read);
@@ -93,8 +100,8 @@ CliffsInputs read_inputs(const CliffsArgs& a) {
 
   if (a.bprefix != "0") in.boundary = std::make_shared<BoundaryInput>(a.srcdir + a.bprefix, P.master_stem(), grid, P.still_sea_threshold_m);
   if (a.aprefix != "0") {
-    in.ic = read_initial_conditions(a.srcdir + a.aprefix, in.boundary ? std::optional<double>(in.boundary->start_time())
-                                                                      : std::nullopt);
+    in.ic = read_initial_conditions(a.srcdir + a.aprefix,
+                                    in.boundary ? std::optional<double>(in.boundary->start_time()) : std::nullopt, &grid);
     if (!in.ic && !in.boundary)
       throw Error(a.srcdir + a.aprefix + "_{h,u,v}.nc: no initial-condition file found and no boundary input");
   }
@@ -192,16 +199,17 @@ class CliffsSink final : public NestTree::GridSink {
     Solver& solver = tree_.solver(0);
     const double celmin = solver.celmin();
     // In an MPI run the writers take each rank's own state, the gauges their nodes only: nothing is gathered whole.
-    const bool blocks = solver.blocks() != nullptr;
     if (step == 0) volume_start = water_volume(solver);
     if (shot) {
-      shots_->write(t, blocks ? solver.local_state() : solver.state(), celmin);
+      shots_->write(t, solver.local_state(), celmin);
       log_ << fmt::format("screenshot {} at t = {} s, max elevation {:.8E}\n", shots_->records(), t,
                           shots_->last_max_elevation());
     }
-    if (gauge) {
-      const State& at = blocks ? solver.state_at(gauge_nodes_) : solver.state();
-      if (gauges_) gauges_->write(t, at, celmin);
+    if (gauge) {  // only the gauges' nodes are fetched (from their owners in an MPI run)
+      const State at = solver.state_at(gauge_nodes_);
+      std::vector<CliffsGaugeWriter::Sample> samples;
+      for (size_t n = 0; n < gauge_nodes_.size(); ++n) samples.push_back(CliffsGaugeWriter::sample(at, n, celmin));
+      if (gauges_) gauges_->write(t, samples);
     }
     if (max_due) write_maxwave();
     io_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - io_start).count();
@@ -210,7 +218,7 @@ class CliffsSink final : public NestTree::GridSink {
   void finish() { write_maxwave(); }
   void write_maxwave() {
     Solver& solver = tree_.solver(0);
-    const State& s = solver.blocks() ? solver.local_state() : solver.state();
+    const State& s = solver.local_state();
     maxwave_->write(s, s.dep, solver.celmin());
   }
   double volume_start = 0;  // m^3 (m^2 on a grid of one row)
@@ -305,10 +313,12 @@ CliffsRunSummary run_cliffs(const CliffsRunOptions& opt) {
       throw Error("--dump-dir is not available in MPI runs (run the case on one process to trace its passes)");
     a = parse_args(options.args);
     // Inputs first: every check that can fail does so before an output file exists.
-    inputs.reset(new CliffsInputs(read_inputs(a)));
+    inputs.reset(new CliffsInputs(read_inputs(a, options)));
     CliffsInputs& in = *inputs;
-    const SweepGeometry geometry = make_geometry(in.grid, in.P.dt, in.P.min_flow_depth_m, in.P.manning_n_squared);
-    const CourantNumber courant = max_courant_number(in.grid, ShortestSpacing(in.grid), in.P.dt, in.initial, geometry.celmin());
+    // Over the held nodes (an MPI rank's block and halo), the largest of all ranks'.
+    const double celmin = std::sqrt(SCARP_G * in.P.min_flow_depth_m);
+    const CourantNumber courant = max_courant_over_ranks(
+        max_courant_number(in.grid, ShortestSpacing(in.grid), in.P.dt, in.initial, celmin), in.grid.nx);
     require_courant_at_most_one(courant, in.grid, in.P.dt, in.P.file + ": 'time step'");
     tree = make_tree(in, options);
     if (root) {

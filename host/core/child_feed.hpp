@@ -95,23 +95,24 @@ class ChildFeed {
   bool arrived() const { return arrived_; }
   // A run resumed from a checkpoint: whether the wave had arrived (arrived() then).
   void restore_arrived(bool arrived) { arrived_ = arrived; }
-  // Runs the arrival test if not yet arrived; returns true when the child gets a record now.
-  bool test_arrival(const State& s, const std::vector<double>& dep);
-  // The test alone over the parent nodes inside `region` (an MPI rank's owned nodes): whether one of them shows
-  // the wave. The test over the whole footprint is the OR of it over a partition (the caller's), and then
-  // set_arrived() records the answer.
-  bool arrival_seen(const State& s, const std::vector<double>& dep, const NodeRect& region) const;
+  // The arrival test over the parent nodes inside `region` (owned nodes: the whole grid in one process, a rank's
+  // block in an MPI run) of the parent's state `s` of the nodes `held` (x fastest, dep included): whether one of
+  // them shows the wave. The test over the whole footprint is the OR of it over a partition (the caller's), and
+  // then set_arrived() records the answer.
+  bool arrival_seen(const State& s, const NodeRect& held, const NodeRect& region) const;
   void set_arrived() { arrived_ = true; }
   // The parent nodes sides() reads (whole-grid indices, ascending, each once).
   std::vector<GlobalIndex> side_nodes() const;
-  // The four sides' (u, v, eta) per child boundary node: west/east l values, south/north m values, [p*3 + c].
-  void sides(const State& s, const std::vector<double>& dep, std::vector<double>& west, std::vector<double>& east,
-             std::vector<double>& south, std::vector<double>& north) const;
+  // The four sides' (u, v, eta) per child boundary node: west/east l values, south/north m values, [p*3 + c], from
+  // the parent's values at side_nodes() (`at`: cel, xvel, yvel and dep, one value per listed node, Solver::state_at).
+  void sides(const State& at, const std::vector<GlobalIndex>& nodes, std::vector<double>& west,
+             std::vector<double>& east, std::vector<double>& south, std::vector<double>& north) const;
   int m() const { return interp_.m(); }
   int l() const { return interp_.l(); }
 
  private:
-  void value(const State& s, const std::vector<double>& dep, int i, int k, double w, double out[3]) const;
+  // The weighted (u, v, eta) of a parent node with cel c, velocities u, v and depth dep (0 on land).
+  void value(double c, double u, double v, double dep, double w, double out[3]) const;
   std::string name_;
   int parent_nx_;  // the parent's nodes along x
   double still_sea_threshold_m_, min_flow_depth_m_;

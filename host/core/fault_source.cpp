@@ -290,6 +290,10 @@ bool BottomMotion::move(double t0_s, double t1_s, State& s) const {
   return moved;
 }
 
+void BottomMotion::cut(int nx, const NodeRect& r) {
+  for (Group& g : groups_) g.uplift_m = cut_rect(g.uplift_m, nx, r);
+}
+
 BottomMotion bottom_motion(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {
   std::vector<std::pair<double, double>> timings;
   for (const Subfault& f : faults)

@@ -84,6 +84,8 @@ class BottomMotion {
   bool empty() const { return groups_.empty(); }
   // Moves the bottom of `s` (dep, m) from its position at time t0 to that at t1 (s); false if nothing moved.
   bool move(double t0_s, double t1_s, State& s) const;
+  // The motion of rectangle r only (of a grid of nx columns): an MPI rank's held nodes.
+  void cut(int nx, const NodeRect& r);
 
  private:
   struct Group {

@@ -1,22 +1,25 @@
 // grid.cpp — grid input and the metric arrays.
 #include "grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "../../kernels/portable.h"
 #include "cliffs_tan.hpp"
 #include "netcdf.hpp"
+#include "parallel.hpp"
 
 namespace scarp {
 
 namespace {
 
-std::vector<double> read_real_variable(const NcFile& f, int varid, const std::string& role) {
+// The variable's values (float values widen exactly); with read = false only the check of its type.
+std::vector<double> read_real_variable(const NcFile& f, int varid, const std::string& role, bool read = true) {
   nc_type t = f.var_type(varid);
   if (t != NC_FLOAT && t != NC_DOUBLE)
     throw Error(f.path() + ": variable " + std::to_string(varid + 1) + " ('" + f.var_name(varid) + "', " + role +
                 ") must be float or double");
-  return f.read_double(varid);  // float values widen exactly
+  return read ? f.read_double(varid) : std::vector<double>();
 }
 
 void check_increasing(const std::vector<double>& c, const std::string& file, const std::string& name) {
@@ -50,7 +53,7 @@ void read_lattice_by_id(const NcFile& f, std::vector<double>& x, std::vector<dou
 
 }  // namespace
 
-Grid read_cliffs_grid(const std::string& path, bool spherical) {
+Grid read_cliffs_grid(const std::string& path, bool spherical, const HeldNodes& held) {
   NcFile f(path, NcFile::Mode::read);
   Grid g;
   g.path = path;
@@ -61,12 +64,23 @@ Grid read_cliffs_grid(const std::string& path, bool spherical) {
   if (dims.size() != 2 || dims[0] != 1 || dims[1] != 0)
     throw Error(path + ": depth variable '" + f.var_name(2) + "' must be stored as (" + f.dim_name(1) + ", " +
                 f.dim_name(0) + ")");
-  g.dep = read_real_variable(f, 2, "depth");
-  for (size_t k = 0; k < g.dep.size(); ++k) {
+  if (held) g.block = held(g.nx, g.ny);
+  const NodeRect h = g.held();
+  read_real_variable(f, 2, "depth", false);  // the type check only
+  // A read error of one rank's hyperslab ends every rank here, before the combined check below (collective()).
+  collective([&] {
+    g.dep = f.read_double(2, {static_cast<size_t>(h.j0), static_cast<size_t>(h.i0)},
+                          {static_cast<size_t>(h.ny), static_cast<size_t>(h.nx)});  // float values widen exactly
+  });
+  // The first non-finite depth (whole-grid index; of every rank's held nodes, whose union is the grid).
+  long long bad = -1;
+  for (size_t k = 0; k < g.dep.size() && bad < 0; ++k)
     if (!std::isfinite(g.dep[k]))
-      throw Error(path + ": depth variable '" + f.var_name(2) + "' has a non-finite value at node (" +
-                  std::to_string(k % g.nx + 1) + ", " + std::to_string(k / g.nx + 1) + ")");
-  }
+      bad = static_cast<long long>(g.at(h.i0 + static_cast<int>(k % h.nx), h.j0 + static_cast<int>(k / h.nx)));
+  if (g.block) bad = ranks::first_index(bad);
+  if (bad >= 0)
+    throw Error(path + ": depth variable '" + f.var_name(2) + "' has a non-finite value at node (" +
+                std::to_string(bad % g.nx + 1) + ", " + std::to_string(bad / g.nx + 1) + ")");
   if (f.nvars() > 3) {
     int last = f.nvars() - 1;
     if (g.ny <= 2)
@@ -102,35 +116,59 @@ double x_spacing_row_factor(const Grid& g, int j) {
 }
 
 SweepGeometry make_geometry(const Grid& g, double dt, double min_flow_depth_m, double manning_n_squared) {
+  const NodeRect h = g.held();
   SweepGeometry s;
-  s.nx = g.nx;
-  s.ny = g.ny;
+  s.nx = h.nx;
+  s.ny = h.ny;
   s.dt = dt;
   s.min_flow_depth_m = min_flow_depth_m;
   s.manning_n_squared = manning_n_squared;
   const double pi = SCARP_PI, R = SCARP_EARTH_R;
+  // Whether the whole grid has the x- and y-sweeps decides which arrays exist, not the held part's size.
   if (g.nx > 2) {
-    s.s1.resize(static_cast<size_t>(g.nx - 1) * g.ny);
-    for (int j = 0; j < g.ny; ++j) {
-      const double a = x_spacing_row_factor(g, j);
-      for (int i = 0; i < g.nx - 1; ++i)
-        s.s1[static_cast<size_t>(j) * (g.nx - 1) + i] = g.spherical ? a * x_spacing_on_equator(g, i) : x_spacing_on_equator(g, i);
+    const size_t lnx = static_cast<size_t>(h.nx) - 1;
+    s.s1.resize(lnx * static_cast<size_t>(h.ny));
+    for (int j = 0; j < h.ny; ++j) {
+      const double a = x_spacing_row_factor(g, h.j0 + j);
+      for (size_t i = 0; i < lnx; ++i) {
+        const int gi = h.i0 + static_cast<int>(i);
+        s.s1[static_cast<size_t>(j) * lnx + i] = g.spherical ? a * x_spacing_on_equator(g, gi) : x_spacing_on_equator(g, gi);
+      }
     }
   }
   if (g.ny > 2) {
-    s.s2.resize(static_cast<size_t>(g.ny - 1));
-    for (int j = 0; j < g.ny - 1; ++j) s.s2[j] = y_spacing(g, j);
-    s.zeta.assign(static_cast<size_t>(g.ny), 0.0);
+    // Per row of the whole grid (ny values), then the held rows: zeta's tangents are computed in vector lanes
+    // (cliffs_tan.hpp), so the whole column of latitudes goes through cliffs_loop_tan as in one process.
+    std::vector<double> s2(static_cast<size_t>(g.ny - 1)), zeta(static_cast<size_t>(g.ny), 0.0);
+    for (int j = 0; j < g.ny - 1; ++j) s2[j] = y_spacing(g, j);
     if (g.spherical) {
       const double f = 0.125 / R;
       std::vector<double> phi(static_cast<size_t>(g.ny));
       for (int j = 0; j < g.ny; ++j) phi[j] = (pi / 180.0) * g.y[j];
       const std::vector<double> tan_phi = cliffs_loop_tan(phi);  // Cliffs' vectorised tan (cliffs_tan.hpp)
-      for (int j = 0; j < g.ny; ++j) s.zeta[j] = f * tan_phi[j];
+      for (int j = 0; j < g.ny; ++j) zeta[j] = f * tan_phi[j];
     }
-    if (g.zeta_override) s.zeta = *g.zeta_override;
+    if (g.zeta_override) zeta = *g.zeta_override;
+    s.s2.assign(s2.begin() + h.j0, s2.begin() + h.j0 + h.ny - 1);
+    s.zeta.assign(zeta.begin() + h.j0, zeta.begin() + h.j0 + h.ny);
   }
   return s;
+}
+
+std::vector<double> cut_rect(const std::vector<double>& whole, int nx, const NodeRect& r) {
+  std::vector<double> part(r.size());
+  for (int j = 0; j < r.ny; ++j) {
+    const auto row = whole.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(r.j0 + j) * static_cast<size_t>(nx) + r.i0);
+    std::copy(row, row + r.nx, part.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * r.nx));
+  }
+  return part;
+}
+
+Grid cut_grid(Grid whole, const NodeRect& r) {
+  if (whole.block) throw Error(whole.path + ": cut_grid needs a grid held whole");
+  whole.dep = cut_rect(whole.dep, whole.nx, r);
+  whole.block = r;
+  return whole;
 }
 
 NodeAreas::NodeAreas(const Grid& g) {

@@ -2,6 +2,7 @@
 // (docs/scheme.md §2.3, §3).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,17 +16,43 @@ struct Grid {
   int nx = 0, ny = 0;         // nodes along x (lon) and y (lat)
   std::vector<double> x;      // x coordinate per column i (nx values): m (Cartesian) or degrees east
   std::vector<double> y;      // y coordinate per row j (ny values): m or degrees north
-  std::vector<double> dep;    // still-water depth at (i,j), index j*nx+i, m: >0 water, <0 land elevation
+  // Still-water depth, m (>0 water, <0 land elevation) of the held nodes (held()): node (i, j) at held_at(i, j),
+  // which is j*nx+i when the grid is held whole.
+  std::vector<double> dep;
   bool spherical = false;     // true: x, y are lon/lat in degrees
   std::optional<std::vector<double>> zeta_override;  // 4th variable of a Cliffs grid: replaces zeta (ny values)
+  // Set in an MPI run (docs/mpi.md): dep holds only this rectangle of the grid, the rank's block and its halo
+  // (BlockLayout::local). Unset: dep holds every node. x and y always cover the whole grid.
+  std::optional<NodeRect> block;
 
-  size_t size() const { return static_cast<size_t>(nx) * static_cast<size_t>(ny); }
-  size_t at(int i, int j) const { return static_cast<size_t>(j) * nx + i; }
+  size_t size() const { return static_cast<size_t>(nx) * static_cast<size_t>(ny); }  // nodes of the whole grid
+  size_t at(int i, int j) const { return static_cast<size_t>(j) * nx + i; }  // index in the whole grid
+  // The nodes dep holds, and the index there of node (i, j) of the whole grid (which must be held).
+  NodeRect held() const { return block ? *block : NodeRect{0, 0, nx, ny}; }
+  size_t held_at(int i, int j) const {
+    return block ? static_cast<size_t>(j - block->j0) * static_cast<size_t>(block->nx) + static_cast<size_t>(i - block->i0)
+                 : at(i, j);
+  }
+  bool holds(int i, int j) const {
+    const NodeRect h = held();
+    return i >= h.i0 && i < h.i0 + h.nx && j >= h.j0 && j < h.j0 + h.ny;
+  }
 };
 
+// The values of `whole` (a field of nx columns, x fastest) in rectangle r, x fastest.
+std::vector<double> cut_rect(const std::vector<double>& whole, int nx, const NodeRect& r);
+// The grid held whole, cut to rectangle r (dep only; Grid::block = r).
+Grid cut_grid(Grid whole, const NodeRect& r);
+
+// The nodes a rank holds of a grid of nx x ny nodes (its block and halo in an MPI run), none for all: how a reader
+// of a grid reads only a block (docs/mpi.md).
+using HeldNodes = std::function<std::optional<NodeRect>(int nx, int ny)>;
+
 // Reads a Cliffs master grid by ID: dims 1, 2 -> nx, ny; vars 1, 2, 3 -> x, y, depth(y, x); a 4th (last)
-// variable, if any, is the zeta override. Coordinates must be strictly increasing.
-Grid read_cliffs_grid(const std::string& path, bool spherical);
+// variable, if any, is the zeta override. Coordinates must be strictly increasing. With `held`, the depth is read
+// for the held nodes only (a hyperslab; Grid::block), and its check of finite values is combined over the ranks
+// (every rank reads its block of the same file: a collective call).
+Grid read_cliffs_grid(const std::string& path, bool spherical, const HeldNodes& held = {});
 
 // Reads only the lattice (x, y) of a grid file by ID (child grids, docs/scheme.md §10.2).
 void read_cliffs_lattice(const std::string& path, std::vector<double>& x, std::vector<double>& y);
@@ -37,7 +64,8 @@ double x_spacing_row_factor(const Grid& grid, int j);
 // The y spacing of §3.2 from row j to j+1 (0 <= j < ny-1), m.
 double y_spacing(const Grid& grid, int j);
 
-// The metric arrays of §3.2 (s1, s2, zeta) for the sweeps, with the run parameters.
+// The metric arrays of §3.2 (s1, s2, zeta) for the sweeps, with the run parameters, over the held nodes (nx, ny
+// of the result are held()'s): every value is the one the whole grid's computation gives at that node.
 SweepGeometry make_geometry(const Grid& grid, double dt, double min_flow_depth_m, double manning_n_squared);
 
 // Area represented by node (i,j), m^2 (half-spacing box, with cos(lat) in spherical grids); for mass balance.

@@ -24,7 +24,8 @@ Bracket locate(const std::vector<double>& xx, double xp);
 // One initial field on its source lattice, one time record, values widened from float32 (below -1e10 -> 0).
 struct IcField {
   std::string path;
-  std::vector<double> values;  // (nx_src * ny_src), x fastest
+  std::vector<double> values;  // the source nodes of `box`, x fastest
+  NodeRect box;                // the whole source lattice, or the part a block needs (source_box)
 };
 struct InitialConditions {
   std::vector<double> xs, ys, ts;  // source lattice and record times (from the primary file)
@@ -35,8 +36,12 @@ struct InitialConditions {
   double max_u = -99999, max_v = -99999, max_h = -99999, min_u = -99999, min_v = -99999, min_h = -99999;
 };
 
-// Adds the interpolation I[q] of a source field onto the grid's nodes to `target` (nx*ny), §4.3.
+// Adds the interpolation I[q] of a source field onto the grid's held nodes to `target` (Grid::held_at), §4.3.
+// q holds the source nodes of `box` (x fastest; null: the whole source lattice).
 void add_interpolated(const InitialConditions& ic, const std::vector<double>& q, const Grid& grid,
-                      std::vector<double>& target, double sign = 1.0);
+                      std::vector<double>& target, double sign = 1.0, const NodeRect* box = nullptr);
+// The source nodes add_interpolated reads for the grid's held nodes (an empty rectangle if none): what a rank reads
+// of an initial field for its block.
+NodeRect source_box(const InitialConditions& ic, const Grid& grid);
 
 }  // namespace scarp

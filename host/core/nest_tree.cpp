@@ -49,7 +49,7 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
     n.setup = std::move(grids[g]);
     const GridSetup& s = n.setup;
     if (!(s.dt > 0)) throw Error(fmt::format("grid '{}': its time step must be > 0, found {} s", s.name, s.dt));
-    checked_allocation_size(s.grid.size(), kBytesPerNode,
+    checked_allocation_size(s.grid.held().size(), kBytesPerNode,  // in an MPI run, this rank's part
                             fmt::format("{}: a grid of {} x {} nodes (about {} bytes per node in a run)", s.grid.path,
                                         s.grid.nx, s.grid.ny, kBytesPerNode));
     if (g > 0) {
@@ -74,11 +74,7 @@ NestTree::NestTree(std::vector<GridSetup> grids, double t_start) : t_start_(t_st
     }
     const size_t nx = static_cast<size_t>(s.grid.nx), ny = static_cast<size_t>(s.grid.ny);
     // An MPI run: every grid is split over all ranks (docs/mpi.md).
-    std::optional<BlockLayout> layout;
-    const std::string& wanted = s.backend_options.decomposition;
-    if (ranks::size() > 1 || (!wanted.empty() && wanted != "1x1"))
-      layout = wanted.empty() ? choose_layout(s.grid.nx, s.grid.ny, ranks::size(), s.name)
-                              : parse_layout(wanted, s.grid.nx, s.grid.ny, ranks::size(), s.name);
+    const std::optional<BlockLayout> layout = run_layout(s.grid.nx, s.grid.ny, s.backend_options.decomposition, s.name);
     // The solver keeps the grid (the one copy: grid(g) is the solver's).
     n.solver = std::make_unique<Solver>(std::move(n.setup.grid), s.dt, s.min_flow_depth_m, s.manning_n_squared,
                                         s.backend, s.backend_options, layout ? &*layout : nullptr);
@@ -118,28 +114,19 @@ void NestTree::feed_children(int g) {
   for (Feed& f : p.feeds) {
     if (p.steps % f.every_steps != 0) continue;
     const auto clock_start = std::chrono::steady_clock::now();
-    bool arrived = false;
-    if (const BlockExchange* blocks = p.solver->blocks()) {
-      // An MPI run: the arrival test over each rank's part of the child's footprint, combined; then only the
-      // parent nodes the sides read are gathered (not the parent's whole grid).
-      const std::vector<double>& dep = p.solver->grid().dep;
-      arrived = f.feed->arrived();
-      if (!arrived && ranks::any(f.feed->arrival_seen(p.solver->owned_state_in(blocks->owned()), dep, blocks->owned()))) {
-        f.feed->set_arrived();
-        arrived = true;
-      }
-      if (arrived) {
-        if (f.side_nodes.empty()) f.side_nodes = f.feed->side_nodes();
-        f.feed->sides(p.solver->state_at(f.side_nodes), dep, p.fw, p.fe, p.fs, p.fn);
-        f.record(p.t, p.fw, p.fe, p.fs, p.fn);
-      }
-    } else {
-      const State& s = p.solver->state();
-      arrived = f.feed->test_arrival(s, s.dep);
-      if (arrived) {
-        f.feed->sides(s, s.dep, p.fw, p.fe, p.fs, p.fn);
-        f.record(p.t, p.fw, p.fe, p.fs, p.fn);
-      }
+    // The arrival test over each rank's part of the child's footprint (combined in an MPI run); then only the
+    // parent nodes the sides read are fetched (not the parent's whole grid).
+    bool arrived = f.feed->arrived();
+    if (!arrived) {
+      bool seen = f.feed->arrival_seen(p.solver->local_state(), p.solver->held(), p.solver->owned());
+      if (p.solver->blocks()) seen = ranks::any(seen);
+      if (seen) f.feed->set_arrived();
+      arrived = seen;
+    }
+    if (arrived) {
+      if (f.side_nodes.empty()) f.side_nodes = f.feed->side_nodes();
+      f.feed->sides(p.solver->state_at(f.side_nodes), f.side_nodes, p.fw, p.fe, p.fs, p.fn);
+      f.record(p.t, p.fw, p.fe, p.fs, p.fn);
     }
     feed_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
     if (arrived && f.child >= 0) advance_child(f.child);
@@ -184,7 +171,7 @@ bool NestTree::step_grid(int g, bool stop_when_forcing_ends) {
   }
   n.solver->step(fx, fy);
   if (n.setup.move_bottom) {
-    State moved = n.solver->state();
+    State moved = n.solver->local_state();
     if (n.setup.move_bottom(n.t, t, moved)) n.solver->set_state(std::move(moved));
   }
   n.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();

@@ -38,7 +38,9 @@ class NestTree {
   // What the tree needs to know about one grid. The root comes first; every parent before its children.
   struct GridSetup {
     std::string name;                 // for messages and output names
-    Grid grid;                        // coordinates and (final) depth; the tree moves it into the grid's solver
+    // Coordinates and (final) depth; the tree moves it into the grid's solver. In an MPI run its dep may be held
+    // for this rank's block only (Grid::block, of run_layout's layout), as the initial state.
+    Grid grid;
     int parent = -1;                  // index of the parent grid in the list, -1 for the root
     double dt = 0;                    // time step, s (> 0; a child's need not divide its parent's)
     double min_flow_depth_m = 0;                // h_min, m
@@ -48,12 +50,13 @@ class NestTree {
     double still_sea_threshold_m = 0;
     std::string backend = "openmp";
     BackendOptions backend_options;
-    // The initial state (dep included) at start time t: the root's at the run start, a child's when it starts.
+    // The initial state (dep included) at start time t: the root's at the run start, a child's when it starts; of
+    // the held nodes (Solver::set_state).
     std::function<State(double t)> initial_state;
     // Boundary input read from files (the root only); null = still water outside.
     std::shared_ptr<BoundaryInput> file_input;
     // A sea floor that moves during the run (a kinematic rupture): after each step from t0 to t1, s, moves the
-    // bottom (dep) of the state and returns true if it moved. Null: the bottom stays.
+    // bottom (dep) of the state (of the held nodes) and returns true if it moved. Null: the bottom stays.
     std::function<bool(double t0, double t1, State& state)> move_bottom;
   };
 

@@ -81,6 +81,12 @@ long long sum(long long value) {
   MPI_Allreduce(&value, &r, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
   return r;
 }
+long long first_index(long long index) {
+  if (size() == 1) return index;
+  long long mine = index < 0 ? LLONG_MAX : index, first = mine;
+  MPI_Allreduce(&mine, &first, 1, MPI_LONG_LONG, MPI_MIN, MPI_COMM_WORLD);
+  return first == LLONG_MAX ? -1 : first;
+}
 #else
 void init(int*, char***) {}
 void finalize() {}
@@ -92,8 +98,26 @@ void broadcast(std::string&, int) {}
 bool any(bool value) { return value; }
 double max(double value) { return value; }
 long long sum(long long value) { return value; }
+long long first_index(long long index) { return index; }
 #endif
 }  // namespace ranks
+
+void ranks::gather_values(const std::vector<double>& mine, std::vector<double>& all) {
+#ifdef SCARP_WITH_MPI
+  const int n = size();
+  if (n > 1) {
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<size_t>(n)), offsets(static_cast<size_t>(n), 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 1; r < n; ++r) offsets[static_cast<size_t>(r)] = offsets[static_cast<size_t>(r) - 1] + counts[static_cast<size_t>(r) - 1];
+    all.resize(static_cast<size_t>(offsets.back() + counts.back()));
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
+                   MPI_COMM_WORLD);
+    return;
+  }
+#endif
+  all = mine;
+}
 
 std::string block_summary(const BlockExchange* blocks) {
   if (!blocks) return "";
@@ -264,19 +288,7 @@ void BlockExchange::combine_line_flags(Direction dir, std::vector<unsigned char>
 }
 
 void BlockExchange::gather_values(const std::vector<double>& mine, std::vector<double>& all) const {
-#ifdef SCARP_WITH_MPI
-  const int n = layout_.ranks();
-  if (n > 1) {
-    const int count = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<size_t>(n)), offsets(static_cast<size_t>(n), 0);
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-    for (int r = 1; r < n; ++r) offsets[static_cast<size_t>(r)] = offsets[static_cast<size_t>(r) - 1] + counts[static_cast<size_t>(r) - 1];
-    all.resize(static_cast<size_t>(offsets.back() + counts.back()));
-    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE,
-                   MPI_COMM_WORLD);
-    return;
-  }
-#endif
+  if (layout_.ranks() > 1) return ranks::gather_values(mine, all);
   all = mine;
 }
 
@@ -293,7 +305,7 @@ void BlockExchange::gather_u64(const std::vector<std::uint64_t>& mine, std::vect
   all = mine;
 }
 
-void BlockExchange::gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root) {
+void BlockExchange::gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root) const {
   const size_t nx = static_cast<size_t>(layout_.nx);
   const int n = layout_.ranks();
   std::vector<double> all;
@@ -333,6 +345,16 @@ void BlockExchange::gather(const std::vector<double>& owned_values, std::vector<
       std::copy(src + static_cast<size_t>(j) * o.nx, src + static_cast<size_t>(j + 1) * o.nx,
                 whole.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(o.j0 + j) * nx + o.i0));
   }
+}
+
+std::optional<BlockLayout> run_layout(int nx, int ny, const std::string& wanted, const std::string& grid_name) {
+  if (ranks::size() == 1 && (wanted.empty() || wanted == "1x1")) return std::nullopt;
+  return wanted.empty() ? choose_layout(nx, ny, ranks::size(), grid_name)
+                        : parse_layout(wanted, nx, ny, ranks::size(), grid_name);
+}
+
+NodeRect held_rect(const std::optional<BlockLayout>& layout, int nx, int ny) {
+  return layout && layout->ranks() > 1 ? layout->local(ranks::rank()) : NodeRect{0, 0, nx, ny};
 }
 
 }  // namespace scarp

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,11 @@ void broadcast(std::string& text, int root = 0);
 bool any(bool value);
 double max(double value);
 long long sum(long long value);
+// The smallest index over all ranks, -1 (none) counting as none: where a check of each rank's part of a field
+// finds the first bad node, the first of the whole field.
+long long first_index(long long index);
+// Every rank's `mine` (any count) concatenated in rank order into `all`, on every rank.
+void gather_values(const std::vector<double>& mine, std::vector<double>& all);
 }  // namespace ranks
 
 // An error every rank raised together (the same check on the same inputs, or one rank's error shared by
@@ -69,8 +75,9 @@ class BlockExchange {
   // Pass 0 of a split sweep: wet (per local line index) becomes the OR over the blocks that share each line.
   void combine_line_flags(Direction dir, std::vector<unsigned char>& wet);
   // The whole grid's field from every rank's owned part: owned_values (owned().size() values, x fastest) on every
-  // rank -> whole (nx * ny values) on every rank (root < 0) or on rank `root` only.
-  void gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root = -1);
+  // rank -> whole (nx * ny values) on every rank (root < 0) or on rank `root` only. For tests: a run never holds a
+  // whole field on a rank.
+  void gather(const std::vector<double>& owned_values, std::vector<double>& whole, int root = -1) const;
   // Every rank's `mine` (any count, rank order) concatenated into `all` on every rank.
   void gather_values(const std::vector<double>& mine, std::vector<double>& all) const;
   void gather_u64(const std::vector<std::uint64_t>& mine, std::vector<std::uint64_t>& all) const;  // the same
@@ -93,6 +100,13 @@ class BlockExchange {
   long long halo_bytes_ = 0, halo_messages_ = 0;
   double exchange_seconds_ = 0;
 };
+
+// The block layout of a grid of nx x ny nodes in this job (docs/mpi.md): over all ranks, `wanted` ("PXxPY", the
+// --decomposition) or chosen (choose_layout); none in a one-process run without a wanted layout other than 1x1.
+// Every reader of a grid's inputs and its solver use it, so that all agree on each rank's block.
+std::optional<BlockLayout> run_layout(int nx, int ny, const std::string& wanted, const std::string& grid_name);
+// The nodes this rank holds of such a grid (BlockLayout::local; the whole grid without a layout).
+NodeRect held_rect(const std::optional<BlockLayout>& layout, int nx, int ny);
 
 // The log line of a grid split over ranks: "MPI: PXxPY blocks over N ranks, owned nodes per rank MIN .. MAX
 // (largest / mean B)", "" for a grid not split.

@@ -12,79 +12,70 @@
 
 namespace scarp {
 
-namespace {
-// The geometry of rank `rank`'s block (owned nodes and halo) cut from the whole grid's: the same metric values
-// node for node (a block's own coordinates could give other bits: the latitude tangents are computed in vector
-// lanes, cliffs_tan.hpp).
-SweepGeometry block_geometry(const SweepGeometry& whole, const BlockLayout& layout, int rank) {
-  const NodeRect h = layout.local(rank);
-  SweepGeometry g = whole.scalars();
-  g.nx = h.nx;
-  g.ny = h.ny;
-  g.block = sweep_block(layout, rank);
-  if (!whole.s1.empty()) {
-    const size_t wnx = static_cast<size_t>(whole.nx) - 1, lnx = static_cast<size_t>(h.nx) - 1;
-    g.s1.resize(lnx * static_cast<size_t>(h.ny));
-    for (int j = 0; j < h.ny; ++j)
-      for (size_t i = 0; i < lnx; ++i)
-        g.s1[static_cast<size_t>(j) * lnx + i] = whole.s1[static_cast<size_t>(h.j0 + j) * wnx + static_cast<size_t>(h.i0) + i];
-  }
-  if (!whole.s2.empty()) g.s2.assign(whole.s2.begin() + h.j0, whole.s2.begin() + h.j0 + h.ny - 1);
-  if (!whole.zeta.empty()) g.zeta.assign(whole.zeta.begin() + h.j0, whole.zeta.begin() + h.j0 + h.ny);
-  return g;
-}
-}  // namespace
-
 Solver::Solver(Grid grid, double dt, double min_flow_depth_m, double manning_n_squared, const std::string& backend,
-               const BackendOptions& options, const BlockLayout* layout)
-    : grid_(std::move(grid)), geo_(make_geometry(grid_, dt, min_flow_depth_m, manning_n_squared)),
-      celmin_(geo_.celmin()) {
-  ranges_.s1 = value_range(geo_.s1);
-  ranges_.s2 = value_range(geo_.s2);
-  if (layout && layout->ranks() > 1) {
-    exchange_ = std::make_unique<BlockExchange>(*layout, ranks::rank());
-    backend_ = make_backend(backend, block_geometry(geo_, *layout, ranks::rank()), options);
-  } else {
-    backend_ = make_backend(backend, geo_, options);
-  }
-  geo_ = geo_.scalars();
+               const BackendOptions& options, const BlockLayout* layout) {
   if (!(min_flow_depth_m > 0)) throw Error("minimal flow depth h_min must be > 0 (got " + std::to_string(min_flow_depth_m) + ")");
   if (!(dt > 0)) throw Error("time step must be > 0 (got " + std::to_string(dt) + ")");
+  if (layout && layout->ranks() > 1) {
+    exchange_ = std::make_unique<BlockExchange>(*layout, ranks::rank());
+    const NodeRect l = exchange_->local();
+    if (!grid.block) grid = cut_grid(std::move(grid), l);
+    const NodeRect h = grid.held();
+    if (h.i0 != l.i0 || h.j0 != l.j0 || h.nx != l.nx || h.ny != l.ny)
+      throw Error(grid.path + ": the grid's held nodes are not this rank's block and halo");
+  } else if (grid.block) {
+    throw Error(grid.path + ": a grid cut to a block needs its block layout");
+  }
+  grid_ = std::move(grid);
+  // The metric arrays of the held nodes (the same values node for node as the whole grid's: make_geometry).
+  SweepGeometry g = make_geometry(grid_, dt, min_flow_depth_m, manning_n_squared);
+  if (exchange_) g.block = sweep_block(*layout, ranks::rank());
+  celmin_ = g.celmin();
+  ranges_ = whole_ranges(g);
+  backend_ = make_backend(backend, g, options);
+  geo_ = g.scalars();
 }
 
 Solver::~Solver() = default;
 
-std::vector<double> Solver::local_part(const std::vector<double>& whole) const {
-  const NodeRect h = exchange_->local();
-  std::vector<double> part(h.size());
-  for (int j = 0; j < h.ny; ++j) {
-    const auto row = whole.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(h.j0 + j) * grid_.nx + h.i0);
-    std::copy(row, row + h.nx, part.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * h.nx));
+NodeRect Solver::owned() const { return exchange_ ? exchange_->owned() : grid_.held(); }
+
+// The spacings' ranges over the whole grid: over the owned nodes' spacings (to the next node), which partition the
+// whole grid's, combined over the ranks.
+Solver::MetricRanges Solver::whole_ranges(const SweepGeometry& g) const {
+  const NodeRect o = owned(), h = held();
+  auto range = [&](const std::vector<double>& values, size_t row_length, int first, int count, int rows) {
+    std::pair<double, double> r{INFINITY, -INFINITY};
+    for (int j = 0; j < rows; ++j)
+      for (int i = first; i < first + count; ++i) {
+        const double v = values[static_cast<size_t>(j) * row_length + static_cast<size_t>(i)];
+        r = {std::min(r.first, v), std::max(r.second, v)};
+      }
+    if (exchange_) r = {-ranks::max(-r.first), ranks::max(r.second)};
+    return r.first <= r.second ? r : std::pair<double, double>{0, 0};
+  };
+  MetricRanges m;
+  if (!g.s1.empty()) {
+    // Spacing i -> i+1 for the owned columns i < nx - 1, over the owned rows.
+    const int count = std::min(o.i0 + o.nx, grid_.nx - 1) - o.i0;
+    std::vector<double> rows(g.s1.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(o.j0 - h.j0) * (h.nx - 1)),
+                             g.s1.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(o.j0 - h.j0 + o.ny) * (h.nx - 1)));
+    m.s1 = range(rows, static_cast<size_t>(h.nx - 1), o.i0 - h.i0, count, o.ny);
   }
-  return part;
+  if (!g.s2.empty()) {
+    const int count = std::min(o.j0 + o.ny, grid_.ny - 1) - o.j0;
+    m.s2 = range(g.s2, 0, o.j0 - h.j0, count, 1);
+  }
+  return m;
 }
 
 void Solver::set_state(State s) {
+  const size_t n = grid_.held().size();
+  if (s.cel.size() != n || s.dep.size() != n || s.xvel.size() != n || s.yvel.size() != n)
+    throw Error(grid_.path + ": the state given to the solver is not of its held nodes (" + std::to_string(n) + ")");
   // A state without running maxima (initial_state) starts them at 0.
-  if (s.hmax.empty()) s.hmax.assign(s.cel.size(), 0.0);
-  if (s.velmax.empty()) s.velmax.assign(s.cel.size(), 0.0);
-  if (exchange_) {
-    State part;
-    part.dep = local_part(s.dep);
-    part.cel = local_part(s.cel);
-    part.xvel = local_part(s.xvel);
-    part.yvel = local_part(s.yvel);
-    part.hmax = local_part(s.hmax);
-    part.velmax = local_part(s.velmax);
-    if (backend_->host_state())
-      backend_->adopt(std::move(part));
-    else
-      backend_->upload(part);
-    local_current_ = false;
-    host_ = std::move(s);
-    host_current_ = true;
-    return;
-  }
+  if (s.hmax.empty()) s.hmax.assign(n, 0.0);
+  if (s.velmax.empty()) s.velmax.assign(n, 0.0);
   if (backend_->host_state()) {
     backend_->adopt(std::move(s));
     return;
@@ -95,125 +86,71 @@ void Solver::set_state(State s) {
 }
 
 SweepGeometry Solver::geometry() const {
-  return make_geometry(grid_, geo_.dt, geo_.min_flow_depth_m, geo_.manning_n_squared);
+  SweepGeometry g = make_geometry(grid_, geo_.dt, geo_.min_flow_depth_m, geo_.manning_n_squared);
+  g.block = geo_.block;
+  return g;
 }
 
 const State& Solver::local_state() {
-  if (!exchange_) return state();
-  if (const State* own = backend_->host_state()) return *own;
-  if (!local_current_) {
-    backend_->download(local_);
-    local_current_ = true;
-  }
-  return local_;
-}
-
-namespace {
-// Makes `host` a whole-grid state of the grid's size (block mode: filled node by node as asked for).
-void ensure_whole(State& host, const Grid& grid) {
-  if (host.cel.size() == grid.size()) return;
-  host.cel.assign(grid.size(), 0.0);
-  host.xvel.assign(grid.size(), 0.0);
-  host.yvel.assign(grid.size(), 0.0);
-}
-}  // namespace
-
-const State& Solver::state_at(const std::vector<GlobalIndex>& nodes) {
-  if (!exchange_ || host_current_) return state();
-  ensure_whole(host_, grid_);
-  const State& local = local_state();
-  const BlockLayout& l = exchange_->layout();
-  const NodeRect h = exchange_->local();
-  // Every rank packs (cel, xvel, yvel) of the listed nodes it owns, in list order; the gathered values are then
-  // the list's nodes grouped by owner, in list order within each owner.
-  std::vector<double> mine;
-  std::vector<int> owner(nodes.size());
-  for (size_t n = 0; n < nodes.size(); ++n) {
-    const int i = static_cast<int>(nodes[n] % l.nx), j = static_cast<int>(nodes[n] / l.nx);
-    int bx = 0, by = 0;
-    while (l.start_x(bx + 1) <= i) ++bx;
-    while (l.start_y(by + 1) <= j) ++by;
-    owner[n] = l.rank_of(bx, by);
-    if (owner[n] != exchange_->rank()) continue;
-    const size_t k = static_cast<size_t>(j - h.j0) * h.nx + static_cast<size_t>(i - h.i0);
-    mine.insert(mine.end(), {local.cel[k], local.xvel[k], local.yvel[k]});
-  }
-  std::vector<double> all;
-  exchange_->gather_values(mine, all);
-  std::vector<size_t> offset(static_cast<size_t>(l.ranks()) + 1, 0);
-  for (size_t n = 0; n < nodes.size(); ++n) offset[static_cast<size_t>(owner[n]) + 1] += 3;
-  for (size_t r = 1; r < offset.size(); ++r) offset[r] += offset[r - 1];
-  for (size_t n = 0; n < nodes.size(); ++n) {
-    size_t& at = offset[static_cast<size_t>(owner[n])];
-    const size_t k = static_cast<size_t>(nodes[n]);
-    host_.cel[k] = all[at];
-    host_.xvel[k] = all[at + 1];
-    host_.yvel[k] = all[at + 2];
-    at += 3;
-  }
-  return host_;
-}
-
-const State& Solver::owned_state_in(const NodeRect& region) {
-  if (!exchange_ || host_current_) return state();
-  ensure_whole(host_, grid_);
-  const State& local = local_state();
-  const NodeRect o = exchange_->owned(), h = exchange_->local();
-  const int i0 = std::max(o.i0, region.i0), i1 = std::min(o.i0 + o.nx, region.i0 + region.nx);
-  const int j0 = std::max(o.j0, region.j0), j1 = std::min(o.j0 + o.ny, region.j0 + region.ny);
-  for (int j = j0; j < j1; ++j)
-    for (int i = i0; i < i1; ++i) {
-      const size_t k = static_cast<size_t>(j - h.j0) * h.nx + static_cast<size_t>(i - h.i0);
-      const size_t w = grid_.at(i, j);
-      host_.cel[w] = local.cel[k];
-      host_.xvel[w] = local.xvel[k];
-      host_.yvel[w] = local.yvel[k];
-    }
-  return host_;
-}
-
-void Solver::download_arrival(std::vector<double>& arrival) {
-  if (!exchange_) return backend_->download_arrival(arrival);
-  std::vector<double> local;
-  backend_->download_arrival(local);
-  const NodeRect o = exchange_->owned(), h = exchange_->local();
-  std::vector<double> mine(o.size());
-  for (int j = 0; j < o.ny; ++j)
-    for (int i = 0; i < o.nx; ++i)
-      mine[static_cast<size_t>(j) * o.nx + i] =
-          local[static_cast<size_t>(o.j0 - h.j0 + j) * h.nx + static_cast<size_t>(o.i0 - h.i0 + i)];
-  exchange_->gather(mine, arrival);
-}
-
-void Solver::upload_arrival(const std::vector<double>& arrival) {
-  backend_->upload_arrival(exchange_ ? local_part(arrival) : arrival);
-}
-
-const State& Solver::state() {
-  if (exchange_) {
-    if (!host_current_) {
-      const State& local = local_state();
-      const NodeRect o = exchange_->owned(), h = exchange_->local();
-      std::vector<double> mine(o.size());
-      const std::vector<double>* from[5] = {&local.cel, &local.xvel, &local.yvel, &local.hmax, &local.velmax};
-      std::vector<double>* to[5] = {&host_.cel, &host_.xvel, &host_.yvel, &host_.hmax, &host_.velmax};
-      for (int a = 0; a < 5; ++a) {
-        for (int j = 0; j < o.ny; ++j)
-          for (int i = 0; i < o.nx; ++i)
-            mine[static_cast<size_t>(j) * o.nx + i] =
-                (*from[a])[static_cast<size_t>(o.j0 - h.j0 + j) * h.nx + static_cast<size_t>(o.i0 - h.i0 + i)];
-        exchange_->gather(mine, *to[a]);
-      }
-      host_current_ = true;
-    }
-    return host_;
-  }
   if (const State* own = backend_->host_state()) return *own;
   if (!host_current_) {
     backend_->download(host_);
     host_current_ = true;
   }
   return host_;
+}
+
+const State& Solver::state() {
+  if (exchange_) throw Error(grid_.path + ": the whole state of a grid split over MPI ranks is held by no rank");
+  return local_state();
+}
+
+void Solver::download_arrival(std::vector<double>& arrival) {
+  if (exchange_) throw Error(grid_.path + ": the arrival times of a grid split over MPI ranks are held by no rank whole");
+  backend_->download_arrival(arrival);
+}
+
+State Solver::state_at(const std::vector<GlobalIndex>& nodes) {
+  const State& local = local_state();
+  const int nx = grid_.nx;
+  State at;
+  at.cel.resize(nodes.size());
+  at.xvel.resize(nodes.size());
+  at.yvel.resize(nodes.size());
+  at.dep.resize(nodes.size());
+  std::vector<double>* fields[4] = {&at.cel, &at.xvel, &at.yvel, &at.dep};
+  const std::vector<double>* from[4] = {&local.cel, &local.xvel, &local.yvel, &local.dep};
+  if (!exchange_) {
+    for (size_t n = 0; n < nodes.size(); ++n)
+      for (int a = 0; a < 4; ++a) (*fields[a])[n] = (*from[a])[static_cast<size_t>(nodes[n])];
+    return at;
+  }
+  const BlockLayout& l = exchange_->layout();
+  // Every rank packs the 4 values of the listed nodes it owns, in list order; the gathered values are then the
+  // list's nodes grouped by owner, in list order within each owner.
+  std::vector<double> mine;
+  std::vector<int> owner(nodes.size());
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    const int i = static_cast<int>(nodes[n] % nx), j = static_cast<int>(nodes[n] / nx);
+    int bx = 0, by = 0;
+    while (l.start_x(bx + 1) <= i) ++bx;
+    while (l.start_y(by + 1) <= j) ++by;
+    owner[n] = l.rank_of(bx, by);
+    if (owner[n] != exchange_->rank()) continue;
+    const size_t k = grid_.held_at(i, j);
+    for (int a = 0; a < 4; ++a) mine.push_back((*from[a])[k]);
+  }
+  std::vector<double> all;
+  exchange_->gather_values(mine, all);
+  std::vector<size_t> offset(static_cast<size_t>(l.ranks()) + 1, 0);
+  for (size_t n = 0; n < nodes.size(); ++n) offset[static_cast<size_t>(owner[n]) + 1] += 4;
+  for (size_t r = 1; r < offset.size(); ++r) offset[r] += offset[r - 1];
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    size_t& p = offset[static_cast<size_t>(owner[n])];
+    for (int a = 0; a < 4; ++a) (*fields[a])[n] = all[p + static_cast<size_t>(a)];
+    p += 4;
+  }
+  return at;
 }
 
 // One sweep. In block mode: the halo along the sweep first, then (lines split over blocks) pass 0's flags
@@ -235,8 +172,16 @@ void Solver::step(const SweepForcing& fx, const SweepForcing& fy) {
   if (geo_.yrun()) sweep(Direction::y, fy);
   backend_->update_max();
   host_current_ = false;
-  local_current_ = false;
   ++steps_;
+}
+
+State cut_state(const State& whole, int nx, const NodeRect& r) {
+  State part;
+  const std::vector<double>* from[6] = {&whole.dep, &whole.cel, &whole.xvel, &whole.yvel, &whole.hmax, &whole.velmax};
+  std::vector<double>* to[6] = {&part.dep, &part.cel, &part.xvel, &part.yvel, &part.hmax, &part.velmax};
+  for (int a = 0; a < 6; ++a)
+    if (!from[a]->empty()) *to[a] = cut_rect(*from[a], nx, r);
+  return part;
 }
 
 double celerity_of_depth(double depth, double min_flow_depth_m) { return depth > min_flow_depth_m ? std::sqrt(SCARP_G * depth) : 0.0; }
@@ -244,9 +189,9 @@ double celerity_of_depth(double depth, double min_flow_depth_m) { return depth >
 State make_state(const Grid& grid, const std::vector<double>& eta, const std::vector<double>& u,
                  const std::vector<double>& v, double min_flow_depth_m) {
   State s;
-  s.resize(grid.size());
+  s.resize(grid.dep.size());
   s.dep = grid.dep;
-  for (size_t k = 0; k < grid.size(); ++k) {
+  for (size_t k = 0; k < grid.dep.size(); ++k) {
     s.cel[k] = celerity_of_depth(grid.dep[k] + eta[k], min_flow_depth_m);
     s.xvel[k] = u[k];
     s.yvel[k] = v[k];
@@ -281,12 +226,11 @@ double water_volume(const Grid& grid, const State& s, double celmin) {
 double water_volume(Solver& solver) {
   const Grid& grid = solver.grid();
   const BlockExchange* b = solver.blocks();
-  if (!b) return water_volume(grid, solver.state(), solver.celmin());
   const State& local = solver.local_state();
-  const NodeRect h = b->local();
   ExactSum mine;
-  add_water(grid, NodeAreas(grid), local, solver.celmin(), b->owned(),
-            [&](int i, int j) { return static_cast<size_t>(j - h.j0) * h.nx + static_cast<size_t>(i - h.i0); }, mine);
+  add_water(grid, NodeAreas(grid), local, solver.celmin(), solver.owned(),
+            [&](int i, int j) { return grid.held_at(i, j); }, mine);
+  if (!b) return mine.value();
   std::vector<std::uint64_t> all;
   b->gather_u64(std::vector<std::uint64_t>(mine.limbs().begin(), mine.limbs().end()), all);
   ExactSum total;

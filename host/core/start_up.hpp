@@ -40,7 +40,8 @@ void reject_fill_values_in_depth(const std::string& path, const std::vector<doub
 // One initial field and the source lattice it is given on; I[q] of §4.3 adds it to the grid's nodes.
 struct InitialField {
   const InitialConditions* lattice = nullptr;  // xs, ys of the source (the field values are not used from it)
-  const std::vector<double>* values = nullptr;  // nx_src*ny_src values, x fastest: m (eta) or m/s (u, v)
+  const std::vector<double>* values = nullptr;  // the source nodes of box, x fastest: m (eta) or m/s (u, v)
+  const NodeRect* box = nullptr;                // null: values are the whole source lattice (nx_src*ny_src)
   bool present() const { return lattice != nullptr && values != nullptr; }
 };
 
@@ -59,8 +60,8 @@ struct InitialFields {
 InitialFields cliffs_initial_fields(const InitialConditions& ic, bool bottom_deformation);
 
 // §4.2 in its order: cel = dep; xvel += I[u]; yvel += I[v]; then dep += I[-eta0] (bottom deformation, changes
-// grid.dep) or cel += I[eta0]; cel = celerity(cel). hmax and velmax are left empty (Solver::set_state makes them
-// 0). `min_flow_depth_m` is h_min, m.
+// grid.dep) or cel += I[eta0]; cel = celerity(cel), at the grid's held nodes. hmax and velmax are left empty
+// (Solver::set_state makes them 0). `min_flow_depth_m` is h_min, m.
 State initial_state(Grid& grid, const InitialFields& fields, double min_flow_depth_m);
 
 // The largest Courant number (|u| + c) dt / dx over the wet nodes (c > celmin) and the sweep directions of the
@@ -71,6 +72,7 @@ struct CourantNumber {
   double stable_dt = 0;        // the time step that would make it 1 there, s
   double speed = 0;            // |u| + c there, m/s, along the direction that gives the number
   double spacing = 0;          // the node spacing there in that direction, m
+  double depth = 0;            // the grid's still-water depth there, m
 };
 // The shorter of each node's two spacings along each sweep, m (the dx of a Courant number), from nx + 2 ny values
 // rather than a grid-sized array: x(i, j) is the shorter x spacing of node (i, j) (a column factor times a row
@@ -95,10 +97,13 @@ class ShortestSpacing {
 // smaller ones by one: starting a parallel region costs more than their scan (much more on a loaded machine: a
 // 2-thread region on a 384-node line made a run 10 times slower).
 constexpr size_t kParallelScanNodes = size_t{1} << 16;
-// `dt` is the time step, s; `celmin` the celerity of h_min. With `region`, only its nodes are scanned (an MPI
-// rank's own nodes; the state is then read there only).
+// `dt` is the time step, s; `celmin` the celerity of h_min; `state` of the grid's held nodes. With `region`, only
+// its nodes are scanned (an MPI rank's own nodes; the state is then read there only), else the held nodes.
 CourantNumber max_courant_number(const Grid& grid, const ShortestSpacing& spacing, double dt, const State& state,
                                  double celmin, const NodeRect* region = nullptr);
+// The largest of every rank's Courant number (each rank's max_courant_number over its nodes; of equals the first in
+// memory order of a grid of nx columns, as one scan of the whole grid finds it). A collective call in an MPI run.
+CourantNumber max_courant_over_ranks(const CourantNumber& mine, int nx);
 
 // Throws Error("<where_dt> <dt> s gives Courant number ... > 1 at wet node (i, j) ...") when the number is > 1.
 // `where_dt` names the time-step field, e.g. "params.txt: 'time step'".

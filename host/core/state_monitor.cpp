@@ -21,13 +21,13 @@ UnsoundNode first_unsound_node(const State& s) {
   return {first, finite(static_cast<size_t>(first)) ? "has a negative flow depth (celerity < 0)" : "is not finite"};
 }
 
-UnsoundNode first_unsound_node(const State& s, int nx, const NodeRect& r) {
+UnsoundNode first_unsound_node(const State& s, const Grid& grid, const NodeRect& r) {
   for (int j = r.j0; j < r.j0 + r.ny; ++j)
     for (int i = r.i0; i < r.i0 + r.nx; ++i) {
-      const size_t k = static_cast<size_t>(j) * static_cast<size_t>(nx) + static_cast<size_t>(i);
+      const size_t k = grid.held_at(i, j);
       const bool finite = std::isfinite(s.cel[k]) && std::isfinite(s.xvel[k]) && std::isfinite(s.yvel[k]);
       if (!finite || s.cel[k] < 0)
-        return {static_cast<long long>(k), finite ? "has a negative flow depth (celerity < 0)" : "is not finite"};
+        return {static_cast<long long>(grid.at(i, j)), finite ? "has a negative flow depth (celerity < 0)" : "is not finite"};
     }
   return {};
 }
@@ -41,27 +41,11 @@ struct BlockScan {
 };
 BlockScan scan_blocks(Solver& solver, const Grid& grid, const ShortestSpacing& spacing) {
   const BlockExchange& b = *solver.blocks();
-  const State& s = solver.owned_state_in(b.owned());
   BlockScan out;
-  const UnsoundNode bad = first_unsound_node(s, grid.nx, b.owned());
-  const CourantNumber c = max_courant_number(grid, spacing, solver.scalars().dt, s, solver.celmin(), &b.owned());
-  // Per rank: the unsound node (-1: none) and its kind, then the Courant number and its node and figures; node
-  // indices travel as doubles (exact below 2^53).
-  const std::vector<double> mine = {static_cast<double>(bad.node), bad.node >= 0 && bad.what[0] == 'i' ? 1.0 : 0.0,
-                                    c.value, static_cast<double>(c.i), static_cast<double>(c.j), c.stable_dt, c.speed,
-                                    c.spacing};
-  std::vector<double> all;
-  b.gather_values(mine, all);
-  const size_t per = mine.size();
-  auto node_of = [&](const double* v) { return static_cast<long long>(v[4]) * grid.nx + static_cast<long long>(v[3]); };
-  const double* best = nullptr;
-  for (size_t r = 0; r * per < all.size(); ++r) {
-    const double* v = all.data() + r * per;
-    if (v[0] >= 0 && (out.bad.node < 0 || static_cast<long long>(v[0]) < out.bad.node))
-      out.bad = {static_cast<long long>(v[0]), v[1] != 0 ? "is not finite" : "has a negative flow depth (celerity < 0)"};
-    if (v[3] >= 0 && (!best || v[2] > best[2] || (v[2] == best[2] && node_of(v) < node_of(best)))) best = v;
-  }
-  if (best) out.courant = {best[2], static_cast<int>(best[3]), static_cast<int>(best[4]), best[5], best[6], best[7]};
+  out.bad = first_unsound_node(solver);
+  const CourantNumber c =
+      max_courant_number(grid, spacing, solver.scalars().dt, solver.local_state(), solver.celmin(), &b.owned());
+  out.courant = max_courant_over_ranks(c, grid.nx);
   return out;
 }
 }  // namespace
@@ -69,7 +53,7 @@ BlockScan scan_blocks(Solver& solver, const Grid& grid, const ShortestSpacing& s
 UnsoundNode first_unsound_node(Solver& solver) {
   const BlockExchange* b = solver.blocks();
   if (!b) return first_unsound_node(solver.state());
-  const UnsoundNode mine = first_unsound_node(solver.owned_state_in(b->owned()), solver.grid().nx, b->owned());
+  const UnsoundNode mine = first_unsound_node(solver.local_state(), solver.grid(), b->owned());
   std::vector<double> all;
   b->gather_values({static_cast<double>(mine.node), mine.node >= 0 && mine.what[0] == 'i' ? 1.0 : 0.0}, all);
   UnsoundNode first;
@@ -110,12 +94,11 @@ void StateMonitor::stepped(int g, long step, double t) {
   if (now.value > peak.courant.value) peak = {now, t};
   if (now.value > 1 && !warned_[static_cast<size_t>(g)]) {
     warned_[static_cast<size_t>(g)] = true;
-    const size_t k = grid.at(now.i, now.j);
     warn_(fmt::format("grid '{}': Courant number {:.3g} > 1 at t = {} s at node ({}, {}) (x = {:g}, y = {:g}, depth "
                       "{:g} m): |u| + c = {:.4g} m/s over {:.4g} m; the run may blow up (a time step <= {:.3g} s is "
                       "stable there)",
                       tree_.name(g), now.value, t, now.i + 1, now.j + 1, grid.x[static_cast<size_t>(now.i)],
-                      grid.y[static_cast<size_t>(now.j)], grid.dep[k], now.speed, now.spacing, now.stable_dt));
+                      grid.y[static_cast<size_t>(now.j)], now.depth, now.speed, now.spacing, now.stable_dt));
   }
 }
 

@@ -21,8 +21,9 @@ struct UnsoundNode {
   const char* what = "";  // "is not finite" or "has a negative flow depth (celerity < 0)"
 };
 UnsoundNode first_unsound_node(const State& state);
-// The same over the nodes of `region` of a grid of nx columns (an MPI rank's own nodes).
-UnsoundNode first_unsound_node(const State& state, int nx, const NodeRect& region);
+// The same over the nodes of `region` (an MPI rank's own nodes) of a state of the grid's held nodes; the node is
+// given by its whole-grid index.
+UnsoundNode first_unsound_node(const State& state, const Grid& grid, const NodeRect& region);
 // The same of a solver's current state; in block mode each rank scans its own nodes and the first of them is taken
 // (collective).
 UnsoundNode first_unsound_node(Solver& solver);

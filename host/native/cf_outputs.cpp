@@ -313,12 +313,12 @@ CfMaximaWriter::CfMaximaWriter(const std::string& path, const Grid& grid, double
   file_.enddef();
   file_.set_collective_access();
   axes.write(file_, root_);
-  // The depth from the whole grid (every rank holds it, for now): node (i, j) at grid.at(i, j).
+  // The depth of the owned nodes, from the grid's held nodes.
   const NodeRect& o = block_.owned;
   buf_.resize(o.size());
   for (int j = 0; j < o.ny; ++j)
     for (int i = 0; i < o.nx; ++i)
-      buf_[static_cast<size_t>(j) * o.nx + i] = static_cast<float>(grid.dep[grid.at(o.i0 + i, o.j0 + j)]);
+      buf_[static_cast<size_t>(j) * o.nx + i] = static_cast<float>(grid.dep[grid.held_at(o.i0 + i, o.j0 + j)]);
   file_.write_float(depth_var, owned_start(), owned_count(), buf_.data());
 }
 
@@ -403,7 +403,7 @@ CfGaugesWriter::CfGaugesWriter(const std::string& path, const Grid& grid, const 
     y.push_back(grid.y[static_cast<size_t>(g.j)]);
     req_x.push_back(g.requested_x);
     req_y.push_back(g.requested_y);
-    depth.push_back(grid.dep[nodes_.back()]);
+    depth.push_back(g.depth_m);
     ii.push_back(g.i + 1);
     jj.push_back(g.j + 1);
   }

@@ -109,6 +109,7 @@ struct GaugeNode {
   std::string name;
   int i = 0, j = 0;                  // node, 0-based
   double requested_x = NAN, requested_y = NAN;  // where the case asked for it (NaN: placed by indices)
+  double depth_m = NAN;              // the still-water depth at the node, m (as the run starts)
 };
 
 // One gauge's record: eta, u, v at its node, NaN where the node is dry.

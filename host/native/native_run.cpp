@@ -111,6 +111,7 @@ std::vector<GaugeNode> place_gauges(const Case& c, int grid_index, const Grid& g
       n.i = index(g.key + ".i", *g.i, grid.nx);
       n.j = g.j ? index(g.key + ".j", *g.j, grid.ny) : 0;
     }
+    n.depth_m = grid.dep[grid.held_at(n.i, n.j)];
     nodes.push_back(n);
   }
   return nodes;
@@ -124,6 +125,7 @@ struct GridInputs {
   State initial;                           // the initial state (§4.2), given to the grid when it starts
   CourantNumber courant;                   // the largest at the start
   std::vector<GaugeNode> gauges;           // the gauges placed in this grid
+  std::pair<double, double> depth_range;   // the depths' (min, max) over the whole grid, m (the log)
   std::vector<std::string> frame_variables;
   std::optional<GridSource> source;        // the [source] faults on this grid (none without [source])
 };
@@ -200,6 +202,7 @@ RunInputs read_inputs(const RunOptions& opt) {
                                    std::sqrt(SCARP_G * ph.min_flow_depth_m));
     require_courant_at_most_one(g.courant, g.grid, spec.time_step_s, c.where(spec.key + ".time_step_s"));
     g.gauges = place_gauges(c, static_cast<int>(&g - in.grids.data()), g.grid);
+    g.depth_range = value_range(g.grid.dep);
     if (c.output.frame_variables) {
       g.frame_variables = *c.output.frame_variables;
     } else {
@@ -237,7 +240,7 @@ void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const Solve
                        ratio_text(spec.steps_per_parent_step), ratio_text(spec.steps_per_root_step));
   const auto [s1lo, s1hi] = solver.metric_ranges().s1;
   const auto [s2lo, s2hi] = solver.metric_ranges().s2;
-  const auto [dlo, dhi] = value_range(grid.dep);
+  const auto [dlo, dhi] = g.depth_range;
   log << fmt::format("  x spacing {:.8g} .. {:.8g} m, y spacing {:.8g} .. {:.8g} m, depth {:.8g} .. {:.8g} m{}\n", s1lo,
                      s1hi, s2lo, s2hi, dlo, dhi,
                      spec.walls_at_depth_m ? fmt::format(" (walls at depth <= {} m)", *spec.walls_at_depth_m) : "");
@@ -249,7 +252,7 @@ void log_grid(std::ostream& log, const Case& c, const GridInputs& g, const Solve
                      g.courant.value);
   for (const auto& n : g.gauges)
     log << fmt::format("  gauge '{}' at node ({}, {}): x = {}, y = {}, depth {} m\n", n.name, n.i + 1, n.j + 1,
-                       grid.x[static_cast<size_t>(n.i)], grid.y[static_cast<size_t>(n.j)], grid.dep[grid.at(n.i, n.j)]);
+                       grid.x[static_cast<size_t>(n.i)], grid.y[static_cast<size_t>(n.j)], n.depth_m);
   // The cadences: intervals of simulated time, the same on every grid.
   const OutputSpec& o = c.output;
   const double dt_root = c.grids.front().time_step_s;
@@ -294,35 +297,57 @@ void log_inputs(std::ostream& log, const RunInputs& in, NestTree& tree) {
 }
 
 // The maximum runup of a grid ([output.runup]): within the region, the highest max elevation on flooded land
-// (depth <= 0), else on any node ever wet; with at = "walls", on the ever-wet nodes next to a wall node.
-void find_runup(const Grid& grid, const State& s, double celmin, const RunupSpec& spec, GridSummary& summary) {
+// (depth <= 0), else on any node ever wet; with at = "walls", on the ever-wet nodes next to a wall node. Each rank
+// searches its own nodes (an MPI run; the one process its grid), and the best of them is taken: the highest, of
+// equals the first in memory order, as one search over the whole grid finds.
+void find_runup(Solver& solver, const RunupSpec& spec, GridSummary& summary) {
+  const Grid& grid = solver.grid();
+  const State& s = solver.local_state();
+  const double celmin = solver.celmin();
+  const NodeRect o = solver.owned();
   auto in_region = [&](int i, int j) {
     const double x = grid.x[static_cast<size_t>(i)], y = grid.y[static_cast<size_t>(j)];
     return !(spec.x_min && x < *spec.x_min) && !(spec.x_max && x > *spec.x_max) && !(spec.y_min && y < *spec.y_min) &&
            !(spec.y_max && y > *spec.y_max);
   };
+  // An owned node's neighbours inside the grid are held (the halo, at a cut between blocks).
   auto wall = [&](int i, int j) {
-    return i >= 0 && i < grid.nx && j >= 0 && j < grid.ny && grid.dep[grid.at(i, j)] == kWallDepth;
+    return i >= 0 && i < grid.nx && j >= 0 && j < grid.ny && grid.dep[grid.held_at(i, j)] == kWallDepth;
   };
   auto next_to_wall = [&](int i, int j) { return wall(i - 1, j) || wall(i + 1, j) || wall(i, j - 1) || wall(i, j + 1); };
-  double best = -INFINITY;
   for (int pass = spec.at_walls ? 1 : 0; pass < 2 && !summary.runup_found; ++pass) {  // land first, then any wet node
-    for (int j = 0; j < grid.ny; ++j) {
-      for (int i = 0; i < grid.nx; ++i) {
-        const size_t k = grid.at(i, j);
+    double best = -INFINITY;
+    long long best_node = -1;  // whole-grid index, -1: none
+    for (int j = o.j0; j < o.j0 + o.ny; ++j) {
+      for (int i = o.i0; i < o.i0 + o.nx; ++i) {
+        const size_t k = grid.held_at(i, j);
         if (!(s.hmax[k] > celmin) || (pass == 0 && s.dep[k] > 0) || !in_region(i, j)) continue;
         if (spec.at_walls && !next_to_wall(i, j)) continue;
         const double e = surface_elevation(s.hmax[k], s.dep[k]);
         if (e > best) {
           best = e;
-          summary.max_runup_m = e;
-          summary.runup_x = grid.x[static_cast<size_t>(i)];
-          summary.runup_y = grid.y[static_cast<size_t>(j)];
-          summary.land_flooded = pass == 0;
-          summary.runup_found = true;
+          best_node = static_cast<long long>(grid.at(i, j));
         }
       }
     }
+    if (const BlockExchange* b = solver.blocks()) {  // node indices travel as doubles (exact below 2^53)
+      std::vector<double> all;
+      b->gather_values({static_cast<double>(best_node), best}, all);
+      best_node = -1;
+      for (size_t r = 0; 2 * r < all.size(); ++r) {
+        const long long node = static_cast<long long>(all[2 * r]);
+        if (node >= 0 && (best_node < 0 || all[2 * r + 1] > best || (all[2 * r + 1] == best && node < best_node))) {
+          best = all[2 * r + 1];
+          best_node = node;
+        }
+      }
+    }
+    if (best_node < 0) continue;
+    summary.max_runup_m = best;
+    summary.runup_x = grid.x[static_cast<size_t>(best_node % grid.nx)];
+    summary.runup_y = grid.y[static_cast<size_t>(best_node / grid.nx)];
+    summary.land_flooded = pass == 0;
+    summary.runup_found = true;
   }
   summary.runup_what = !summary.runup_found ? "no node ever wet there"
                        : spec.at_walls      ? "highest water at a wall"
@@ -336,14 +361,17 @@ void find_runup(const Grid& grid, const State& s, double celmin, const RunupSpec
   }
 }
 
-// The error of an unsound node (first_unsound_node) of grid `g`: its grid, node, place and the time.
-std::string unsound_message(const RunInputs& in, int g, const Grid& grid, long long node, const char* what, double t) {
+// The error of an unsound node (first_unsound_node) of grid `g`: its grid, node, place and the time. The node's
+// depth comes from its owner (collective in an MPI run: every rank has the same node).
+std::string unsound_message(const RunInputs& in, int g, Solver& solver, long long node, const char* what, double t) {
   const GridSpec& spec = *in.grids[static_cast<size_t>(g)].spec;
+  const Grid& grid = solver.grid();
   const size_t k = static_cast<size_t>(node), nx = grid.x.size();
+  const double depth = solver.state_at({static_cast<GlobalIndex>(node)}).dep[0];
   return fmt::format("{}: the solution {} at t = {} s at node ({}, {}) (x = {}, y = {}, depth {} m) of grid '{}': the "
                      "run stopped there, with its outputs so far in {}; a smaller '{}.time_step_s' or a larger "
                      "'physics.min_flow_depth_m', or less friction, may help",
-                     in.c.path, what, t, k % nx + 1, k / nx + 1, grid.x[k % nx], grid.y[k / nx], grid.dep[k], spec.name,
+                     in.c.path, what, t, k % nx + 1, k / nx + 1, grid.x[k % nx], grid.y[k / nx], depth, spec.name,
                      in.directory, spec.key);
 }
 
@@ -354,6 +382,15 @@ std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
     const GridSpec& spec = *g.spec;
     NestTree::GridSetup s;
     s.name = spec.name;
+    // An MPI run: the grid, its initial state and a moving bottom are cut to this rank's block (read whole, for
+    // now: docs/mpi.md "Limits").
+    const int nx = g.grid.nx, ny = g.grid.ny;
+    if (const auto layout = run_layout(nx, ny, opt.backend_options.decomposition, spec.name)) {
+      const NodeRect held = held_rect(layout, nx, ny);
+      g.grid = cut_grid(std::move(g.grid), held);
+      g.initial = cut_state(g.initial, nx, held);
+      if (g.source && g.source->motion) g.source->motion->cut(nx, held);
+    }
     s.grid = std::move(g.grid);  // the tree's solver keeps the one copy: tree.grid(g) from here on
     s.parent = spec.parent_index;
     s.dt = spec.time_step_s;
@@ -579,25 +616,22 @@ class NativeSink final : public NestTree::GridSink {
     if (gauges) write_gauges(g, t);
     if (maxima) write_maxima(g);
   }
-  // The gauges' record: in an MPI run only their nodes are gathered (Solver::state_at).
+  // The gauges' record: only their nodes are fetched (Solver::state_at; in an MPI run from their owners).
   void write_gauges(int g, double t) {
     GridOutputs& o = out_[static_cast<size_t>(g)];
     if (!o.has_gauges) return;
     Solver& solver = tree_.solver(g);
-    const State& at = solver.blocks() ? solver.state_at(o.gauge_nodes) : solver.state();
-    if (o.gauges) o.gauges->write(t, at, solver.celmin());
+    const State at = solver.state_at(o.gauge_nodes);
+    std::vector<GaugeSample> samples;
+    for (size_t n = 0; n < o.gauge_nodes.size(); ++n) samples.push_back(gauge_sample(at, n, solver.celmin()));
+    if (o.gauges) o.gauges->write(t, samples);
   }
   // The maxima file rewritten: in an MPI run every rank writes its block, from its own state and arrival times.
   void write_maxima(int g) {
     GridOutputs& o = out_[static_cast<size_t>(g)];
     Solver& solver = tree_.solver(g);
-    if (solver.blocks()) {
-      solver.local_arrival(o.arrival_s);
-      o.maxima->write(solver.local_state(), solver.celmin(), o.arrival_s);
-      return;
-    }
-    solver.download_arrival(o.arrival_s);
-    o.maxima->write(solver.state(), solver.celmin(), o.arrival_s);
+    solver.local_arrival(o.arrival_s);
+    o.maxima->write(solver.local_state(), solver.celmin(), o.arrival_s);
   }
   // A frame, its mass balance in the file and the log, a finiteness check.
   void write_frame(int g, double t) {
@@ -605,10 +639,10 @@ class NativeSink final : public NestTree::GridSink {
     Solver& solver = tree_.solver(g);
     const GridSpec& spec = *in_.grids[static_cast<size_t>(g)].spec;
     if (const UnsoundNode bad = first_unsound_node(solver); blow_up.empty() && bad.node >= 0)
-      blow_up = unsound_message(in_, g, tree_.grid(g), bad.node, bad.what, t);
+      blow_up = unsound_message(in_, g, solver, bad.node, bad.what, t);
     const double volume = water_volume(solver);
     // An MPI run: every rank writes its block of the frame from its own state.
-    o.frames->write(t, solver.blocks() ? solver.local_state() : solver.state(), solver.celmin(), volume);
+    o.frames->write(t, solver.local_state(), solver.celmin(), volume);
     ++o.frames_written;
     log_ << fmt::format("{}frame {} at t = {} s: water volume {:.10g} (relative change since its start {:.3e})\n",
                         tree_.size() > 1 ? "grid '" + spec.name + "' " : "", o.frames_written, t, volume,
@@ -708,7 +742,7 @@ void summarize(const RunInputs& in, NestTree& tree, NativeSink& sink, double wal
     if (s.started) {
       s.t_end = tree.time(g);
       s.t_start = tree.start_time(g);
-      find_runup(grid, tree.solver(g).state(), tree.solver(g).celmin(), in.c.output.runup, s);
+      find_runup(tree.solver(g), in.c.output.runup, s);
       const bool better = !have_runup || (s.land_flooded && !summary.land_flooded) ||
                           (s.land_flooded == summary.land_flooded && s.max_runup_m > summary.max_runup_m);
       if (s.runup_found && better) {
@@ -777,7 +811,7 @@ std::unique_ptr<StateMonitor> attach_monitor(const RunInputs& in, NestTree& tree
     log << "warning: " << message << "\n";
   };
   auto fail = [&in, &tree, &sink](int g, long long node, const char* what, double t) {
-    if (sink.blow_up.empty()) sink.blow_up = unsound_message(in, g, tree.grid(g), node, what, t);
+    if (sink.blow_up.empty()) sink.blow_up = unsound_message(in, g, tree.solver(g), node, what, t);
   };
   auto monitor = std::make_unique<StateMonitor>(tree, in.c.check_every_steps, warn, fail);
   tree.add_sink(monitor.get());

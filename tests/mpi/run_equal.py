@@ -196,6 +196,34 @@ def case_errors(tmp):
         if not ok:
             failures.append(f"errors: -n {n} --decomposition {layout}: exit {p.returncode}, stderr {p.stderr[-600:]!r}")
         print(f"{'ok  ' if ok else 'FAIL'} -n {n} --decomposition {layout}: {errors[0] if errors else p.stderr[-200:]}")
+    # Checks of an input read per block (each rank reads its block of the depth): a non-finite depth and a fill
+    # value at two nodes of different blocks give the one-process error, naming the first node, on 1, 2 and 4 ranks.
+    import netCDF4
+    import numpy as np
+    basin = Path(tmp) / "basin"
+    subprocess.run(["/usr/bin/python3", str(REPO / "perf/basin_case.py"), str(basin), "--n", "64", "--steps", "2"],
+                   check=True, capture_output=True)
+    params = (basin / "params.txt").read_text().splitlines(keepends=True)
+    for name, value, expect in [("nan", np.nan, "has a non-finite value at node (51, 4)"),
+                                ("fill", -1e32, "has a fill value (-1e+32) at node (51, 4)")]:
+        grid = basin / f"grid_{name}.nc"
+        shutil.copy(basin / "grid.nc", grid)
+        with netCDF4.Dataset(grid, "a") as f:
+            v = f.variables[list(f.variables)[2]]
+            v.set_auto_mask(False)
+            d = v[:]
+            d[3, 50] = value   # node (51, 4): the east blocks
+            d[40, 5] = value   # node (6, 41): the west and north blocks, later in memory order
+            v[:] = d
+        (basin / f"params_{name}.txt").write_text("".join([params[0], f"grid_{name}.nc\n"] + params[2:]))
+        for n in (1, 2, 4):
+            p = mpirun(n, ["cliffs", "--quiet", "./B", "./", "0", "ic", f"params_{name}.txt"], basin, check=False)
+            errors = [l for l in p.stderr.splitlines() if l.startswith("scarp: error")]
+            ok = p.returncode != 0 and len(errors) == 1 and f"grid_{name}.nc: depth variable" in errors[0] and \
+                expect in errors[0]
+            if not ok:
+                failures.append(f"errors: {name} depth on {n} ranks: exit {p.returncode}, stderr {p.stderr[-600:]!r}")
+            print(f"{'ok  ' if ok else 'FAIL'} {name} depth on {n} ranks: {errors[0] if errors else p.stderr[-200:]}")
 
 
 def main():

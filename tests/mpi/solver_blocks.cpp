@@ -121,19 +121,40 @@ struct Trace {
   std::vector<std::vector<double>> arrivals;
 };
 
+// A field of the solver's held nodes (local_state's layout) as the whole grid's: in block mode gathered from every
+// rank's owned nodes (the test's own gather: a solver holds no whole field).
+std::vector<double> whole_field(Solver& solver, const std::vector<double>& held) {
+  const BlockExchange* b = solver.blocks();
+  if (!b) return held;
+  const NodeRect o = b->owned();
+  std::vector<double> mine;
+  for (int j = o.j0; j < o.j0 + o.ny; ++j)
+    for (int i = o.i0; i < o.i0 + o.nx; ++i) mine.push_back(held[solver.grid().held_at(i, j)]);
+  std::vector<double> whole;
+  b->gather(mine, whole);
+  return whole;
+}
+
 Trace run(const Case& c, const BlockLayout* layout, long steps) {
   Solver solver(c.grid, c.dt, c.hmin, c.n2, "openmp", {}, layout);
-  solver.set_state(c.start);
+  solver.set_state(cut_state(c.start, c.grid.nx, solver.held()));
   Trace t;
   std::vector<double> f[4];
   for (long s = 1; s <= steps; ++s) {
     forcing(c.grid, s, f);
     solver.step({f[0].data(), f[1].data()}, {f[2].data(), f[3].data()});
     solver.update_arrival(static_cast<double>(s) * c.dt, 0.05);
-    t.states.push_back(solver.state());
+    const State& local = solver.local_state();
+    State whole;
+    whole.cel = whole_field(solver, local.cel);
+    whole.xvel = whole_field(solver, local.xvel);
+    whole.yvel = whole_field(solver, local.yvel);
+    whole.hmax = whole_field(solver, local.hmax);
+    whole.velmax = whole_field(solver, local.velmax);
+    t.states.push_back(whole);
     std::vector<double> a;
-    solver.download_arrival(a);
-    t.arrivals.push_back(a);
+    solver.local_arrival(a);
+    t.arrivals.push_back(whole_field(solver, a));
   }
   return t;
 }
