@@ -44,9 +44,10 @@ NodeRect Solver::owned() const { return exchange_ ? exchange_->owned() : grid_.h
 // whole grid's, combined over the ranks.
 Solver::MetricRanges Solver::whole_ranges(const SweepGeometry& g) const {
   const NodeRect o = owned(), h = held();
-  auto range = [&](const std::vector<double>& values, size_t row_length, int first, int count, int rows) {
+  // (min, max) of values[(first_row + j) * row_length + first + i] for j < rows, i < count.
+  auto range = [&](const std::vector<double>& values, size_t row_length, int first_row, int rows, int first, int count) {
     std::pair<double, double> r{INFINITY, -INFINITY};
-    for (int j = 0; j < rows; ++j)
+    for (int j = first_row; j < first_row + rows; ++j)
       for (int i = first; i < first + count; ++i) {
         const double v = values[static_cast<size_t>(j) * row_length + static_cast<size_t>(i)];
         r = {std::min(r.first, v), std::max(r.second, v)};
@@ -55,17 +56,11 @@ Solver::MetricRanges Solver::whole_ranges(const SweepGeometry& g) const {
     return r.first <= r.second ? r : std::pair<double, double>{0, 0};
   };
   MetricRanges m;
-  if (!g.s1.empty()) {
-    // Spacing i -> i+1 for the owned columns i < nx - 1, over the owned rows.
-    const int count = std::min(o.i0 + o.nx, grid_.nx - 1) - o.i0;
-    std::vector<double> rows(g.s1.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(o.j0 - h.j0) * (h.nx - 1)),
-                             g.s1.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(o.j0 - h.j0 + o.ny) * (h.nx - 1)));
-    m.s1 = range(rows, static_cast<size_t>(h.nx - 1), o.i0 - h.i0, count, o.ny);
-  }
-  if (!g.s2.empty()) {
-    const int count = std::min(o.j0 + o.ny, grid_.ny - 1) - o.j0;
-    m.s2 = range(g.s2, 0, o.j0 - h.j0, count, 1);
-  }
+  // Spacing i -> i+1 for the owned columns i < nx - 1 over the owned rows; j -> j+1 for the owned rows j < ny - 1.
+  if (!g.s1.empty())
+    m.s1 = range(g.s1, static_cast<size_t>(h.nx - 1), o.j0 - h.j0, o.ny, o.i0 - h.i0,
+                 std::min(o.i0 + o.nx, grid_.nx - 1) - o.i0);
+  if (!g.s2.empty()) m.s2 = range(g.s2, 0, 0, 1, o.j0 - h.j0, std::min(o.j0 + o.ny, grid_.ny - 1) - o.j0);
   return m;
 }
 
