@@ -4,7 +4,8 @@
 // yvel, hmax, velmax) and the arrival times after every step, with memcmp. Cases: a 2-D basin with a beach on
 // two sides, an island, friction and boundary forcing on all four sides (moving wet/dry fronts cross block
 // boundaries), a spherical variant, a 1-D beach, and tidal flats (2-D and 1-D) whose ridges flood and dry at every
-// cut. A planted bug (halo not exchanged) must be seen.
+// cut. A planted bug (halo not exchanged) must be seen. In block mode the solver must hold only its block (its
+// grid's depth, state and x spacings of the local rectangle) and refuse a whole state.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -119,6 +120,7 @@ void forcing(const Grid& g, long s, std::vector<double> f[4]) {
 struct Trace {
   std::vector<State> states;
   std::vector<std::vector<double>> arrivals;
+  bool block_only = true;  // block mode: the solver held only its local rectangle and refused whole fields
 };
 
 // A field of the solver's held nodes (local_state's layout) as the whole grid's: in block mode gathered from every
@@ -139,6 +141,20 @@ Trace run(const Case& c, const BlockLayout* layout, long steps) {
   Solver solver(c.grid, c.dt, c.hmin, c.n2, "openmp", {}, layout);
   solver.set_state(cut_state(c.start, c.grid.nx, solver.held()));
   Trace t;
+  if (solver.blocks()) {
+    const NodeRect h = solver.blocks()->local();
+    const size_t local = h.size();
+    // The x spacings of the held nodes only (the whole grid's would be (nx - 1) * ny).
+    const size_t s1 = c.grid.nx > 2 ? static_cast<size_t>(h.nx - 1) * static_cast<size_t>(h.ny) : 0;
+    bool refused = false;
+    try {
+      solver.state();
+    } catch (const Error&) {
+      refused = true;
+    }
+    t.block_only = refused && solver.grid().dep.size() == local && solver.local_state().cel.size() == local &&
+                   solver.geometry().s1.size() == s1;
+  }
   std::vector<double> f[4];
   for (long s = 1; s <= steps; ++s) {
     forcing(c.grid, s, f);
@@ -210,7 +226,12 @@ int main(int argc, char** argv) {
         if (n % px) continue;
         BlockLayout l{c.grid.nx, c.grid.ny, px, n / px};
         if (!layout_problem(l, n, c.name).empty()) continue;
-        const long diff = first_difference(ref, run(c, &l, steps));
+        const Trace got = run(c, &l, steps);
+        const long diff = first_difference(ref, got);
+        if (l.ranks() > 1)
+          report(got.block_only, c.name + " on " + l.text() + " blocks: the solver holds only its block (" +
+                                     std::to_string(l.local(ranks::rank()).size()) + " of " +
+                                     std::to_string(c.grid.size()) + " nodes) and refuses a whole state");
         report(diff == 0, c.name + " on " + l.text() + " blocks: " +
                               (diff == 0 ? "bitwise equal to one process, " + std::to_string(steps) + " steps"
                                          : "differs from step " + std::to_string(diff)));
