@@ -212,7 +212,7 @@ NestTree::GridProgress NestTree::progress(int g) const {
   return p;
 }
 
-void NestTree::restore(int g, const GridProgress& p, State state, const std::vector<double>& arrival_s) {
+void NestTree::restore(int g, const GridProgress& p, State local, const std::vector<double>& local_arrival_s) {
   Node& n = nodes_[static_cast<size_t>(g)];
   if (p.has_input != (n.input != nullptr) || p.feeds_arrived.size() != n.feeds.size())
     throw Error(fmt::format("grid '{}': the checkpoint's boundary input or nested grids are not this case's",
@@ -230,8 +230,11 @@ void NestTree::restore(int g, const GridProgress& p, State state, const std::vec
   n.step_seconds = p.step_seconds;
   n.input_ended_at = p.input_ended_at;
   if (n.started) {
-    n.solver->restore(std::move(state), n.steps);
-    n.solver->upload_arrival(arrival_s);
+    try {
+      n.solver->restore_local(std::move(local), local_arrival_s, n.steps);
+    } catch (const Error& e) {
+      throw Error(fmt::format("grid '{}': {}", n.setup.name, e.what()));
+    }
   }
   restored_ = true;
 }

@@ -114,9 +114,9 @@ class NestTree {
     std::vector<unsigned char> feeds_arrived;  // per child fed by this grid, in the order added: the wave arrived
   };
   GridProgress progress(int g) const;
-  // Throws Error naming the grid if p does not fit it. `state` and `arrival_s` (Backend::download_arrival's
-  // layout) go to its backend.
-  void restore(int g, const GridProgress& p, State state, const std::vector<double>& arrival_s);
+  // Throws Error naming the grid if p does not fit it. `local` and `local_arrival_s` (Solver::restore_local: this
+  // rank's local rectangle, the whole grid without blocks) go to its backend.
+  void restore(int g, const GridProgress& p, State local, const std::vector<double>& local_arrival_s);
   void restore_feed_seconds(double s) { feed_seconds_ = s; }
 
   void set_step_hook(StepHook hook) { hook_ = std::move(hook); }

@@ -63,6 +63,13 @@ void broadcast(std::string& text, int root) {
   text.resize(static_cast<size_t>(n));
   if (n > 0) MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, root, MPI_COMM_WORLD);
 }
+void broadcast(std::vector<double>& values, int root) {
+  if (size() == 1) return;
+  long long n = static_cast<long long>(values.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, root, MPI_COMM_WORLD);
+  values.resize(static_cast<size_t>(n));
+  if (n > 0) MPI_Bcast(values.data(), static_cast<int>(n), MPI_DOUBLE, root, MPI_COMM_WORLD);
+}
 bool any(bool value) {
   if (size() == 1) return value;
   int v = value ? 1 : 0, r = 0;
@@ -89,6 +96,7 @@ int size() { return 1; }
 void abort(int code) { std::exit(code); }
 void barrier() {}
 void broadcast(std::string&, int) {}
+void broadcast(std::vector<double>&, int) {}
 bool any(bool value) { return value; }
 double max(double value) { return value; }
 long long sum(long long value) { return value; }

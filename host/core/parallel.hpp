@@ -32,6 +32,7 @@ inline bool is_root() { return rank() == 0; }
 void barrier();
 // The same bytes on every rank: root's `text` (its length first).
 void broadcast(std::string& text, int root = 0);
+void broadcast(std::vector<double>& values, int root = 0);  // the same for numbers (their count first)
 // Logical OR / max / sum of one value over all ranks.
 bool any(bool value);
 double max(double value);

@@ -94,6 +94,29 @@ void Solver::set_state(State s) {
   host_current_ = true;
 }
 
+void Solver::restore_local(State local, const std::vector<double>& local_arrival, long steps_taken) {
+  const size_t n = exchange_ ? exchange_->local().size() : grid_.size();
+  const std::vector<double>* fields[] = {&local.dep,  &local.cel,    &local.xvel,   &local.yvel,
+                                         &local.hmax, &local.velmax, &local_arrival};
+  for (const std::vector<double>* a : fields)
+    if (a->size() != n)
+      throw Error("a restored state has " + std::to_string(a->size()) + " values per field, its block " +
+                  std::to_string(n));
+  if (!exchange_) {
+    set_state(std::move(local));
+  } else {
+    // As set_state's block part, without the whole-grid copy: state() gathers when asked.
+    if (backend_->host_state())
+      backend_->adopt(std::move(local));
+    else
+      backend_->upload(local);
+    local_current_ = false;
+    host_current_ = false;
+  }
+  backend_->upload_arrival(local_arrival);
+  steps_ = steps_taken;
+}
+
 SweepGeometry Solver::geometry() const {
   return make_geometry(grid_, geo_.dt, geo_.min_flow_depth_m, geo_.manning_n_squared);
 }

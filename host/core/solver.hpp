@@ -65,11 +65,11 @@ class Solver {
   void step(const SweepForcing& fx = {}, const SweepForcing& fy = {});
   // Time steps taken since construction (or since the run's start, after restore).
   long steps() const { return steps_; }
-  // A run resumed from a checkpoint: the whole state (maxima included) and the steps taken before it.
-  void restore(State s, long steps_taken) {
-    set_state(std::move(s));
-    steps_ = steps_taken;
-  }
+  // A run resumed from a checkpoint: this rank's local state (maxima included) and arrival times, in
+  // local_state()'s layout (the whole grid without blocks; in block mode the owned nodes and their halo, read
+  // from the checkpoint as a hyperslab: no rank builds a whole-grid state), and the steps taken before it.
+  // Throws Error if the arrays are not of the local rectangle's size.
+  void restore_local(State local, const std::vector<double>& local_arrival, long steps_taken);
 
  private:
   // The whole grid's field `whole` (nx*ny values) cut to this rank's local rectangle.

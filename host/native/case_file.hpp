@@ -131,6 +131,7 @@ struct Case {
   std::vector<Subfault> faults;
   std::vector<bool> fault_in_degrees;              // per fault: given as longitude_deg/latitude_deg (else x_m/y_m)
   SourceOptions source;
+  std::string subfaults_file;                      // [source] subfaults_file, resolved ("" = none)
   bool has_boundary = false;                       // [boundary] given
   // Per side of the root grid (west, east, south, north): its kind, and its file where it is forced.
   std::array<SideKind, 4> boundary_kinds{SideKind::open, SideKind::open, SideKind::open, SideKind::open};

@@ -150,7 +150,8 @@ void read_source(TableReader& top, Case& c) {
     c.fault_in_degrees.push_back(in_degrees);
   }
   if (const auto file = source->text("subfaults_file")) {
-    read_subfaults_csv(resolve(c.dir, *file), c.where(source->name("subfaults_file")), c);
+    c.subfaults_file = resolve(c.dir, *file);
+    read_subfaults_csv(c.subfaults_file, c.where(source->name("subfaults_file")), c);
   }
   if (c.faults.empty())
     source->fail("fault", "is missing: give [[source.fault]] tables or a 'subfaults_file' (a [source] needs faults)");

@@ -138,6 +138,7 @@ struct RunInputs {
   double t0 = 0;                           // model time at the start, s
   std::string directory;                   // output directory
   std::string case_hash;                   // case_file_hash of the case file (checkpoints)
+  std::vector<InputFile> inputs;           // the other files it reads, hashed (with checkpoints or --resume)
 };
 
 // The nesting checks (nesting_problem, the engine's) of a grid against its parent, naming the case file and key.
@@ -525,10 +526,14 @@ class NativeSink final : public NestTree::GridSink {
       const EarlierOutputs& e = earlier[static_cast<size_t>(g)];
       o.frames->copy_records(e.frames, static_cast<size_t>(p.frames));
       o.frames_written = static_cast<size_t>(p.frames);
-      if (o.gauges) o.gauges->copy_records(e.gauges, static_cast<size_t>(p.gauge_records));
-      if (!tree_.started(g)) continue;
-      tree_.solver(g).download_arrival(o.arrival_s);
-      o.maxima->write(tree_.solver(g).state(), tree_.solver(g).celmin(), o.arrival_s);
+      if (tree_.started(g)) write_maxima(g);
+    }
+    // The gauges (rank 0's alone) after the files every rank writes: an error here leaves no rank waiting.
+    for (int g = 0; g < tree_.size(); ++g) {
+      GridOutputs& o = out_[static_cast<size_t>(g)];
+      if (o.gauges)
+        o.gauges->copy_records(earlier[static_cast<size_t>(g)].gauges,
+                               static_cast<size_t>(c.grids[static_cast<size_t>(g)].outputs.gauge_records));
     }
   }
   // The last maxima of a started grid; its summary's volumes and frames.
@@ -632,7 +637,9 @@ class CheckpointCadence {
   bool due(long root_step) {
     const auto now = std::chrono::steady_clock::now();
     const bool by_steps = every_steps_ > 0 && root_step % every_steps_ == 0;
-    const bool by_time = every_s_ > 0 && std::chrono::duration<double>(now - last_).count() >= every_s_;
+    bool by_time = every_s_ > 0 && std::chrono::duration<double>(now - last_).count() >= every_s_;
+    // An MPI run: rank 0's clock decides, so that every rank writes the checkpoint after the same step.
+    if (every_s_ > 0 && ranks::size() > 1) by_time = ranks::any(ranks::is_root() && by_time);
     if (by_steps || by_time) last_ = now;
     return by_steps || by_time;
   }
@@ -814,26 +821,31 @@ std::vector<std::unique_ptr<PassDumper>> attach_dumpers(const RunOptions& opt, N
 // ---- Checkpoints and resume (checkpoint.hpp) --------------------------------------------------------------
 
 // Writes the checkpoint of the run so far. The outputs and the log go to storage first: the records the checkpoint
-// counts are then in them, whatever happens next.
+// counts are then in them, whatever happens next. An MPI run: every rank calls it; the outputs are synced together,
+// rank 0 copies the frames and gauges files and measures the log, every rank writes its blocks of the state.
 void save_checkpoint(const RunInputs& in, NestTree& tree, NativeSink& sink, OutputFiles& files, std::ofstream& log,
                      const std::string& log_path, double loop_seconds) {
   sink.sync(true);
-  log.flush();
-  files.sync_to_storage();
-  // copies of the frames and gauges files as synced now: the open files may not survive a kill (HDF5)
-  for (const GridInputs& g : in.grids)
-    for (const std::string& name : {frames_file(g.spec->name), gauges_file(g.spec->name)}) {
-      const std::string part = (fs::path(in.directory) / name).string() + ".part";
-      if (fs::exists(part)) take_snapshot(part, in.directory, name);
-    }
-  sync_directory_to_storage(in.directory);
   Checkpoint c;
+  collective([&] {
+    if (!ranks::is_root()) return;
+    log.flush();
+    files.sync_to_storage();
+    // copies of the frames and gauges files as synced now: the open files may not survive a kill (HDF5)
+    for (const GridInputs& g : in.grids)
+      for (const std::string& name : {frames_file(g.spec->name), gauges_file(g.spec->name)}) {
+        const std::string part = (fs::path(in.directory) / name).string() + ".part";
+        if (fs::exists(part)) take_snapshot(part, in.directory, name);
+      }
+    sync_directory_to_storage(in.directory);
+    c.log_bytes = static_cast<long>(fs::file_size(log_path));
+  });
   c.scarp_version = SCARP_VERSION;
   c.precision = precision_name();
   c.case_path = fs::absolute(in.c.path).string();
   c.case_hash = in.case_hash;
+  c.inputs = in.inputs;
   c.loop_seconds = loop_seconds;
-  c.log_bytes = static_cast<long>(fs::file_size(log_path));
   capture_tree(tree, c);
   for (int g = 0; g < tree.size(); ++g) c.grids[static_cast<size_t>(g)].outputs = sink.progress(g);
   write_checkpoint(in.directory, c);
@@ -862,28 +874,37 @@ void remove_earlier_run(const RunInputs& in) {
       fs::remove((fs::path(in.directory) / name).string() + ".resume", ec);
 }
 
-// Checks the checkpoint against the case (its file's bytes; grid names, shapes and depths) and restores the tree.
-void restore_run(const RunInputs& in, Checkpoint& ck, NestTree& tree) {
-  const std::string path = checkpoint_path(in.directory);
+// Checks the checkpoint against the case (its file's bytes, its other input files' bytes; grid names, shapes and
+// depths) and restores the tree.
+void restore_run(const RunInputs& in, const Checkpoint& ck, NestTree& tree) {
   if (ck.case_hash != in.case_hash)
     throw Error(fmt::format("{}: differs from the case file {} was written for ({}): resume with that case, unchanged",
-                            in.c.path, path, ck.case_path));
-  restore_tree(ck, path, tree);
+                            in.c.path, ck.path, ck.case_path));
+  require_same_inputs(ck, in.inputs);
+  restore_tree(ck, tree);
 }
 
 // The frames and gauges files a resumed run copies its first records from, renamed to <name>.resume (its new files
 // are written as <name>.part). Every one is found before any is renamed.
+// An MPI run: rank 0 finds and renames them, and every rank gets the paths (the frames are copied by every rank).
 std::vector<EarlierOutputs> set_aside_outputs(const RunInputs& in) {
   std::vector<EarlierOutputs> earlier(in.grids.size());
-  for (size_t g = 0; g < in.grids.size(); ++g) {
-    const std::string& name = in.grids[g].spec->name;
-    earlier[g].frames = earlier_output(in.directory, frames_file(name));
-    if (!in.grids[g].gauges.empty()) earlier[g].gauges = earlier_output(in.directory, gauges_file(name));
-  }
-  for (size_t g = 0; g < in.grids.size(); ++g) {
-    const std::string& name = in.grids[g].spec->name;
-    earlier[g].frames = set_aside(earlier[g].frames, in.directory, frames_file(name));
-    if (!earlier[g].gauges.empty()) earlier[g].gauges = set_aside(earlier[g].gauges, in.directory, gauges_file(name));
+  collective([&] {
+    if (!ranks::is_root()) return;
+    for (size_t g = 0; g < in.grids.size(); ++g) {
+      const std::string& name = in.grids[g].spec->name;
+      earlier[g].frames = earlier_output(in.directory, frames_file(name));
+      if (!in.grids[g].gauges.empty()) earlier[g].gauges = earlier_output(in.directory, gauges_file(name));
+    }
+    for (size_t g = 0; g < in.grids.size(); ++g) {
+      const std::string& name = in.grids[g].spec->name;
+      earlier[g].frames = set_aside(earlier[g].frames, in.directory, frames_file(name));
+      if (!earlier[g].gauges.empty()) earlier[g].gauges = set_aside(earlier[g].gauges, in.directory, gauges_file(name));
+    }
+  });
+  for (EarlierOutputs& e : earlier) {
+    ranks::broadcast(e.frames);
+    ranks::broadcast(e.gauges);
   }
   return earlier;
 }
@@ -899,14 +920,18 @@ std::optional<Checkpoint> read_resume(RunOptions& options) {
 
 // A resumed run's outputs: the records before the checkpoint copied from the files set aside, synced to storage
 // before those are removed (a kill in between finds them again).
+// An MPI run: every rank copies its part of the frames, rank 0 the gauges and the removals.
 void continue_outputs(const Checkpoint& c, const std::vector<EarlierOutputs>& earlier, NativeSink& sink,
                       OutputFiles& files) {
-  sink.resume(c, earlier);
+  collective([&] { sink.resume(c, earlier); });
   sink.sync(true);
-  files.sync_to_storage();
-  for (const EarlierOutputs& e : earlier)
-    for (const std::string& path : {e.frames, e.gauges})  // the checkpoint's copies stay until the next one
-      if (!path.empty() && !is_snapshot(path)) fs::remove(path);
+  collective([&] {
+    if (!ranks::is_root()) return;
+    files.sync_to_storage();
+    for (const EarlierOutputs& e : earlier)
+      for (const std::string& path : {e.frames, e.gauges})  // the checkpoint's copies stay until the next one
+        if (!path.empty() && !is_snapshot(path)) fs::remove(path);
+  });
 }
 
 // The log: a new one, or for a resumed run the earlier log cut back to its length at the checkpoint (what followed
@@ -935,6 +960,36 @@ std::string case_hash(const RunOptions& opt, const std::string& path) {
   return bytes_hash(s.data(), s.size());
 }
 
+// The files the case reads besides itself, each once, in the case's order: the grids' files, the initial fields,
+// the boundary series, the subfaults file. Absolute: a resume reads the case by its absolute path.
+std::vector<std::string> case_input_files(const Case& c) {
+  std::vector<std::string> files;
+  auto add = [&](const std::string& given) {
+    if (given.empty()) return;
+    const std::string path = fs::absolute(given).lexically_normal().string();
+    if (std::find(files.begin(), files.end(), path) == files.end()) files.push_back(path);
+  };
+  for (const GridSpec& g : c.grids) add(g.file);
+  for (const auto* f : {&c.surface_deformation, &c.bottom_deformation, &c.u_velocity, &c.v_velocity})
+    if (*f) add((*f)->file);
+  for (const std::string& f : c.boundary_files) add(f);
+  add(c.subfaults_file);
+  return files;
+}
+
+// Their hashes (a checkpoint records them, a resume compares them). An MPI run: rank 0 reads the files, every rank
+// gets the hashes.
+std::vector<InputFile> hash_inputs(const Case& c) {
+  std::vector<InputFile> inputs;
+  for (const std::string& path : case_input_files(c)) inputs.push_back({path, ""});
+  collective([&] {
+    if (ranks::is_root())
+      for (InputFile& f : inputs) f.hash = file_hash(f.path);
+  });
+  for (InputFile& f : inputs) ranks::broadcast(f.hash);
+  return inputs;
+}
+
 }  // namespace
 
 RunSummary run_case(const RunOptions& opt) {
@@ -954,9 +1009,7 @@ RunSummary run_case(const RunOptions& opt) {
     in.case_hash = case_hash(options, in.c.path);
     if (mpi && !options.dump_dir.empty())
       throw Error("--dump-dir is not available in MPI runs (run the case on one process to trace its passes)");
-    if (mpi && (resume || CheckpointCadence(in.c).enabled()))
-      throw Error(in.c.path + ": checkpoints and --resume are not available in MPI runs yet (docs/mpi.md); run "
-                              "without [run] checkpoint_every_steps/_s");
+    if (resume || CheckpointCadence(in.c).enabled()) in.inputs = hash_inputs(in.c);
     tree = make_tree(in, options);
     if (resume) restore_run(in, *resume, *tree);  // checked before any output changes
     output_files.emplace(in.directory, ranks::is_root());
