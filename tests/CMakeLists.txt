@@ -177,4 +177,11 @@ if(SCARP_WITH_MPI)
                      ${PROJECT_SOURCE_DIR} ${mpi_case})
     set_tests_properties(mpi_run_${mpi_case} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 900)
   endforeach()
+  # Checkpoints and --resume on N ranks, resumed on M (tests/mpi/checkpoint_resume.py): the one-process run's bits.
+  foreach(mpi_case beach2d nested errors)
+    add_test(NAME mpi_checkpoint_${mpi_case}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/checkpoint_resume.py $<TARGET_FILE:scarp>
+                     ${PROJECT_SOURCE_DIR} ${mpi_case})
+    set_tests_properties(mpi_checkpoint_${mpi_case} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 600)
+  endforeach()
 endif()

@@ -111,6 +111,7 @@ void Solver::restore_local(State local, const std::vector<double>& local_arrival
     else
       backend_->upload(local);
     local_current_ = false;
+    host_ = State{};
     host_current_ = false;
   }
   backend_->upload_arrival(local_arrival);
@@ -134,6 +135,7 @@ const State& Solver::local_state() {
 namespace {
 // Makes `host` a whole-grid state of the grid's size (block mode: filled node by node as asked for).
 void ensure_whole(State& host, const Grid& grid) {
+  if (host.dep.size() != grid.size()) host.dep.assign(grid.size(), 0.0);  // none after restore_local
   if (host.cel.size() == grid.size()) return;
   host.cel.assign(grid.size(), 0.0);
   host.xvel.assign(grid.size(), 0.0);
@@ -147,8 +149,9 @@ const State& Solver::state_at(const std::vector<GlobalIndex>& nodes) {
   const State& local = local_state();
   const BlockLayout& l = exchange_->layout();
   const NodeRect h = exchange_->local();
-  // Every rank packs (cel, xvel, yvel) of the listed nodes it owns, in list order; the gathered values are then
-  // the list's nodes grouped by owner, in list order within each owner.
+  // Every rank packs (cel, xvel, yvel, dep) of the listed nodes it owns, in list order; the gathered values are
+  // then the list's nodes grouped by owner, in list order within each owner. (dep: the gauges' eta needs it, and a
+  // moving bottom or a restored state leaves only the owner's current.)
   std::vector<double> mine;
   std::vector<int> owner(nodes.size());
   for (size_t n = 0; n < nodes.size(); ++n) {
@@ -159,12 +162,12 @@ const State& Solver::state_at(const std::vector<GlobalIndex>& nodes) {
     owner[n] = l.rank_of(bx, by);
     if (owner[n] != exchange_->rank()) continue;
     const size_t k = static_cast<size_t>(j - h.j0) * h.nx + static_cast<size_t>(i - h.i0);
-    mine.insert(mine.end(), {local.cel[k], local.xvel[k], local.yvel[k]});
+    mine.insert(mine.end(), {local.cel[k], local.xvel[k], local.yvel[k], local.dep[k]});
   }
   std::vector<double> all;
   exchange_->gather_values(mine, all);
   std::vector<size_t> offset(static_cast<size_t>(l.ranks()) + 1, 0);
-  for (size_t n = 0; n < nodes.size(); ++n) offset[static_cast<size_t>(owner[n]) + 1] += 3;
+  for (size_t n = 0; n < nodes.size(); ++n) offset[static_cast<size_t>(owner[n]) + 1] += 4;
   for (size_t r = 1; r < offset.size(); ++r) offset[r] += offset[r - 1];
   for (size_t n = 0; n < nodes.size(); ++n) {
     size_t& at = offset[static_cast<size_t>(owner[n])];
@@ -172,7 +175,8 @@ const State& Solver::state_at(const std::vector<GlobalIndex>& nodes) {
     host_.cel[k] = all[at];
     host_.xvel[k] = all[at + 1];
     host_.yvel[k] = all[at + 2];
-    at += 3;
+    host_.dep[k] = all[at + 3];
+    at += 4;
   }
   return host_;
 }
@@ -191,6 +195,7 @@ const State& Solver::owned_state_in(const NodeRect& region) {
       host_.cel[w] = local.cel[k];
       host_.xvel[w] = local.xvel[k];
       host_.yvel[w] = local.yvel[k];
+      host_.dep[w] = local.dep[k];
     }
   return host_;
 }
@@ -218,9 +223,11 @@ const State& Solver::state() {
       const State& local = local_state();
       const NodeRect o = exchange_->owned(), h = exchange_->local();
       std::vector<double> mine(o.size());
-      const std::vector<double>* from[5] = {&local.cel, &local.xvel, &local.yvel, &local.hmax, &local.velmax};
-      std::vector<double>* to[5] = {&host_.cel, &host_.xvel, &host_.yvel, &host_.hmax, &host_.velmax};
-      for (int a = 0; a < 5; ++a) {
+      // dep too when host_ has none (a state restored by restore_local: set_state keeps the whole one's)
+      const std::vector<double>* from[6] = {&local.cel, &local.xvel, &local.yvel, &local.hmax, &local.velmax, &local.dep};
+      std::vector<double>* to[6] = {&host_.cel, &host_.xvel, &host_.yvel, &host_.hmax, &host_.velmax, &host_.dep};
+      const int arrays = host_.dep.size() == grid_.size() ? 5 : 6;
+      for (int a = 0; a < arrays; ++a) {
         for (int j = 0; j < o.ny; ++j)
           for (int i = 0; i < o.nx; ++i)
             mine[static_cast<size_t>(j) * o.nx + i] =

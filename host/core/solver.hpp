@@ -44,7 +44,7 @@ class Solver {
   const BlockExchange* blocks() const { return exchange_.get(); }
   const State& local_state();
   // What a few nodes need without gathering the whole grid (block mode; without blocks both are state()): the
-  // whole-grid state whose cel, xvel and yvel are current at `nodes` (whole-grid indices j*nx + i, a collective
+  // whole-grid state whose cel, xvel, yvel and dep are current at `nodes` (whole-grid indices j*nx + i, a collective
   // call: every rank gives the same list), or at this rank's owned nodes inside `region` (no communication). Other
   // nodes hold older values: read only those asked for.
   const State& state_at(const std::vector<GlobalIndex>& nodes);

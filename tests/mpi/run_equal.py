@@ -91,7 +91,8 @@ def case_bp01(tmp):
     native(text, "bp01", [(2, None), (3, None), (4, "4x1")], tmp)
 
 
-def case_beach2d(tmp):
+def beach2d_case(tmp, steps=150):
+    """Writes the basin's grid file into tmp and returns its case text (tests/mpi/checkpoint_resume.py uses it too)."""
     import numpy as np
     import netCDF4
     nx, ny = 64, 48
@@ -108,7 +109,8 @@ def case_beach2d(tmp):
         nc.createVariable("eta0", "f8", ("y", "x"))[:] = 4.0 * np.exp(-((X - 0.3) ** 2 + (Y - 0.5) ** 2) / 0.01)
     text = f'''title = "MPI test basin"
 [run]
-steps = 150
+steps = {steps}
+{{checkpoints}}
 [physics]
 min_flow_depth_m = 0.01
 manning_n_squared = 0.000625
@@ -138,6 +140,11 @@ name = "island"
 x = 14500.0
 y = 10500.0
 '''
+    return text
+
+
+def case_beach2d(tmp):
+    text = beach2d_case(tmp).replace("{checkpoints}", "")
     runs = [(2, "2x1"), (2, "1x2"), (3, None), (4, "2x2"), (4, "4x1"), (4, "1x4"), (2, "2x1", "kokkos"),
             (3, "1x3", "kokkos")]
     if BACKENDS and "opencl" in BACKENDS:
