@@ -465,8 +465,8 @@ void require_same_inputs(const Checkpoint& c, const std::vector<InputFile>& now)
                               "resume with the inputs it was written with",
                               file.path, c.path));
     if (was->hash != file.hash)
-      throw Error(fmt::format("{}: changed since {} was written (its bytes hash to {}, then to {}): resume with the "
-                              "input files unchanged",
+      throw Error(fmt::format("{}: changed since {} was written (its bytes hash to {} now, to {} then): resume with "
+                              "the input files unchanged",
                               file.path, c.path, file.hash, was->hash));
   }
 }

@@ -9,6 +9,9 @@ same variables with the same values, the same attributes (wall-clock figures and
   beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 1000 steps of 0.5 s:
            1 process killed -> resumed on 2 ranks; 2 ranks killed -> 3 ranks; 2 ranks stopped by SIGTERM -> 1
            process; and the checkpoint files of 1 process and of 2 ranks compared
+  errors   a run stopped on 2 ranks, resumed on 3 with a changed input file (the initial surface), a changed case,
+           a damaged checkpoint: one error line each, the job failed, the outputs untouched; then
+           resumed with all put back
   nested   the three-grid nest of tests/regression/checkpoint_resume.py (time steps 1, 0.3, 0.2 s): 2 ranks
            killed -> resumed on 3 ranks, killed again -> resumed on 1 process
 
@@ -149,6 +152,34 @@ def case_beach2d(d):
     done.append("first checkpoints of 1 process and 2 ranks the same: " +
                 same_checkpoints(d / "first_np1.nc", d / "first_np2.nc"))
     return "; ".join(done)
+
+
+def case_errors(d):
+    """Refused resumes on 3 ranks of a run stopped on 2: one error line (rank 0's), a failed job, the outputs
+    untouched; then the resume with everything put back, the one-process run's bits."""
+    text = beach2d_case(d, 1000).replace("time_step_s = 4.0", "time_step_s = 0.5")
+    (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
+    (d / "case.toml").write_text(text.replace("{checkpoints}", "checkpoint_every_steps = 149"))
+    wall = single.reference_run(d)
+    status = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "out", "case.toml"], "out", "term", wall / 4)
+    assert status != 0 and (d / "out" / "checkpoint.nc").exists(), f"SIGTERM: exit status {status}, no checkpoint?"
+    on3 = lambda args: subprocess.run(command(3, args), cwd=d, env=ENV, capture_output=True, text=True, timeout=300)
+    args = ["run", "--quiet", "--resume", "out"]
+    ckpt = d / "out" / "checkpoint.nc"
+    refused = [
+        # the initial surface (the grid file's eta0: the depths stay, only the file's hash tells)
+        single.refused_resume(d, args, "basin.nc: changed since", lambda: single.change_value(d / "basin.nc", "eta0"),
+                              on3),
+        single.refused_resume(d, args, "case.toml: differs from the case file",
+                              lambda: (d / "case.toml").write_text(text.replace("{checkpoints}", "")), on3)]
+    saved = ckpt.read_bytes()
+    try:  # a checkpoint cut short (refused_resume puts back the files of d only)
+        refused.append(single.refused_resume(d, args, "checkpoint.nc", lambda: ckpt.write_bytes(saved[:4000]),
+                                             on3))
+    finally:
+        ckpt.write_bytes(saved)
+    resume(d, 3, "out")
+    return f"refused: {' | '.join(refused)}; then resumed: {single.assert_same_outputs(d, 'out')} files identical"
 
 
 def case_nested(d):

@@ -12,8 +12,9 @@ output directory must hold the final files only (no checkpoint, no .part or .res
   nested    a three-grid nest (time steps 1, 0.3, 0.2 s: the children's steps do not divide their parents'), killed
             twice (the second time while resumed), resumed twice.
   killed    SIGKILL without checkpoints: the .part outputs open, with every frame of the last sync readable.
-  errors    --resume of a directory without a checkpoint, of a damaged checkpoint, and with a changed case file:
-            one error line, exit 1, the outputs untouched.
+  errors    --resume of a directory without a checkpoint, of a damaged checkpoint, with a changed input file (the
+            initial velocity) and with a changed case file: one error line naming the file, exit 1, the outputs
+            untouched.
 
 Usage: checkpoint_resume.py SCARP_BINARY DATA_DIR [CASE...]   (SCARP_TEST_SEED=N repeats a run's kill times)
 """
@@ -307,14 +308,46 @@ def case_errors(d):
     status = stop_after_checkpoint(d, ["run", "--quiet", "--out", "out", "case.toml"], "out", signal.SIGTERM, 0)
     if status == 0:
         return "skipped the changed-case check: the run ended before SIGTERM"
+    # An input file other than the case changes (the initial velocity: the depths stay, so only its hash tells).
+    refused = [refused_resume(d, ["run", "--quiet", "--resume", "out"], "solitary.0185_u.nc: changed since",
+                              lambda: change_value(d / "solitary.0185_u.nc", "ua"))]
     case = d / "case.toml"
-    case.write_text(case.read_text().replace("steps = 100000", "steps = 100001"))
-    before = sorted(p.name for p in (d / "out").iterdir())
-    r = scarp("run", "--quiet", "--resume", "out", cwd=d)
-    assert r.returncode == 1 and r.stderr.count("\n") == 1, r
-    assert "case.toml: differs from the case file" in r.stderr, r.stderr
-    assert sorted(p.name for p in (d / "out").iterdir()) == before, "a refused resume changed the outputs"
-    return "refused: " + r.stderr.strip()
+    refused.append(refused_resume(
+        d, ["run", "--quiet", "--resume", "out"], "case.toml: differs from the case file",
+        lambda: case.write_text(case.read_text().replace("steps = 100000", "steps = 100001"))))
+    return "refused: " + " | ".join(refused)
+
+
+def listing(directory):
+    """Every file of a directory with its size and modification time: what a refused resume must leave alone."""
+    return sorted((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in directory.iterdir())
+
+
+def change_value(path, variable):
+    """Adds 1e-3 to the first value of a variable of a NetCDF file, in place."""
+    with netCDF4.Dataset(path, "a") as f:
+        v = f[variable]
+        first = (0,) * v.ndim
+        v[first] = v[first] + 1e-3
+
+
+def refused_resume(d, args, expected, change, run=None):
+    """change() an input, then `scarp ARGS` (or run(ARGS)) must fail with one error line holding `expected`, exit
+    status 1 (mpiexec: not 0), the outputs untouched (listing()); the files of d are then put back. Returns the
+    error line."""
+    saved = {p: p.read_bytes() for p in d.iterdir() if p.is_file()}
+    change()
+    before = listing(d / args[-1])
+    r = run(args) if run else scarp(*args, cwd=d)
+    for p, data in saved.items():
+        if p.read_bytes() != data:
+            p.write_bytes(data)
+    errors = [line for line in r.stderr.splitlines() if line.startswith("scarp: error")]
+    assert r.returncode == 1 or (run and r.returncode != 0), f"exit status {r.returncode}: {r.stderr[-1500:]}"
+    assert len(errors) == 1 and expected in errors[0], f"{len(errors)} error lines: {r.stderr[-1500:]}"
+    assert run or r.stderr.count("\n") == 1, r.stderr
+    assert listing(d / args[-1]) == before, "a refused resume changed the outputs"
+    return errors[0]
 
 
 CASES = {"single": case_single, "sigterm": case_sigterm, "nested": case_nested, "killed": case_killed,
