@@ -7,8 +7,8 @@ file left besides the outputs. The first checkpoint of a run on 2 ranks must be 
 same variables with the same values, the same attributes (wall-clock figures and the log's length aside).
 
   beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 1000 steps of 0.5 s:
-           1 process killed -> resumed on 2 ranks; 2 ranks killed -> 3 ranks; 2 ranks stopped by SIGTERM -> 1
-           process; and the checkpoint files of 1 process and of 2 ranks compared
+           1 process killed -> resumed on 2 ranks; the first checkpoint files of 1 process and of 2 ranks compared;
+           2 ranks killed -> 3 ranks; 2 ranks stopped by SIGTERM -> 1 process; 3 ranks stopped by SIGTERM -> 2
   errors   a run stopped on 2 ranks, resumed on 3 with a changed input file (the initial surface), a changed case,
            a damaged checkpoint: one error line each, the job failed, the outputs untouched; then
            resumed with all put back
@@ -109,7 +109,7 @@ def chain(d, runs, out, within_s, first_checkpoint=None):
             assert status == -signal.SIGKILL, f"{n} ranks, SIGKILL: exit status {status}"
         else:  # SIGTERM: the ranks write the checkpoint and commit their outputs
             assert status != 0, f"{n} ranks, SIGTERM: exit status 0"
-            assert (d / out / "checkpoint.nc").exists(), "SIGTERM left no checkpoint"
+            assert (d / out / "checkpoint.nc").exists(), f"{n} ranks: SIGTERM left no checkpoint (exit status {status})"
             assert not list((d / out).glob("*.part")), "SIGTERM left .part files"
         args = ["run", "--quiet", "--resume", out]
     resume(d, runs[-1][0], out)
@@ -146,11 +146,15 @@ def case_beach2d(d):
     (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {every}"))
     wall = single.reference_run(d)
     within = max(wall, 1.0) / 4
-    done = [chain(d, [(1, "kill"), (2, None)], "out12", within, d / "first_np1.nc"),
-            chain(d, [(2, "kill"), (3, None)], "out23", within, d / "first_np2.nc"),
-            chain(d, [(2, "term"), (1, None)], "out21", within)]
+    done = [chain(d, [(1, "kill"), (2, None)], "out12", within, d / "first_np1.nc")]
+    stopped = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "first2", "case.toml"], "first2", "kill", 0,
+                                    d / "first_np2.nc")
+    assert stopped == -signal.SIGKILL, stopped
     done.append("first checkpoints of 1 process and 2 ranks the same: " +
                 same_checkpoints(d / "first_np1.nc", d / "first_np2.nc"))
+    # SIGTERM: a checkpoint at the stop, later in the run than a kill's (the maxima of every block then matter)
+    done += [chain(d, [(2, "kill"), (3, None)], "out23", within), chain(d, [(2, "term"), (1, None)], "out21", within),
+             chain(d, [(3, "term"), (2, None)], "out32", within)]
     return "; ".join(done)
 
 
