@@ -67,19 +67,29 @@ def kill_job(p, n):
     p.wait(timeout=60)
 
 
-def stop_after_checkpoint(d, n, args, out, how, within_s, keep_first=None):
+def stop_after_checkpoint(d, n, args, out, how, keep_first=None):
     """Starts ARGS on n ranks, waits for a checkpoint newer than any before (hard-linked to keep_first if given: the
-    run replaces it later), sleeps a random part of within_s, then SIGKILLs every rank or sends SIGTERM to the job.
-    Returns the exit status."""
+    run replaces it later), then for 1 to 3 more (these runs take a second or two: a random wait measured in wall
+    time could outlast them), sleeps a random part of the last interval between two, then SIGKILLs every rank or
+    sends SIGTERM to the job. Returns the exit status."""
     ckpt = d / out / "checkpoint.nc"
-    before = ckpt.stat().st_mtime_ns if ckpt.exists() else None
     p = subprocess.Popen(command(n, args), cwd=d, env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                          text=True)
-    while p.poll() is None and (not ckpt.exists() or ckpt.stat().st_mtime_ns == before):
-        time.sleep(0.002)
-    if keep_first:
+
+    def newer(than):
+        while p.poll() is None and (not ckpt.exists() or ckpt.stat().st_mtime_ns == than):
+            time.sleep(0.001)
+        return ckpt.stat().st_mtime_ns if ckpt.exists() else None
+
+    seen = newer(ckpt.stat().st_mtime_ns if ckpt.exists() else None)
+    if keep_first and seen:
         os.link(ckpt, keep_first)
-    delay = single.RNG.uniform(0, within_s)
+    interval = 0.0
+    for _ in range(single.RNG.randint(1, 3)):
+        start = time.monotonic()
+        seen = newer(seen)
+        interval = time.monotonic() - start
+    delay = single.RNG.uniform(0, interval)
     time.sleep(delay)
     if p.poll() is not None:
         raise AssertionError(f"{n} ranks: the run ended before it was stopped ({delay:.3f} s after a checkpoint): "
@@ -99,16 +109,17 @@ def resume(d, n, out):
     assert "resumed at root step" in r.stdout, r.stdout
 
 
-def chain(d, runs, out, within_s, first_checkpoint=None):
+def chain(d, runs, out, first_checkpoint=None):
     """runs: (ranks, "kill" | "term") for each stopped run, the first with case.toml, the next ones resuming; then a
     resume on `runs[-1]`'s successor. Returns its description."""
     args = ["run", "--quiet", "--out", out, "case.toml"]
     for k, (n, how) in enumerate(runs[:-1]):
-        status = stop_after_checkpoint(d, n, args, out, how, within_s, first_checkpoint if k == 0 else None)
+        status = stop_after_checkpoint(d, n, args, out, how, first_checkpoint if k == 0 else None)
         if how == "kill":
             assert status == -signal.SIGKILL, f"{n} ranks, SIGKILL: exit status {status}"
         else:  # SIGTERM: the ranks write the checkpoint and commit their outputs
             assert status != 0, f"{n} ranks, SIGTERM: exit status 0"
+            assert "interrupted (SIGTERM)" in (d / out / "log.txt").read_text(), f"{n} ranks: not stopped by SIGTERM"
             assert (d / out / "checkpoint.nc").exists(), f"{n} ranks: SIGTERM left no checkpoint (exit status {status})"
             assert not list((d / out).glob("*.part")), "SIGTERM left .part files"
         args = ["run", "--quiet", "--resume", out]
@@ -144,17 +155,16 @@ def case_beach2d(d):
     text = text.replace("every_steps = 25", "every_steps = 200").replace("every_steps = 50", "every_steps = 400")
     (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
     (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {every}"))
-    wall = single.reference_run(d)
-    within = max(wall, 1.0) / 4
-    done = [chain(d, [(1, "kill"), (2, None)], "out12", within, d / "first_np1.nc")]
-    stopped = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "first2", "case.toml"], "first2", "kill", 0,
+    single.reference_run(d)
+    done = [chain(d, [(1, "kill"), (2, None)], "out12", d / "first_np1.nc")]
+    stopped = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "first2", "case.toml"], "first2", "kill",
                                     d / "first_np2.nc")
     assert stopped == -signal.SIGKILL, stopped
     done.append("first checkpoints of 1 process and 2 ranks the same: " +
                 same_checkpoints(d / "first_np1.nc", d / "first_np2.nc"))
     # SIGTERM: a checkpoint at the stop, later in the run than a kill's (the maxima of every block then matter)
-    done += [chain(d, [(2, "kill"), (3, None)], "out23", within), chain(d, [(2, "term"), (1, None)], "out21", within),
-             chain(d, [(3, "term"), (2, None)], "out32", within)]
+    done += [chain(d, [(2, "kill"), (3, None)], "out23"), chain(d, [(2, "term"), (1, None)], "out21"),
+             chain(d, [(3, "term"), (2, None)], "out32")]
     return "; ".join(done)
 
 
@@ -164,8 +174,8 @@ def case_errors(d):
     text = beach2d_case(d, 1000).replace("time_step_s = 4.0", "time_step_s = 0.5")
     (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
     (d / "case.toml").write_text(text.replace("{checkpoints}", "checkpoint_every_steps = 149"))
-    wall = single.reference_run(d)
-    status = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "out", "case.toml"], "out", "term", wall / 4)
+    single.reference_run(d)
+    status = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "out", "case.toml"], "out", "term")
     assert status != 0 and (d / "out" / "checkpoint.nc").exists(), f"SIGTERM: exit status {status}, no checkpoint?"
     on3 = lambda args: subprocess.run(command(3, args), cwd=d, env=ENV, capture_output=True, text=True, timeout=300)
     args = ["run", "--quiet", "--resume", "out"]
@@ -189,8 +199,8 @@ def case_errors(d):
 def case_nested(d):
     single.write_nest_inputs(d)
     single.write_cases(d, single.NEST_CASE, 3000, 211)
-    wall = single.reference_run(d)
-    return chain(d, [(2, "kill"), (3, "kill"), (1, None)], "out", max(wall, 1.0) / 4)
+    single.reference_run(d)
+    return chain(d, [(2, "kill"), (3, "kill"), (1, None)], "out")
 
 
 def main():
