@@ -89,17 +89,24 @@ def stop_after_checkpoint(d, n, args, out, how, keep_first=None):
         start = time.monotonic()
         seen = newer(seen)
         interval = time.monotonic() - start
-    delay = single.RNG.uniform(0, interval)
+    delay = single.RNG.uniform(0, interval / 2)
     time.sleep(delay)
     if p.poll() is not None:
-        raise AssertionError(f"{n} ranks: the run ended before it was stopped ({delay:.3f} s after a checkpoint): "
-                             f"exit {p.returncode} {p.stderr.read()[-1500:]}")
+        if p.returncode == 0:
+            raise EndedFirst(f"{n} ranks: the run ended before it was stopped ({delay:.3f} s after a checkpoint)")
+        raise AssertionError(f"{n} ranks: the run failed: exit {p.returncode} {p.stderr.read()[-1500:]}")
     if how == "kill":
         kill_job(p, n)
     else:
         p.send_signal(signal.SIGTERM)
         p.wait(timeout=120)
+        if "interrupted (SIGTERM)" not in (d / out / "log.txt").read_text():  # it ended as the signal came
+            raise EndedFirst(f"{n} ranks: the run ended before SIGTERM reached it")
     return p.returncode
+
+
+class EndedFirst(Exception):
+    """The run ended before it could be stopped (a slow moment of a shared machine): the chain is run again."""
 
 
 def resume(d, n, out):
@@ -110,8 +117,21 @@ def resume(d, n, out):
 
 
 def chain(d, runs, out, first_checkpoint=None):
-    """runs: (ranks, "kill" | "term") for each stopped run, the first with case.toml, the next ones resuming; then a
-    resume on `runs[-1]`'s successor. Returns its description."""
+    """runs: (ranks, "kill" | "term") for each stopped run, the first with case.toml, the next ones resuming, and
+    last (ranks, None), the resume that ends. Returns its description. Run again (up to 3 times in all) if a run ended
+    before it was stopped."""
+    for attempt in range(3):
+        try:
+            return chain_once(d, runs, out, first_checkpoint)
+        except EndedFirst as e:
+            print(f"  again: {e}")
+            shutil.rmtree(d / out, ignore_errors=True)
+            if first_checkpoint:
+                first_checkpoint.unlink(missing_ok=True)
+    raise AssertionError(f"{out}: every run ended before it was stopped")
+
+
+def chain_once(d, runs, out, first_checkpoint):
     args = ["run", "--quiet", "--out", out, "case.toml"]
     for k, (n, how) in enumerate(runs[:-1]):
         status = stop_after_checkpoint(d, n, args, out, how, first_checkpoint if k == 0 else None)
@@ -119,7 +139,6 @@ def chain(d, runs, out, first_checkpoint=None):
             assert status == -signal.SIGKILL, f"{n} ranks, SIGKILL: exit status {status}"
         else:  # SIGTERM: the ranks write the checkpoint and commit their outputs
             assert status != 0, f"{n} ranks, SIGTERM: exit status 0"
-            assert "interrupted (SIGTERM)" in (d / out / "log.txt").read_text(), f"{n} ranks: not stopped by SIGTERM"
             assert (d / out / "checkpoint.nc").exists(), f"{n} ranks: SIGTERM left no checkpoint (exit status {status})"
             assert not list((d / out).glob("*.part")), "SIGTERM left .part files"
         args = ["run", "--quiet", "--resume", out]
@@ -157,9 +176,11 @@ def case_beach2d(d):
     (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {every}"))
     single.reference_run(d)
     done = [chain(d, [(1, "kill"), (2, None)], "out12", d / "first_np1.nc")]
-    stopped = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "first2", "case.toml"], "first2", "kill",
-                                    d / "first_np2.nc")
-    assert stopped == -signal.SIGKILL, stopped
+    try:  # only its first checkpoint is wanted
+        stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "first2", "case.toml"], "first2", "kill",
+                              d / "first_np2.nc")
+    except EndedFirst:
+        pass
     done.append("first checkpoints of 1 process and 2 ranks the same: " +
                 same_checkpoints(d / "first_np1.nc", d / "first_np2.nc"))
     # SIGTERM: a checkpoint at the stop, later in the run than a kill's (the maxima of every block then matter)
@@ -175,7 +196,15 @@ def case_errors(d):
     (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
     (d / "case.toml").write_text(text.replace("{checkpoints}", "checkpoint_every_steps = 149"))
     single.reference_run(d)
-    status = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "out", "case.toml"], "out", "term")
+    for attempt in range(3):
+        try:
+            status = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "out", "case.toml"], "out", "term")
+            break
+        except EndedFirst as e:
+            print(f"  again: {e}")
+            shutil.rmtree(d / "out")
+    else:
+        raise AssertionError("every run ended before SIGTERM")
     assert status != 0 and (d / "out" / "checkpoint.nc").exists(), f"SIGTERM: exit status {status}, no checkpoint?"
     on3 = lambda args: subprocess.run(command(3, args), cwd=d, env=ENV, capture_output=True, text=True, timeout=300)
     args = ["run", "--quiet", "--resume", "out"]
