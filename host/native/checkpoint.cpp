@@ -173,8 +173,8 @@ void require_same_on_every_rank(const std::string& digest, const std::string& pa
   if (ranks::size() == 1) return;
   std::string root = digest;
   ranks::broadcast(root);
-  if (ranks::any(root != digest))
-    throw Error(path + ": the ranks disagree on the run's counters (a bug in scarp): no checkpoint written");
+  if (ranks::any(root != digest))  // every rank knows it: one message, every rank exits 1
+    throw CollectiveError(path + ": the ranks disagree on the run's counters (a bug in scarp): no checkpoint written");
 }
 
 // Reading: every attribute must be there, as one number.
