@@ -668,7 +668,8 @@ double run_loop(const RunInputs& in, const RunOptions& opt, NestTree& tree, Nati
     // Every rank of an MPI run stops at the same step: when any of them got the signal.
     if (ranks::any(InterruptGuard::requested())) {
       summary.interrupted = true;
-      summary.interrupt_signal = InterruptGuard::signal_number();
+      // The signal of any rank (a rank that has none yet says 0): SIGTERM if any rank got it, as mpiexec sends it.
+      summary.interrupt_signal = static_cast<int>(ranks::max(InterruptGuard::signal_number()));
     }
     return summary.interrupted;
   };

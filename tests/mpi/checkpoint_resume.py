@@ -6,7 +6,7 @@ every output file must then equal an uninterrupted one-process run's bit for bit
 file left besides the outputs. The first checkpoint of a run on 2 ranks must be the one-process run's file: the
 same variables with the same values, the same attributes (wall-clock figures and the log's length aside).
 
-  beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 1000 steps of 0.5 s:
+  beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 2000 steps of 0.25 s:
            1 process killed -> resumed on 2 ranks; the first checkpoint files of 1 process and of 2 ranks compared;
            2 ranks killed -> 3 ranks; 2 ranks stopped by SIGTERM -> 1 process; 3 ranks stopped by SIGTERM -> 2
   errors   a run stopped on 2 ranks, resumed on 3 with a changed input file (the initial surface), a changed case,
@@ -69,7 +69,7 @@ def kill_job(p, n):
 
 def stop_after_checkpoint(d, n, args, out, how, keep_first=None):
     """Starts ARGS on n ranks, waits for a checkpoint newer than any before (hard-linked to keep_first if given: the
-    run replaces it later), then for 1 to 3 more (these runs take a second or two: a random wait measured in wall
+    run replaces it later), then for 1 or 2 more (these runs take a second or two: a random wait measured in wall
     time could outlast them), sleeps a random part of the last interval between two, then SIGKILLs every rank or
     sends SIGTERM to the job. Returns the exit status."""
     ckpt = d / out / "checkpoint.nc"
@@ -85,7 +85,7 @@ def stop_after_checkpoint(d, n, args, out, how, keep_first=None):
     if keep_first and seen:
         os.link(ckpt, keep_first)
     interval = 0.0
-    for _ in range(single.RNG.randint(1, 3)):
+    for _ in range(single.RNG.randint(1, 2)):
         start = time.monotonic()
         seen = newer(seen)
         interval = time.monotonic() - start
@@ -168,12 +168,20 @@ def same_checkpoints(a, b):
         return f"steps {int(A['grid0'].steps)}, {len(A.variables)} variables"
 
 
+# The basin's run: 500 s of model time (run_equal runs 600 s in 4 s steps; its island blows up later) in 2000 steps
+# of 0.25 s, a few seconds of wall time, so that a signal sent to mpiexec reaches the ranks well before the end.
+BASIN_CHECKPOINTS = 199
+
+
+def basin_case(d):
+    text = beach2d_case(d, 2000).replace("time_step_s = 4.0", "time_step_s = 0.25")
+    return text.replace("every_steps = 25", "every_steps = 400").replace("every_steps = 50", "every_steps = 800")
+
+
 def case_beach2d(d):
-    steps, every = 1000, 149  # 500 s of model time (run_equal runs 600 s in 4 s steps; the island blows up later)
-    text = beach2d_case(d, steps).replace("time_step_s = 4.0", "time_step_s = 0.5")
-    text = text.replace("every_steps = 25", "every_steps = 200").replace("every_steps = 50", "every_steps = 400")
+    text = basin_case(d)
     (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
-    (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {every}"))
+    (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {BASIN_CHECKPOINTS}"))
     single.reference_run(d)
     done = [chain(d, [(1, "kill"), (2, None)], "out12", d / "first_np1.nc")]
     try:  # only its first checkpoint is wanted
@@ -192,9 +200,9 @@ def case_beach2d(d):
 def case_errors(d):
     """Refused resumes on 3 ranks of a run stopped on 2: one error line (rank 0's), a failed job, the outputs
     untouched; then the resume with everything put back, the one-process run's bits."""
-    text = beach2d_case(d, 1000).replace("time_step_s = 4.0", "time_step_s = 0.5")
+    text = basin_case(d)
     (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
-    (d / "case.toml").write_text(text.replace("{checkpoints}", "checkpoint_every_steps = 149"))
+    (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {BASIN_CHECKPOINTS}"))
     single.reference_run(d)
     for attempt in range(3):
         try:
