@@ -44,7 +44,7 @@ class Solver {
   const BlockExchange* blocks() const { return exchange_.get(); }
   const State& local_state();
   // What a few nodes need without gathering the whole grid (block mode; without blocks both are state()): the
-  // whole-grid state whose cel, xvel and yvel are current at `nodes` (whole-grid indices j*nx + i, a collective
+  // whole-grid state whose cel, xvel, yvel and dep are current at `nodes` (whole-grid indices j*nx + i, a collective
   // call: every rank gives the same list), or at this rank's owned nodes inside `region` (no communication). Other
   // nodes hold older values: read only those asked for.
   const State& state_at(const std::vector<GlobalIndex>& nodes);
@@ -65,11 +65,11 @@ class Solver {
   void step(const SweepForcing& fx = {}, const SweepForcing& fy = {});
   // Time steps taken since construction (or since the run's start, after restore).
   long steps() const { return steps_; }
-  // A run resumed from a checkpoint: the whole state (maxima included) and the steps taken before it.
-  void restore(State s, long steps_taken) {
-    set_state(std::move(s));
-    steps_ = steps_taken;
-  }
+  // A run resumed from a checkpoint: this rank's local state (maxima included) and arrival times, in
+  // local_state()'s layout (the whole grid without blocks; in block mode the owned nodes and their halo, read
+  // from the checkpoint as a hyperslab: no rank builds a whole-grid state), and the steps taken before it.
+  // Throws Error if the arrays are not of the local rectangle's size.
+  void restore_local(State local, const std::vector<double>& local_arrival, long steps_taken);
 
  private:
   // The whole grid's field `whole` (nx*ny values) cut to this rank's local rectangle.
