@@ -80,6 +80,19 @@ void Solver::set_state(State s) {
   host_current_ = true;
 }
 
+void Solver::restore_local(State local, const std::vector<double>& local_arrival, long steps_taken) {
+  const size_t n = grid_.held().size();
+  const std::vector<double>* fields[] = {&local.dep,  &local.cel,    &local.xvel,   &local.yvel,
+                                         &local.hmax, &local.velmax, &local_arrival};
+  for (const std::vector<double>* a : fields)
+    if (a->size() != n)
+      throw Error("a restored state has " + std::to_string(a->size()) + " values per field, its block " +
+                  std::to_string(n));
+  set_state(std::move(local));
+  backend_->upload_arrival(local_arrival);
+  steps_ = steps_taken;
+}
+
 SweepGeometry Solver::geometry() const {
   SweepGeometry g = make_geometry(grid_, geo_.dt, geo_.min_flow_depth_m, geo_.manning_n_squared);
   g.block = geo_.block;

@@ -70,12 +70,11 @@ class Solver {
   void step(const SweepForcing& fx = {}, const SweepForcing& fy = {});
   // Time steps taken since construction (or since the run's start, after restore).
   long steps() const { return steps_; }
-  // A run resumed from a checkpoint: the state of the held nodes (maxima included; set_state's layout) and the
-  // steps taken before it.
-  void restore(State s, long steps_taken) {
-    set_state(std::move(s));
-    steps_ = steps_taken;
-  }
+  // A run resumed from a checkpoint: this rank's state (maxima included) and arrival times of the held nodes, in
+  // local_state()'s layout (the whole grid without blocks; in block mode the owned nodes and their halo, read
+  // from the checkpoint as a hyperslab: no rank builds a whole-grid state), and the steps taken before it.
+  // Throws Error if the arrays are not of the held rectangle's size.
+  void restore_local(State local, const std::vector<double>& local_arrival, long steps_taken);
 
  private:
   void sweep(Direction dir, const SweepForcing& f);
