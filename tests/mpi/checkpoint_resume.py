@@ -6,7 +6,7 @@ every output file must then equal an uninterrupted one-process run's bit for bit
 file left besides the outputs. The first checkpoint of a run on 2 ranks must be the one-process run's file: the
 same variables with the same values, the same attributes (wall-clock figures and the log's length aside).
 
-  beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 2000 steps of 0.25 s:
+  beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 16000 steps of 1/32 s:
            1 process killed -> resumed on 2 ranks; the first checkpoint files of 1 process and of 2 ranks compared;
            2 ranks killed -> 3 ranks; 2 ranks stopped by SIGTERM -> 1 process; 3 ranks stopped by SIGTERM -> 2
   errors   a run stopped on 2 ranks, resumed on 3 with a changed input file (the initial surface), a changed case,
@@ -168,14 +168,16 @@ def same_checkpoints(a, b):
         return f"steps {int(A['grid0'].steps)}, {len(A.variables)} variables"
 
 
-# The basin's run: 500 s of model time (run_equal runs 600 s in 4 s steps; its island blows up later) in 2000 steps
-# of 0.25 s, a few seconds of wall time, so that a signal sent to mpiexec reaches the ranks well before the end.
-BASIN_CHECKPOINTS = 199
+# The basin's run: 500 s of model time (run_equal runs 600 s in 4 s steps; its island blows up later) in 16000 steps
+# of 1/32 s, about 4 s of wall time on 2 idle cores: long enough that a signal sent to mpiexec reaches the ranks well
+# before the end (mpiexec forwards SIGTERM about a second late: with 2000 steps of 0.25 s, 0.45 s on an idle machine,
+# every run had ended first). 10 checkpoints, frames and maxima as often as before in model time.
+BASIN_CHECKPOINTS = 1597
 
 
 def basin_case(d):
-    text = beach2d_case(d, 2000).replace("time_step_s = 4.0", "time_step_s = 0.25")
-    return text.replace("every_steps = 25", "every_steps = 400").replace("every_steps = 50", "every_steps = 800")
+    text = beach2d_case(d, 16000).replace("time_step_s = 4.0", "time_step_s = 0.03125")
+    return text.replace("every_steps = 25", "every_steps = 3200").replace("every_steps = 50", "every_steps = 6400")
 
 
 def case_beach2d(d):
