@@ -129,6 +129,14 @@ struct State {
 
 enum class Direction { x, y };
 
+// The start of Backend::line_flags: `wet` set to one 0 per line of the sweep (ny rows in x, nx columns in y); returns
+// whether the sweep runs at all (if not, the flags stay 0).
+inline bool reset_line_flags(const SweepGeometry& g, Direction dir, std::vector<unsigned char>& wet) {
+  const bool along_x = dir == Direction::x;
+  wet.assign(static_cast<size_t>(along_x ? g.ny : g.nx), 0);
+  return along_x ? g.xrun() : g.yrun();
+}
+
 // Boundary forcing of one sweep: for every line (row j in the x-sweep, column i in the y-sweep) the
 // 3-vector (u east, v north, eta) at its low end (west/south: `low`) and high end (east/north: `high`),
 // index line*3 + component. Null pointers mean still water (all zero).

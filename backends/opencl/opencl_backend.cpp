@@ -412,9 +412,7 @@ void transfer_rect(OpenCLBackend::Impl& m, int nx, const NodeRect& r, double* va
 }  // namespace
 
 void OpenCLBackend::line_flags(Direction dir, std::vector<unsigned char>& wet) {
-  const bool along_x = (dir == Direction::x);
-  wet.assign(static_cast<size_t>(along_x ? geo_.ny : geo_.nx), 0);
-  if (along_x ? !geo_.xrun() : !geo_.yrun()) return;
+  if (!reset_line_flags(geo_, dir, wet)) return;
   Impl& m = *impl_;
   const SweepLines lines = sweep_lines(geo_, dir);
   if (lines.count <= 0) return;
