@@ -96,22 +96,26 @@ SCARP_FN scarp_real scarp_flux_term(scarp_real wj, scarp_real oj, scarp_real w1,
   return A;
 }
 
+/* tau = dt/(fm+fp) of the update: the time step over the two spacings around the node, s/m. */
+SCARP_FN scarp_real scarp_tau(scarp_real dt, scarp_real fm, scarp_real fp) { return dt / (fm + fp); }
+
 /* The VTCS-2 (Cliffs, Dec 2014) update of one interior node (§7.5).
  *   pj, qj, uj, vj, cj, dj : the node's invariants, velocities, celerity and depth (post-front state)
  *   left, right            : neighbours (their own values, or the node's mirror where they are dry)
  *   fm, fp                 : spacing to the left and right neighbour, m
  *   s                      : curvature factor of the node (zeta; 0 in the x-sweep), 1/m
  *   dt, manning_n_squared, min_flow_depth_m     : time step (s), friction coefficient n^2, minimal flow depth (m)
+ *   tau                    : scarp_tau(dt, fm, fp), passed in so that a caller whose spacings are the same for many
+ *                            nodes (a row of one spacing, a y block's row) divides once for all of them
  *   frictionless           : scarp_frictionless(manning_n_squared)
  *   two_cell_possible      : 0 only where neither flux term takes the two-cell branch (else 1) */
 SCARP_FN scarp_pq_update scarp_interior_update_sel(int frictionless, int two_cell_possible, scarp_real pj, scarp_real qj, scarp_real uj, scarp_real vj,
                                                scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
-                                               scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
+                                               scarp_real fm, scarp_real fp, scarp_real tau, scarp_real s, scarp_real dt,
                                                scarp_real manning_n_squared, scarp_real min_flow_depth_m) {
   scarp_pq_update r;
   scarp_real Ffr = scarp_friction_sel(frictionless, manning_n_squared, uj, vj, cj);
   scarp_real S = ((pj - qj) * (pj + qj)) * s;
-  scarp_real tau = dt / (fm + fp);
   scarp_real Dp = SCARP_G * (right.d - dj);
   scarp_real Dm = SCARP_G * (dj - left.d);
   /* two_cell_possible = 0: the caller knows that neither flux term takes the two-cell branch (scarp_two_cell
@@ -136,8 +140,8 @@ SCARP_FN scarp_pq_update scarp_interior_update(scarp_real pj, scarp_real qj, sca
                                                scarp_real cj, scarp_real dj, scarp_pqvd left, scarp_pqvd right,
                                                scarp_real fm, scarp_real fp, scarp_real s, scarp_real dt,
                                                scarp_real manning_n_squared, scarp_real min_flow_depth_m) {
-  return scarp_interior_update_sel(scarp_frictionless(manning_n_squared), 1, pj, qj, uj, vj, cj, dj, left, right, fm, fp, s, dt,
-                                   manning_n_squared, min_flow_depth_m);
+  return scarp_interior_update_sel(scarp_frictionless(manning_n_squared), 1, pj, qj, uj, vj, cj, dj, left, right, fm, fp,
+                                   scarp_tau(dt, fm, fp), s, dt, manning_n_squared, min_flow_depth_m);
 }
 
 #endif /* SCARP_RIEMANN_H */

@@ -153,16 +153,17 @@ SCARP_FN scarp_stencil scarp_stencil_at(SCARP_GLOBAL const scarp_real* fc, SCARP
 
 /* The VTCS-2 update of an interior node (scratch index o, state index i; neighbours at o -/+ so, i -/+ st, with
  * flag bits fl, fr) as if it were wet after the front: its new celerity, velocity along and across the sweep.
- * fm, fp: spacing to the left and right neighbour; s: its curvature factor; frictionless:
- * scarp_frictionless(sp.manning_n_squared). */
+ * fm, fp: spacing to the left and right neighbour; tau: scarp_tau(sp.dt, fm, fp); s: its curvature factor;
+ * frictionless: scarp_frictionless(sp.manning_n_squared). */
 SCARP_FN scarp_cuv scarp_updated_at(int frictionless, int two_cell_possible, SCARP_GLOBAL const scarp_real* fc,
                                     SCARP_GLOBAL const scarp_real* fu, SCARP_GLOBAL const scarp_real* fv,
                                     SCARP_GLOBAL const scarp_real* dep, scarp_index fl, scarp_index fr,
                                     scarp_index o, scarp_index so, scarp_index i, scarp_index st, scarp_real fm,
-                                    scarp_real fp, scarp_real s, scarp_sweep_params sp) {
+                                    scarp_real fp, scarp_real tau, scarp_real s, scarp_sweep_params sp) {
   scarp_stencil n = scarp_stencil_at(fc, fu, fv, dep, fl, fr, o, so, i, st);
   scarp_pq_update r = scarp_interior_update_sel(frictionless, two_cell_possible, n.pj, n.qj, n.uj, n.vj, n.cj, n.dj,
-                                                n.left, n.right, fm, fp, s, sp.dt, sp.manning_n_squared, sp.min_flow_depth_m);
+                                                n.left, n.right, fm, fp, tau, s, sp.dt, sp.manning_n_squared,
+                                                sp.min_flow_depth_m);
   scarp_cuv out;
   out.c = scarp_celerity_from_pq(r.pp, r.qq); /* no positivity clip (§7.6) */
   out.u = scarp_velocity_from_pq(r.pp, r.qq);
@@ -183,6 +184,18 @@ SCARP_FN int scarp_two_cell_at(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL c
          scarp_two_cell(n.left.q, n.left.p, n.right.q, n.right.p, deep);
 }
 
+/* Whether a node with post-front celerity c (>= 0: 0 or celmin on land, > celmin wet) and velocity u along the
+ * sweep might make a neighbour's update take the two-cell branch: |u| > c/2, tested as 2|u| > c (exact). If no
+ * node of a line (or block row and its two neighbour rows) passes, scarp_two_cell_at is 0 for every node of it
+ * and a vectorised caller skips that test (the bits are the same: the test's answer is known). Why: the branch
+ * needs a characteristic speed e = 3P + Q < 0 on the left (exactly 4(u + c), or for a mirror 4(c - u)) or
+ * 3Q + P > 0 on the right (4(u - c), or for a mirror -4(u + c)); with |u| <= c/2 these are >= 2c or <= -2c, far
+ * from 0 beside the rounding of P, Q and e (relative 2^-52), and with c = u = 0 exactly 0 (not < 0, not > 0). A
+ * non-finite u or c makes e NaN (no branch) unless u is infinite, which passes here. */
+SCARP_FN int scarp_maybe_two_cell(scarp_real c, scarp_real u) {
+  return SCARP_C(2.0) * fabs(u) > c;
+}
+
 /* Pass 2 on an interior node (1 <= k <= n-2; flag bits fj, its neighbours' fl, fr) without a branch: the update
  * where the node is wet after the front, its post-front state elsewhere (both computed, one selected: the form a
  * vectorised loop runs). */
@@ -191,10 +204,11 @@ SCARP_FN void scarp_update_interior_at(int frictionless, int two_cell_possible, 
                                        SCARP_GLOBAL const scarp_real* dep, SCARP_GLOBAL scarp_real* cel,
                                        SCARP_GLOBAL scarp_real* un, SCARP_GLOBAL scarp_real* ut, scarp_index fj,
                                        scarp_index fl, scarp_index fr, scarp_index o, scarp_index so, scarp_index i,
-                                       scarp_index st, scarp_real fm, scarp_real fp, scarp_real s,
-                                       scarp_sweep_params sp) {
+                                       scarp_index st, scarp_real fm, scarp_real fp, scarp_real tau,
+                                       scarp_real s, scarp_sweep_params sp) {
   int wet = (fj & SCARP_FLAG_WET) != 0;
-  scarp_cuv r = scarp_updated_at(frictionless, two_cell_possible, fc, fu, fv, dep, fl, fr, o, so, i, st, fm, fp, s, sp);
+  scarp_cuv r = scarp_updated_at(frictionless, two_cell_possible, fc, fu, fv, dep, fl, fr, o, so, i, st, fm, fp, tau, s,
+                                 sp);
   cel[i] = wet ? r.c : fc[o];
   un[i] = wet ? r.u : fu[o];
   ut[i] = wet ? r.v : fv[o];
@@ -211,9 +225,9 @@ SCARP_FN void scarp_update_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL 
   scarp_index o = scarp_at(L.sbase, L.sstride, k);
   scarp_index i = scarp_at(L.base, L.stride, k);
   if (k >= 1 && k <= L.n - 2 && (flg[o] & SCARP_FLAG_WET)) {
+    scarp_real fm = ds[scarp_at(L.dsbase, L.dsstride, k - 1)], fp = ds[scarp_at(L.dsbase, L.dsstride, k)];
     scarp_cuv r = scarp_updated_at(scarp_frictionless(sp.manning_n_squared), 1, fc, fu, fv, dep, flg[o - L.sstride],
-                                   flg[o + L.sstride], o, L.sstride, i, L.stride,
-                                   ds[scarp_at(L.dsbase, L.dsstride, k - 1)], ds[scarp_at(L.dsbase, L.dsstride, k)],
+                                   flg[o + L.sstride], o, L.sstride, i, L.stride, fm, fp, scarp_tau(sp.dt, fm, fp),
                                    curv[scarp_at(L.cvbase, L.cvstride, k)], sp);
     cel[i] = r.c;
     un[i] = r.u;
@@ -225,6 +239,10 @@ SCARP_FN void scarp_update_node(SCARP_GLOBAL const scarp_real* fc, SCARP_GLOBAL 
   }
 }
 
+/* Whether a node's flag bits say it flooded in this sweep (dry at its start, wet after the front): the nodes pass 3
+ * limits. */
+SCARP_FN int scarp_flooded(scarp_index f) { return (f & SCARP_FLAG_LAND) && (f & SCARP_FLAG_WET); }
+
 /* Pass 3. Limiter on node k if it was updated and flooded in this sweep; reads the updated state of its wet
  * neighbour j (never limited itself, so the pass may run in place in any order). */
 SCARP_FN void scarp_shore_node(SCARP_GLOBAL const unsigned char* flg, SCARP_GLOBAL scarp_real* cel,
@@ -235,7 +253,7 @@ SCARP_FN void scarp_shore_node(SCARP_GLOBAL const unsigned char* flg, SCARP_GLOB
   if (k < 1 || k > L.n - 2) return;
   o = scarp_at(L.sbase, L.sstride, k);
   f = flg[o];
-  if (!((f & SCARP_FLAG_LAND) && (f & SCARP_FLAG_WET))) return;
+  if (!scarp_flooded(f)) return;
   i = scarp_at(L.base, L.stride, k);
   r.c = cel[i];
   r.u = un[i];

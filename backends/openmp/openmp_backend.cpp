@@ -44,6 +44,32 @@ int thread_id() {
   return 0;
 #endif
 }
+int omp_team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
+// Splits blocks 0..cost.size()-1 into `parts` contiguous ranges of about equal summed cost: range r is
+// bounds[r] .. bounds[r+1]-1 (bounds has parts+1 entries, the first 0 and the last cost.size(); a range may be
+// empty). Blocks whose cost is 0 (dry) are spread like the others: a range ends after the block whose prefix sum
+// first reaches its share.
+std::vector<int> balanced_ranges(const std::vector<double>& cost, int parts) {
+  const int n = static_cast<int>(cost.size());
+  std::vector<int> bounds(static_cast<size_t>(parts) + 1, n);
+  bounds[0] = 0;
+  double total = 0;
+  for (double c : cost) total += c;
+  double sum = 0;
+  int r = 1;
+  for (int b = 0; b < n && r < parts; ++b) {
+    sum += cost[static_cast<size_t>(b)];
+    while (r < parts && sum >= total * r / parts) bounds[static_cast<size_t>(r++)] = b + 1;
+  }
+  return bounds;
+}
 }  // namespace
 
 OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry.scalars()) {
@@ -88,6 +114,7 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry.scal
     b.v.assign(kLineBlock * longest, 0.0);
     b.flags.assign(kLineBlock * longest, 0);
     b.wide_flags.assign(kLineBlock * longest, 0);
+    b.row_bits.assign(longest, 0);
   }
 }
 
@@ -225,6 +252,43 @@ __attribute__((always_inline)) inline bool any_wet(const scarp_index* wf, scarp_
   return (bits & SCARP_FLAG_WET) != 0;
 }
 
+// Whether every node o0..o1-1 of the scratch is wet after the front (flag bits wf).
+__attribute__((always_inline)) inline bool all_wet_after_front(const scarp_index* wf, scarp_index o0, scarp_index o1) {
+  scarp_index bits = SCARP_FLAG_WET;
+#pragma omp simd reduction(& : bits)
+  for (scarp_index o = o0; o < o1; ++o) bits &= wf[o];
+  return (bits & SCARP_FLAG_WET) != 0;
+}
+
+// What a row (the line in the x-sweep, one row of a y block) holds after its front pass, as bits.
+constexpr unsigned kRowFlooded = 1;  // a node that flooded in this sweep (scarp_flooded: the shore pass's nodes)
+constexpr unsigned kRowFast = 2;     // a node that passes scarp_maybe_two_cell
+constexpr unsigned kRowAllWet = 4;   // every node wet after the front
+
+// The flag bytes of scratch nodes o0..o1-1 narrowed from their index-wide bits wf (the shore and edge passes read
+// bytes), and the row's kRow* bits.
+__attribute__((always_inline)) inline unsigned narrow_flags(const scarp_index* wf, const scarp_real* fc,
+                                                            const scarp_real* fu, unsigned char* flg, scarp_index o0,
+                                                            scarp_index o1) {
+  scarp_index any = 0, fast = 0;  // index-wide, as the lanes of the doubles: no narrowing of the compares
+#pragma omp simd reduction(| : any, fast)
+  for (scarp_index o = o0; o < o1; ++o) {
+    flg[o] = static_cast<unsigned char>(wf[o]);
+    any |= wf[o];
+    fast |= static_cast<scarp_index>(scarp_maybe_two_cell(fc[o], fu[o]));
+  }
+  const unsigned bits = fast ? kRowFast : 0u;
+  // No node dry at the start (no SCARP_FLAG_LAND; the flags are never 0): all wet after the front, none flooded.
+  if (!(any & SCARP_FLAG_LAND)) return bits | kRowAllWet;
+  scarp_index flooded = 0, all = SCARP_FLAG_WET;
+#pragma omp simd reduction(| : flooded) reduction(& : all)
+  for (scarp_index o = o0; o < o1; ++o) {
+    flooded |= static_cast<scarp_index>(scarp_flooded(wf[o]));
+    all &= wf[o];
+  }
+  return bits | (flooded ? kRowFlooded : 0u) | ((all & SCARP_FLAG_WET) ? kRowAllWet : 0u);
+}
+
 // The update of nodes that are all dry after the front: their post-front state carried forward (what
 // scarp_update_interior_at selects for them), scratch nodes o0.. to state nodes i0.. with stride st.
 __attribute__((always_inline)) inline void carry_front(const scarp_real* fc, const scarp_real* fu, const scarp_real* fv,
@@ -236,6 +300,9 @@ __attribute__((always_inline)) inline void carry_front(const scarp_real* fc, con
     ut[i0 + w] = fv[o0 + w];
   }
 }
+
+// Columns of a full y block (OpenMPBackend::kLineBlock): the common case, compiled with the count as a constant.
+constexpr int kFullBlock = 32;
 
 // Nodes of a row taken together in the x-sweep: a chunk with no wet node after the front (land) is carried, not
 // updated; a chunk wet before the front is its own post-front state, the front rule not evaluated.
@@ -257,44 +324,80 @@ __attribute__((always_inline)) inline void front_of_wet_run(const scarp_real* ce
   for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_of_wet(cel[w], un[w], ut[w]));
 }
 
-// The vectorised update of a row's interior nodes (x-sweep). kTwoCell = false: no node of the row takes the
-// two-cell branch (its roots and divisions are then not computed). kUniform: the row has one spacing, ds[0].
+// The flag bits a vectorised update uses for a node's own and its neighbours' wet test: their own (wf), or, where
+// the caller knows that they are all wet after the front (kAllWet), the constant SCARP_FLAG_WET, so that the
+// mirror selects of scarp_neighbour_at and the final select of scarp_update_interior_at fold away (they would
+// pick the same values).
+template <bool kAllWet>
+__attribute__((always_inline)) inline scarp_index flag_of(const scarp_index* wf, scarp_index o) {
+  return kAllWet ? static_cast<scarp_index>(SCARP_FLAG_WET) : wf[o];
+}
+
+// The vectorised update of a row's interior nodes k0..k1-1 (x-sweep). kTwoCell = false: no node of the row takes
+// the two-cell branch (its roots and divisions are then not computed). kUniform: the row has one spacing, ds[0].
+// kAllWet: nodes k0-1..k1 are all wet after the front.
+template <bool kNoFriction, bool kTwoCell, bool kUniform, bool kAllWet>
+__attribute__((always_inline)) inline void update_x_chunk(const scarp_real* fc, const scarp_real* fu,
+                                                          const scarp_real* fv, const scarp_index* wf,
+                                                          const scarp_real* dep, scarp_real* cel, scarp_real* un,
+                                                          scarp_real* ut, const scarp_real* ds, int k0, int k1,
+                                                          scarp_sweep_params sp) {
+  if (kUniform) {
+    const scarp_real f = ds[0], tau = scarp_tau(sp.dt, f, f);
+#pragma omp simd
+    for (int k = k0; k < k1; ++k)
+      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, flag_of<kAllWet>(wf, k),
+                               flag_of<kAllWet>(wf, k - 1), flag_of<kAllWet>(wf, k + 1), k, 1, k, 1, f, f, tau,
+                               SCARP_C(0.0), sp);
+  } else {
+#pragma omp simd
+    for (int k = k0; k < k1; ++k)
+      scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, flag_of<kAllWet>(wf, k),
+                               flag_of<kAllWet>(wf, k - 1), flag_of<kAllWet>(wf, k + 1), k, 1, k, 1, ds[k - 1], ds[k],
+                               scarp_tau(sp.dt, ds[k - 1], ds[k]), SCARP_C(0.0), sp);
+  }
+}
+
+// The vectorised update of a row's interior nodes (x-sweep), chunk by chunk: a chunk with no wet node is carried,
+// one wet throughout (with its two neighbours) runs without the dry-neighbour selects. row_all_wet: the row's
+// kRowAllWet (every chunk is then wet throughout).
 template <bool kNoFriction, bool kTwoCell, bool kUniform>
 __attribute__((always_inline)) inline void update_x(const scarp_real* fc, const scarp_real* fu, const scarp_real* fv,
                                                     const scarp_index* wf, const scarp_real* dep, scarp_real* cel,
                                                     scarp_real* un, scarp_real* ut, const scarp_real* ds, int n,
-                                                    scarp_sweep_params sp) {
+                                                    bool row_all_wet, scarp_sweep_params sp) {
+  if (row_all_wet) {
+    for (int k0 = 1; k0 < n - 1; k0 += kUpdateChunk)
+      update_x_chunk<kNoFriction, kTwoCell, kUniform, true>(fc, fu, fv, wf, dep, cel, un, ut, ds, k0,
+                                                            std::min(k0 + kUpdateChunk, n - 1), sp);
+    return;
+  }
   for (int k0 = 1; k0 < n - 1; k0 += kUpdateChunk) {
     const int k1 = std::min(k0 + kUpdateChunk, n - 1);
     if (!any_wet(wf, k0, k1)) {
       carry_front(fc, fu, fv, cel, un, ut, k0, k0, k1 - k0);
       continue;
     }
-    if (kUniform) {
-      const scarp_real f = ds[0];
-#pragma omp simd
-      for (int k = k0; k < k1; ++k)
-        scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k,
-                                 1, k, 1, f, f, SCARP_C(0.0), sp);
-    } else {
-#pragma omp simd
-      for (int k = k0; k < k1; ++k)
-        scarp_update_interior_at(kNoFriction, kTwoCell, fc, fu, fv, dep, cel, un, ut, wf[k], wf[k - 1], wf[k + 1], k,
-                                 1, k, 1, ds[k - 1], ds[k], SCARP_C(0.0), sp);
-    }
+    if (all_wet_after_front(wf, k0 - 1, k1 + 1))
+      update_x_chunk<kNoFriction, kTwoCell, kUniform, true>(fc, fu, fv, wf, dep, cel, un, ut, ds, k0, k1, sp);
+    else
+      update_x_chunk<kNoFriction, kTwoCell, kUniform, false>(fc, fu, fv, wf, dep, cel, un, ut, ds, k0, k1, sp);
   }
 }
 
-// The vectorised update of one node row of a y block (lanes across its `count` columns).
-template <bool kNoFriction, bool kTwoCell>
+// The vectorised update of one node row of a y block (lanes across its `count` columns); kAllWet: the row and its
+// two neighbour rows are all wet after the front.
+template <bool kNoFriction, bool kTwoCell, bool kAllWet>
 __attribute__((always_inline)) inline void update_y(const scarp_real* kc, const scarp_real* ku, const scarp_real* kv,
                                                     const scarp_index* kf, const scarp_real* dep, scarp_real* cel,
                                                     scarp_real* un, scarp_real* ut, int count, int nx, scarp_real fm,
                                                     scarp_real fp, scarp_real s, scarp_sweep_params sp) {
+  const scarp_real tau = scarp_tau(sp.dt, fm, fp);
 #pragma omp simd
   for (int w = 0; w < count; ++w)
-    scarp_update_interior_at(kNoFriction, kTwoCell, kc, ku, kv, dep, cel, un, ut, kf[w], kf[w - count], kf[w + count],
-                             w, count, w, nx, fm, fp, s, sp);
+    scarp_update_interior_at(kNoFriction, kTwoCell, kc, ku, kv, dep, cel, un, ut, flag_of<kAllWet>(kf, w),
+                             flag_of<kAllWet>(kf, w - count), flag_of<kAllWet>(kf, w + count), w, count, w, nx, fm, fp,
+                             tau, s, sp);
 }
 
 // The y-sweep of `count` adjacent wet columns (lanes across the columns), row by row. Row k's update needs the
@@ -304,9 +407,9 @@ __attribute__((always_inline)) inline void update_y(const scarp_real* kc, const 
 // on the same values as pass after pass (kernels/sweep.h), with every row's data touched while it is in cache.
 // The scratch holds row k of column w at k*count + w.
 template <bool kSimdFront>
-__attribute__((always_inline)) inline void front_row_y(const SweepSetup& S, scarp_index line0, int count, int nx,
-                                                       int n, int k, scarp_real* fc, scarp_real* fu, scarp_real* fv,
-                                                       unsigned char* flg, scarp_index* wf) {
+__attribute__((always_inline)) inline unsigned front_row_y(const SweepSetup& S, scarp_index line0, int count, int nx,
+                                                           int n, int k, scarp_real* fc, scarp_real* fu, scarp_real* fv,
+                                                           unsigned char* flg, scarp_index* wf) {
   const scarp_sweep_params sp = S.sp;
   const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
   const scarp_index o0 = static_cast<scarp_index>(k) * count;
@@ -325,14 +428,15 @@ __attribute__((always_inline)) inline void front_row_y(const SweepSetup& S, scar
   } else {
     for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
   }
-  for (int w = 0; w < count; ++w) flg[o0 + w] = static_cast<unsigned char>(wf[o0 + w]);
+  return narrow_flags(wf, fc, fu, flg, o0, o0 + count);
 }
 
-// The update of interior row k (1 <= k <= n-2) of the block, from the scratch rows k-1..k+1.
+// The update of interior row k (1 <= k <= n-2) of the block, from the scratch rows k-1..k+1; `near`: the kRow* bits
+// of these rows, or-ed (kRowFast) and and-ed (kRowAllWet).
 template <bool kNoFriction>
 __attribute__((always_inline)) inline void update_row_y(const SweepSetup& S, scarp_index line0, int count, int nx,
                                                         int k, const scarp_real* fc, const scarp_real* fu,
-                                                        const scarp_real* fv, const scarp_index* wf) {
+                                                        const scarp_real* fv, const scarp_index* wf, unsigned near) {
   const scarp_sweep_params sp = S.sp;
   const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
   const scarp_real* dep = S.dep + row;
@@ -341,46 +445,62 @@ __attribute__((always_inline)) inline void update_row_y(const SweepSetup& S, sca
   const scarp_index o0 = static_cast<scarp_index>(k) * count;
   const scarp_real *kc = fc + o0, *ku = fu + o0, *kv = fv + o0;
   const scarp_index* kf = wf + o0;
-  if (!any_wet(kf, 0, count)) return carry_front(kc, ku, kv, cel, un, ut, 0, 0, count);
-  // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test)
+  const bool rows_all_wet = (near & kRowAllWet) != 0;
+  if (!rows_all_wet && !any_wet(kf, 0, count)) return carry_front(kc, ku, kv, cel, un, ut, 0, 0, count);
+  // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test), which
+  // needs a fast node in rows k-1..k+1 (scarp_maybe_two_cell: the cheap test first)
   int two_cell = 0;
+  if (near & kRowFast) {
 #pragma omp simd reduction(| : two_cell)
-  for (int w = 0; w < count; ++w)
-    two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.min_flow_depth_m);
+    for (int w = 0; w < count; ++w)
+      two_cell |= scarp_two_cell_at(kc, ku, kv, dep, kf[w - count], kf[w + count], w, count, w, nx, sp.min_flow_depth_m);
+  }
   if (two_cell)
-    update_y<kNoFriction, true>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+    update_y<kNoFriction, true, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+  else if (rows_all_wet)
+    update_y<kNoFriction, false, true>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
   else
-    update_y<kNoFriction, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
+    update_y<kNoFriction, false, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
 }
 
-template <bool kNoFriction, bool kSimdFront>
+// kCount > 0: the block has that many columns (count == kCount), a constant in every loop below (no remainder
+// iterations, constant scratch strides); 0: count as given.
+template <bool kNoFriction, bool kSimdFront, int kCount>
 __attribute__((always_inline)) inline void sweep_columns_y(const SweepSetup& S, const scarp_line* L, int count, int nx,
                                                            scarp_real* fc, scarp_real* fu, scarp_real* fv,
-                                                           unsigned char* flg, scarp_index* wf) {
+                                                           unsigned char* flg, scarp_index* wf, unsigned char* rows) {
+  if (kCount > 0) count = kCount;
   const scarp_sweep_params sp = S.sp;
   const int n = L[0].n;
   const scarp_index line0 = L[0].base;
-  front_row_y<kSimdFront>(S, line0, count, nx, n, 0, fc, fu, fv, flg, wf);
-  front_row_y<kSimdFront>(S, line0, count, nx, n, 1, fc, fu, fv, flg, wf);
+  // rows[k]: row k's kRow* bits (its front pass's): rows without a flooded node skip the shore pass, the update of a
+  // row skips the two-cell test unless it or a neighbour row has a fast node
+  rows[0] = static_cast<unsigned char>(front_row_y<kSimdFront>(S, line0, count, nx, n, 0, fc, fu, fv, flg, wf));
+  rows[1] = static_cast<unsigned char>(front_row_y<kSimdFront>(S, line0, count, nx, n, 1, fc, fu, fv, flg, wf));
   for (int w = 0; w < count; ++w) scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0);
   for (int k = 1; k <= n - 2; ++k) {
-    front_row_y<kSimdFront>(S, line0, count, nx, n, k + 1, fc, fu, fv, flg, wf);
-    update_row_y<kNoFriction>(S, line0, count, nx, k, fc, fu, fv, wf);
+    rows[k + 1] = static_cast<unsigned char>(front_row_y<kSimdFront>(S, line0, count, nx, n, k + 1, fc, fu, fv, flg, wf));
+    update_row_y<kNoFriction>(S, line0, count, nx, k, fc, fu, fv, wf,
+                              ((rows[k - 1] | rows[k] | rows[k + 1]) & kRowFast) |
+                                  (rows[k - 1] & rows[k] & rows[k + 1] & kRowAllWet));
     if (k == n - 2)
       for (int w = 0; w < count; ++w)
         scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, n - 1);
-    if (k >= 2) {
+    if (k >= 2 && (rows[k - 1] & kRowFlooded)) {
       for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k - 1);
     }
   }
-  for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], n - 2);
+  if (rows[n - 2] & kRowFlooded)
+    for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], n - 2);
 }
 
+// Returns the x-sweep row's kRow* bits (0 in the y-sweep, which runs its shore pass itself); `rows`: scratch of
+// one byte per row of a y block.
 template <bool kNoFriction, bool kSimdFront>
-__attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S, const scarp_line* L, int count,
+__attribute__((always_inline)) inline unsigned front_update_simd(const SweepSetup& S, const scarp_line* L, int count,
                                                              int nx, bool uniform_row, scarp_real* fc,
                                                              scarp_real* fu, scarp_real* fv, unsigned char* flg,
-                                                             scarp_index* wf) {
+                                                             scarp_index* wf, unsigned char* rows) {
   const scarp_sweep_params sp = S.sp;
   const int n = L[0].n;
   // Front: post-front state to fc, fu, fv and the flag bits to wf (index-wide: no narrow lanes in the loops);
@@ -404,54 +524,63 @@ __attribute__((always_inline)) inline void front_update_simd(const SweepSetup& S
       for (int k = 1; k < n - 1; ++k) store_front(fc, fu, fv, wf, k, scarp_front_at(cel, un, ut, dep, k, k - 1, k + 1, k, n, sp));
     }
     store_front(fc, fu, fv, wf, n - 1, scarp_front_at(cel, un, ut, dep, n - 1, n - 2, n - 1, n - 1, n, sp));
-    for (int k = 0; k < n; ++k) flg[k] = static_cast<unsigned char>(wf[k]);
+    const unsigned bits = narrow_flags(wf, fc, fu, flg, 0, n);
+    const bool row_all_wet = (bits & kRowAllWet) != 0;
     scarp_real *ocel = S.cel + l.base, *oun = S.un + l.base, *out = S.ut + l.base;
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, 0);
-    // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test)
+    // the two-cell branch only where some node of the row takes it (scarp_two_cell_at: the update's own test), which
+    // needs a fast node in the row (scarp_maybe_two_cell: the cheap test first)
     int two_cell = 0;
+    if (bits & kRowFast) {
 #pragma omp simd reduction(| : two_cell)
-    for (int k = 1; k < n - 1; ++k) two_cell |= scarp_two_cell_at(fc, fu, fv, dep, wf[k - 1], wf[k + 1], k, 1, k, 1, sp.min_flow_depth_m);
+      for (int k = 1; k < n - 1; ++k) two_cell |= scarp_two_cell_at(fc, fu, fv, dep, wf[k - 1], wf[k + 1], k, 1, k, 1, sp.min_flow_depth_m);
+    }
     if (uniform_row) {
       if (two_cell)
-        update_x<kNoFriction, true, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+        update_x<kNoFriction, true, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, row_all_wet, sp);
       else
-        update_x<kNoFriction, false, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+        update_x<kNoFriction, false, true>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, row_all_wet, sp);
     } else {
       if (two_cell)
-        update_x<kNoFriction, true, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+        update_x<kNoFriction, true, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, row_all_wet, sp);
       else
-        update_x<kNoFriction, false, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, sp);
+        update_x<kNoFriction, false, false>(fc, fu, fv, wf, dep, ocel, oun, out, ds, n, row_all_wet, sp);
     }
     scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, l, sp, n - 1);
-    return;
+    return bits;
   }
-  sweep_columns_y<kNoFriction, kSimdFront>(S, L, count, nx, fc, fu, fv, flg, wf);
+  if (count == kFullBlock)
+    sweep_columns_y<kNoFriction, kSimdFront, kFullBlock>(S, L, count, nx, fc, fu, fv, flg, wf, rows);
+  else
+    sweep_columns_y<kNoFriction, kSimdFront, 0>(S, L, count, nx, fc, fu, fv, flg, wf, rows);
+  return 0;
 }
 
 // The instruction sets of front_update_simd: the baseline (x86-64: SSE2, 2 doubles per vector; there the
 // front pass is faster branchy and scalar) and, chosen at run time where the CPU has it, AVX2 (4 doubles, front
 // vectorised too). AVX2 alone: no FMA (and -ffp-contract=off), so both give the bits of the scalar code.
-void front_update_default(bool no_friction, const SweepSetup& S, const scarp_line* L, int count, int nx,
-                          bool uniform_row, scarp_real* fc, scarp_real* fu, scarp_real* fv, unsigned char* flg,
-                          scarp_index* wf) {
+unsigned front_update_default(bool no_friction, const SweepSetup& S, const scarp_line* L, int count, int nx,
+                              bool uniform_row, scarp_real* fc, scarp_real* fu, scarp_real* fv, unsigned char* flg,
+                              scarp_index* wf, unsigned char* rows) {
   if (no_friction)
-    front_update_simd<true, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+    return front_update_simd<true, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf, rows);
   else
-    front_update_simd<false, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+    return front_update_simd<false, false>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf, rows);
 }
 #if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
 #define SCARP_HAVE_AVX2_PATH 1
-__attribute__((target("avx2"))) void front_update_avx2(bool no_friction, const SweepSetup& S, const scarp_line* L,
-                                                       int count, int nx, bool uniform_row, scarp_real* fc,
-                                                       scarp_real* fu, scarp_real* fv, unsigned char* flg, scarp_index* wf) {
+__attribute__((target("avx2"))) unsigned front_update_avx2(bool no_friction, const SweepSetup& S, const scarp_line* L,
+                                                           int count, int nx, bool uniform_row, scarp_real* fc,
+                                                           scarp_real* fu, scarp_real* fv, unsigned char* flg,
+                                                           scarp_index* wf, unsigned char* rows) {
   if (no_friction)
-    front_update_simd<true, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+    return front_update_simd<true, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf, rows);
   else
-    front_update_simd<false, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf);
+    return front_update_simd<false, true>(S, L, count, nx, uniform_row, fc, fu, fv, flg, wf, rows);
 }
 #endif
-using FrontUpdateFn = void (*)(bool, const SweepSetup&, const scarp_line*, int, int, bool, scarp_real*, scarp_real*,
-                               scarp_real*, unsigned char*, scarp_index*);
+using FrontUpdateFn = unsigned (*)(bool, const SweepSetup&, const scarp_line*, int, int, bool, scarp_real*, scarp_real*,
+                                   scarp_real*, unsigned char*, scarp_index*, unsigned char*);
 // SCARP_SIMD=sse2 (or anything but "avx2"/unset) forces the baseline path: for comparing the two.
 FrontUpdateFn pick_front_update() {
 #if defined(SCARP_HAVE_AVX2_PATH)
@@ -498,11 +627,12 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
     if (S.given_wet ? !S.given_wet[line0] : !scarp_line_is_wet(S.cel, l, sp.celmin)) return;
     l.sbase = 0;
     l.sstride = 1;
-    front_update(frictionless, S, &l, 1, geo_.nx, uniform_row_[static_cast<size_t>(line0)] != 0, fc, fu, fv, flg,
-                 b.wide_flags.data());
-    shore_and_edges(S, &l, &line0, 1, true, fc, fu, fv, flg);
+    const unsigned bits = front_update(frictionless, S, &l, 1, geo_.nx, uniform_row_[static_cast<size_t>(line0)] != 0,
+                                       fc, fu, fv, flg, b.wide_flags.data(), nullptr);
+    shore_and_edges(S, &l, &line0, 1, (bits & kRowFlooded) != 0, fc, fu, fv, flg);
     return;
   }
+  static_assert(kLineBlock == kFullBlock, "front_update_simd's constant block width is the y block's");
   const int nx = geo_.nx;
   unsigned char wet[kLineBlock];
   if (S.given_wet)
@@ -525,7 +655,7 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
       L[w].sbase = w;
       L[w].sstride = run;
     }
-    front_update(frictionless, S, L, run, nx, false, fc, fu, fv, flg, b.wide_flags.data());
+    front_update(frictionless, S, L, run, nx, false, fc, fu, fv, flg, b.wide_flags.data(), b.row_bits.data());
     shore_and_edges(S, L, line_of, run, false, fc, fu, fv, flg);
     c = end;
   }
@@ -558,14 +688,29 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
   // Small grids run on one thread: waking a team costs more than the work (and far more when the cores are
   // oversubscribed, as under a parallel ctest).
   const bool parallel = static_cast<long>(geo_.nx) * geo_.ny >= kMinNodesForThreads;
-  // Rows are dealt round-robin, 8 at a time: dry rows cost nothing, and land lies in a few parts of a grid, so
-  // contiguous halves would leave one thread idle. Column blocks stay in contiguous ranges: neighbouring blocks
-  // share a cache line in every row, which two threads would write at the same time.
-  const int chunk = S.along_x ? 8 : std::max(1, nblocks / std::max(1, max_threads()));
-#pragma omp parallel for schedule(static, chunk) if (parallel)
-  for (int blk = 0; blk < nblocks; ++blk) {
-    const int line0 = S.first + blk * block;
-    sweep_block(&S, line0, std::min(block, S.last - line0 + 1), scratch_[static_cast<size_t>(thread_id())]);
+  std::vector<double>& seconds = block_seconds_[S.along_x ? 0 : 1];
+  if (seconds.size() != static_cast<size_t>(nblocks)) seconds.assign(static_cast<size_t>(nblocks), 1.0);
+  if (!parallel) {
+    for (int blk = 0; blk < nblocks; ++blk)
+      sweep_block(&S, S.first + blk * block, std::min(block, S.last - S.first - blk * block + 1), scratch_[0]);
+    return;
+  }
+  // Each thread sweeps one contiguous range of blocks, the ranges of about equal cost as the last sweep measured
+  // it: the wet part of a grid (the work) is rarely spread evenly, so equal counts of lines leave a thread
+  // waiting (OK30, 2 threads: 11% of the time in the barrier). Contiguous, because neighbouring blocks share a
+  // cache line in every row (rows are not 64-byte multiples), which two threads would write at the same time.
+  const std::vector<int> bounds = balanced_ranges(seconds, max_threads());
+#pragma omp parallel
+  {
+    const int team = omp_team_size(), t = thread_id();
+    LineScratch& scratch = scratch_[static_cast<size_t>(t)];
+    for (size_t r = static_cast<size_t>(t); r + 1 < bounds.size(); r += static_cast<size_t>(team))
+      for (int blk = bounds[r]; blk < bounds[r + 1]; ++blk) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const int line0 = S.first + blk * block;
+        sweep_block(&S, line0, std::min(block, S.last - line0 + 1), scratch);
+        seconds[static_cast<size_t>(blk)] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
   }
 }
 

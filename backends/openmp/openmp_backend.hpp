@@ -36,6 +36,7 @@ class OpenMPBackend final : public Backend {
     RealVector c, u, v;
     std::vector<unsigned char> flags;
     std::vector<scarp_index> wide_flags;  // the flag bits as wide integers (the vectorised loops), same layout
+    std::vector<unsigned char> row_bits;  // y-sweep: per row of the block, what its front pass found (kRow* bits)
   };
   // The state in the kernels' precision (State's arrays, as scarp_real). In the double build it is a State, which
   // the host reads in place (host_state) and adopt moves in.
@@ -55,6 +56,11 @@ class OpenMPBackend final : public Backend {
   RealVector zeros_;                // curvature factor of the x-sweep (none): max(nx,ny) zeros
   RealVector force_low_, force_high_;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny) each
   std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once
+  // Per sweep direction (0: x, 1: y), the time each block of lines took in the last sweep of that direction, s
+  // (index = block number, one row or one block of kLineBlock columns): the next sweep gives each thread a
+  // contiguous range of blocks of about equal cost (balanced_ranges). Only the placement of work on threads
+  // depends on it; each block's result does not.
+  std::vector<double> block_seconds_[2];
   // Observer mode only: grid-wide scratch (grid layout) and per-line flags, so passes can run one at a time.
   PassObserver* observer_ = nullptr;
   PassTimes* timer_ = nullptr;
