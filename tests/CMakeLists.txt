@@ -171,7 +171,7 @@ if(SCARP_WITH_MPI)
   # The block writers (each rank writes its block) against the one-process writers: the same files.
   scarp_mpi_test(mpi_parallel_output mpi/parallel_output.cpp)
   # Whole runs on 2..4 ranks against the one-process run, file by file (tests/mpi/run_equal.py).
-  foreach(mpi_case bp01 beach2d bp06c bp09 cliffs errors)
+  foreach(mpi_case bp01 beach2d bp06c bp09 fault cliffs errors)
     add_test(NAME mpi_run_${mpi_case}
              COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/run_equal.py $<TARGET_FILE:scarp>
                      ${PROJECT_SOURCE_DIR} ${mpi_case})

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "../../backends/error.hpp"
 #include "okada.hpp"
 
 namespace scarp {
@@ -59,19 +60,25 @@ FaultFrame fault_frame(const Subfault& f, bool spherical) {
   return fr;
 }
 
-// Adds the displacement of one subfault at every node of the grid to (ux, uy, uz), east/north/up.
+// The index of node (i, j) (whole-grid indices) among the nodes of rectangle r, x fastest.
+size_t in_rect(const NodeRect& r, int i, int j) {
+  return static_cast<size_t>(j - r.j0) * static_cast<size_t>(r.nx) + static_cast<size_t>(i - r.i0);
+}
+
+// Adds the displacement of one subfault at every node of d.rect to (ux, uy, uz), east/north/up.
 void add_subfault(const Grid& grid, const Subfault& f, double poisson, GridDeformation& d) {
   const FaultFrame fr = fault_frame(f, grid.spherical);
-  for (int j = 0; j < grid.ny; ++j) {
+  const NodeRect& r = d.rect;
+  for (int j = r.j0; j < r.j0 + r.ny; ++j) {
     const double lat = grid.y[static_cast<size_t>(j)];
     const double yy = grid.spherical ? kFaultMetresPerDegree * (lat - fr.y_bottom) : lat - fr.y_bottom;
     const double metres_x = grid.spherical ? kFaultMetresPerDegree * std::cos(lat * kDegree) : 1.0;
-    for (int i = 0; i < grid.nx; ++i) {
+    for (int i = r.i0; i < r.i0 + r.nx; ++i) {
       const double xx = metres_x * (grid.x[static_cast<size_t>(i)] - fr.x_bottom);
       const double along = xx * fr.sin_strike + yy * fr.cos_strike;
       const double up_dip = -(xx * fr.cos_strike - yy * fr.sin_strike);
       const SurfaceDisplacement u = okada_surface_displacement(fr.okada, along, up_dip, poisson);
-      const size_t k = grid.at(i, j);
+      const size_t k = in_rect(r, i, j);
       d.ux[k] += u.ux * fr.sin_strike - u.uy * fr.cos_strike;
       d.uy[k] += u.ux * fr.cos_strike + u.uy * fr.sin_strike;
       d.uz[k] += u.uz;
@@ -87,18 +94,21 @@ double metres_per_y(const Grid& g) { return g.spherical ? kFaultMetresPerDegree 
 
 }  // namespace
 
-std::vector<double> slope_uplift(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy) {
-  std::vector<double> h(g.size(), 0.0);
+std::vector<double> slope_uplift(const Grid& g, const NodeRect& r, const std::vector<double>& ux,
+                                 const std::vector<double>& uy) {
+  if (!rect_contains(g.held(), rect_grown(r, 1, g.nx, g.ny)))
+    throw Error(g.path + ": slope_uplift needs the depth of the nodes' neighbours");
+  std::vector<double> h(r.size(), 0.0);
   auto slope = [](const std::vector<double>& c, int k, int n, auto depth_at, double metres) {
     if (n < 2) return 0.0;
     const int lo = std::max(k - 1, 0), hi = std::min(k + 1, n - 1);
     return (depth_at(hi) - depth_at(lo)) / (metres * (c[static_cast<size_t>(hi)] - c[static_cast<size_t>(lo)]));
   };
-  for (int j = 0; j < g.ny; ++j) {
-    for (int i = 0; i < g.nx; ++i) {
-      const double dx = slope(g.x, i, g.nx, [&](int m) { return g.dep[g.at(m, j)]; }, metres_per_x(g, j));
-      const double dy = slope(g.y, j, g.ny, [&](int m) { return g.dep[g.at(i, m)]; }, metres_per_y(g));
-      const size_t k = g.at(i, j);
+  for (int j = r.j0; j < r.j0 + r.ny; ++j) {
+    for (int i = r.i0; i < r.i0 + r.nx; ++i) {
+      const double dx = slope(g.x, i, g.nx, [&](int m) { return g.dep[g.held_at(m, j)]; }, metres_per_x(g, j));
+      const double dy = slope(g.y, j, g.ny, [&](int m) { return g.dep[g.held_at(i, m)]; }, metres_per_y(g));
+      const size_t k = in_rect(r, i, j);
       h[k] = ux[k] * dx + uy[k] * dy;
     }
   }
@@ -140,10 +150,9 @@ double kajiura_green(double rho) {
   return t[static_cast<size_t>(m)] * (1 - w) + t[static_cast<size_t>(m) + 1] * w;
 }
 
-// The filtered surface at node (i, j) of depth H > 0: the uplift weighted by G(r / H) times the nodes' areas
-// within kKajiuraReach depths, the weights normalised to sum 1 (a uniform uplift passes unchanged).
-double kajiura_at(const Grid& g, const std::vector<double>& uplift, const std::vector<double>& area, int i, int j) {
-  const double H = g.dep[g.at(i, j)];
+// The nodes within kKajiuraReach depths of node (i, j) of depth H > 0 (the support of its filter): columns i0 ..
+// i1-1, rows j0 .. j1-1, from the coordinates alone.
+NodeRect kajiura_reach(const Grid& g, int i, int j, double H) {
   const double reach_m = kKajiuraReach * H;
   const double mx = metres_per_x(g, j), my = metres_per_y(g);
   const double x0 = g.x[static_cast<size_t>(i)], y0 = g.y[static_cast<size_t>(j)];
@@ -153,41 +162,73 @@ double kajiura_at(const Grid& g, const std::vector<double>& uplift, const std::v
   };
   const auto [i0, i1] = range(g.x, x0 - reach_m / mx, x0 + reach_m / mx);
   const auto [j0, j1] = range(g.y, y0 - reach_m / my, y0 + reach_m / my);
+  return {i0, j0, i1 - i0, j1 - j0};
+}
+
+// The filtered surface at node (i, j) of depth H > 0: the uplift (of the nodes of `box`, which holds the node's
+// reach) weighted by G(r / H) times the nodes' areas within kKajiuraReach depths, the weights normalised to sum 1 (a
+// uniform uplift passes unchanged).
+double kajiura_at(const Grid& g, const std::vector<double>& uplift, const NodeRect& box, const NodeAreas& area, int i,
+                  int j) {
+  const double H = g.dep[g.held_at(i, j)];
+  const double mx = metres_per_x(g, j), my = metres_per_y(g);
+  const double x0 = g.x[static_cast<size_t>(i)], y0 = g.y[static_cast<size_t>(j)];
+  const NodeRect reach = kajiura_reach(g, i, j, H);
   double sum = 0, weights = 0;
-  for (int jj = j0; jj < j1; ++jj) {
+  for (int jj = reach.j0; jj < reach.j0 + reach.ny; ++jj) {
     const double dy = my * (g.y[static_cast<size_t>(jj)] - y0);
-    for (int ii = i0; ii < i1; ++ii) {
+    for (int ii = reach.i0; ii < reach.i0 + reach.nx; ++ii) {
       const double dx = mx * (g.x[static_cast<size_t>(ii)] - x0);
-      const double w = kajiura_green(std::sqrt(dx * dx + dy * dy) / H) * area[g.at(ii, jj)];
-      sum += w * uplift[g.at(ii, jj)];
+      const double w = kajiura_green(std::sqrt(dx * dx + dy * dy) / H) * area.at(ii, jj);
+      sum += w * uplift[in_rect(box, ii, jj)];
       weights += w;
     }
   }
-  return weights > 0 ? sum / weights : uplift[g.at(i, j)];
+  return weights > 0 ? sum / weights : uplift[in_rect(box, i, j)];
 }
 
-std::vector<double> kajiura_filter(const Grid& g, const std::vector<double>& uplift) {
-  const std::vector<double> area = node_areas(g);
-  std::vector<double> out = uplift;  // land (depth <= 0) keeps the uplift: no water column to filter
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i)
-      if (g.dep[g.at(i, j)] > 0) out[g.at(i, j)] = kajiura_at(g, uplift, area, i, j);
+// The union of the reaches of the wet nodes (depth > 0) of rect, and rect itself (the grid holds rect's depths).
+NodeRect kajiura_box(const Grid& g, const NodeRect& r) {
+  NodeRect box = r;
+  for (int j = r.j0; j < r.j0 + r.ny; ++j)
+    for (int i = r.i0; i < r.i0 + r.nx; ++i)
+      if (const double H = g.dep[g.held_at(i, j)]; H > 0) box = rect_union(box, kajiura_reach(g, i, j, H));
+  return box;
+}
+
+// The filtered surface at the nodes of rect from the uplift of the nodes of box (kajiura_box of rect).
+std::vector<double> kajiura_filter(const Grid& g, const std::vector<double>& uplift, const NodeRect& box,
+                                   const NodeRect& r) {
+  const NodeAreas area(g);
+  std::vector<double> out = cut_rect(uplift, box, r);  // land (depth <= 0) keeps the uplift: no water column to filter
+  for (int j = r.j0; j < r.j0 + r.ny; ++j)
+    for (int i = r.i0; i < r.i0 + r.nx; ++i)
+      if (g.dep[g.held_at(i, j)] > 0) out[in_rect(r, i, j)] = kajiura_at(g, uplift, box, area, i, j);
   return out;
 }
 
 double as_float32(double v) { return static_cast<double>(static_cast<float>(v)); }
 
-// uz, ux, uy and the horizontal term of the instantaneous (or the kinematic) subfaults; the bottom uplift (rounded).
+// uz, ux, uy and the horizontal term of the instantaneous (or the kinematic) subfaults at the nodes of rect; the
+// bottom uplift (rounded).
 GridDeformation sum_subfaults(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options,
-                              bool kinematic) {
+                              bool kinematic, const NodeRect& rect) {
   GridDeformation d;
-  for (auto* v : {&d.uz, &d.ux, &d.uy, &d.horizontal_term}) v->assign(grid.size(), 0.0);
+  d.rect = rect;
+  for (auto* v : {&d.uz, &d.ux, &d.uy, &d.horizontal_term}) v->assign(rect.size(), 0.0);
   for (const Subfault& f : faults)
     if (f.kinematic() == kinematic) add_subfault(grid, f, options.poisson_ratio, d);
-  if (options.horizontal_displacement) d.horizontal_term = slope_uplift(grid, d.ux, d.uy);
-  d.bottom_uplift.resize(grid.size());
-  for (size_t k = 0; k < grid.size(); ++k) d.bottom_uplift[k] = as_float32(d.uz[k] + d.horizontal_term[k]);
+  if (options.horizontal_displacement) d.horizontal_term = slope_uplift(grid, rect, d.ux, d.uy);
+  d.bottom_uplift.resize(rect.size());
+  for (size_t k = 0; k < rect.size(); ++k) d.bottom_uplift[k] = as_float32(d.uz[k] + d.horizontal_term[k]);
   return d;
+}
+
+// The arrays of d (of the nodes of d.rect) cut to rectangle r inside it.
+void cut_deformation(GridDeformation& d, const NodeRect& r) {
+  for (auto* v : {&d.uz, &d.ux, &d.uy, &d.horizontal_term, &d.bottom_uplift})
+    if (!v->empty()) *v = cut_rect(*v, d.rect, r);
+  d.rect = r;
 }
 
 }  // namespace
@@ -259,14 +300,31 @@ bool outline_meets_grid(const std::array<std::array<double, 2>, 4>& outline, con
   return true;
 }
 
-GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {
-  GridDeformation d = sum_subfaults(grid, faults, options, false);
-  d.surface_uplift = d.bottom_uplift;
-  if (options.kajiura_filter) {
-    d.surface_uplift = kajiura_filter(grid, d.bottom_uplift);
-    for (double& v : d.surface_uplift) v = as_float32(v);
+NodeRect source_depth_box(const Grid& grid, const NodeRect& rect, const SourceOptions& options) {
+  if (!options.kajiura_filter && !options.horizontal_displacement) return NodeRect{};
+  const NodeRect uplift = options.kajiura_filter ? kajiura_box(grid, rect) : rect;  // the nodes whose uplift is read
+  return options.horizontal_displacement ? rect_grown(uplift, 1, grid.nx, grid.ny) : uplift;
+}
+
+GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options,
+                            const NodeRect& rect) {
+  if (!options.kajiura_filter) {
+    GridDeformation d = sum_subfaults(grid, faults, options, false, rect);
+    d.surface_uplift = d.bottom_uplift;
+    return d;
   }
+  // The filter of rect's nodes reads the uplift of every node within its reach (kajiura_box): the uplift is made
+  // there, filtered at rect's nodes, and the rest let go.
+  if (!rect_contains(grid.held(), rect)) throw Error(grid.path + ": Kajiura's filter needs the depth of its nodes");
+  GridDeformation d = sum_subfaults(grid, faults, options, false, kajiura_box(grid, rect));
+  d.surface_uplift = kajiura_filter(grid, d.bottom_uplift, d.rect, rect);
+  for (double& v : d.surface_uplift) v = as_float32(v);
+  cut_deformation(d, rect);
   return d;
+}
+
+GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {
+  return deform_grid(grid, faults, options, grid.held());
 }
 
 void BottomMotion::add(double rupture_time_s, double rise_time_s, std::vector<double> uplift_m) {
@@ -290,11 +348,8 @@ bool BottomMotion::move(double t0_s, double t1_s, State& s) const {
   return moved;
 }
 
-void BottomMotion::cut(int nx, const NodeRect& r) {
-  for (Group& g : groups_) g.uplift_m = cut_rect(g.uplift_m, nx, r);
-}
-
-BottomMotion bottom_motion(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options) {
+BottomMotion bottom_motion(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options,
+                           const NodeRect& rect) {
   std::vector<std::pair<double, double>> timings;
   for (const Subfault& f : faults)
     if (f.kinematic() && std::find(timings.begin(), timings.end(), std::make_pair(f.rupture_time_s, f.rise_time_s)) ==
@@ -305,7 +360,7 @@ BottomMotion bottom_motion(const Grid& grid, const std::vector<Subfault>& faults
     std::vector<Subfault> group;
     for (const Subfault& f : faults)
       if (f.kinematic() && f.rupture_time_s == rupture && f.rise_time_s == rise) group.push_back(f);
-    motion.add(rupture, rise, sum_subfaults(grid, group, options, true).bottom_uplift);
+    motion.add(rupture, rise, sum_subfaults(grid, group, options, true, rect).bottom_uplift);
   }
   return motion;
 }

@@ -54,8 +54,10 @@ std::array<std::array<double, 2>, 4> subfault_outline(const Subfault& f, bool sp
 // Whether the convex outline (four points, possibly on one segment) meets the grid's rectangle of nodes.
 bool outline_meets_grid(const std::array<std::array<double, 2>, 4>& outline, const Grid& grid);
 
-// The deformation of a set of subfaults on a grid's nodes (nx*ny values each, x fastest), m.
+// The deformation of a set of subfaults on the nodes of a rectangle of a grid (`rect`: the whole grid, or the part an
+// MPI rank's block needs), each array rect.size() values, x fastest, m.
 struct GridDeformation {
+  NodeRect rect;                        // whole-grid indices of the nodes below
   std::vector<double> uz;               // Okada's vertical displacement, up
   std::vector<double> ux, uy;           // horizontal displacement, along x (east) and y (north)
   std::vector<double> horizontal_term;  // ux dd/dx + uy dd/dy with d the depth (0 unless asked for)
@@ -63,16 +65,29 @@ struct GridDeformation {
   std::vector<double> surface_uplift;   // the sea surface's initial displacement (Kajiura-filtered if asked for)
 };
 
-// Tanioka and Satake's (1996) uplift of a sloping sea floor moved sideways by (ux, uy) (east/north, m), at every
-// node: ux dH/dx + uy dH/dy with H the grid's depth (positive down), by centred differences (one-sided at the
-// edges). The floor at a fixed point is then the floor that was at (x - ux, y - uy): moved down a slope that deepens
-// seaward, it is replaced by shallower floor, an uplift.
-std::vector<double> slope_uplift(const Grid& g, const std::vector<double>& ux, const std::vector<double>& uy);
+// Tanioka and Satake's (1996) uplift of a sloping sea floor moved sideways by (ux, uy) (east/north, m, of the nodes
+// of `rect`), at the nodes of rect: ux dH/dx + uy dH/dy with H the grid's depth (positive down), by centred
+// differences (one-sided at the grid's edges), so the grid must hold rect and its neighbours. The floor at a fixed
+// point is then the floor that was at (x - ux, y - uy): moved down a slope that deepens seaward, it is replaced by
+// shallower floor, an uplift.
+std::vector<double> slope_uplift(const Grid& g, const NodeRect& rect, const std::vector<double>& ux,
+                                 const std::vector<double>& uy);
 
-// Sums the subfaults on the grid `grid` (its depth before walls: the slope of the horizontal term) and forms the
-// uplifts. The uplifts are rounded to float32, as every deformation scarp reads from a file is (docs/scheme.md
-// §1.1), so that a deformation written by `scarp deform` and given back as a bottom_deformation file computes the
-// same numbers.
+// The nodes of the grid whose depth the deformation of the nodes of `rect` reads (source_depth_box), an empty
+// rectangle if none: with Kajiura's filter, every node within its reach of a wet node of rect (kKajiuraReach depths
+// of that node, so the grid must hold rect's depths), and with the horizontal term, one node more on each side (the
+// slope's neighbours). Okada's displacement itself needs only the coordinates.
+NodeRect source_depth_box(const Grid& grid, const NodeRect& rect, const SourceOptions& options);
+
+// Sums the subfaults at the nodes of `rect` of the grid (its depth before walls: the slope of the horizontal term
+// and Kajiura's filter, which must be held over source_depth_box(grid, rect)) and forms the uplifts. The values are
+// those of the whole grid's computation at the same nodes, whatever rect is: each node's sum and filter run over the
+// same nodes in the same order. The uplifts are rounded to float32, as every deformation scarp reads from a file is
+// (docs/scheme.md §1.1), so that a deformation written by `scarp deform` and given back as a bottom_deformation file
+// computes the same numbers.
+GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options,
+                            const NodeRect& rect);
+// The same over the grid's held nodes (the whole grid when it is held whole).
 GridDeformation deform_grid(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options);
 
 // The kinematic part of a source on one grid: per distinct (rupture time, rise time) the final bottom uplift of
@@ -82,10 +97,9 @@ class BottomMotion {
  public:
   void add(double rupture_time_s, double rise_time_s, std::vector<double> uplift_m);
   bool empty() const { return groups_.empty(); }
-  // Moves the bottom of `s` (dep, m) from its position at time t0 to that at t1 (s); false if nothing moved.
+  // Moves the bottom of `s` (dep, m, of the nodes the motion was made for) from its position at time t0 to that at
+  // t1 (s); false if nothing moved.
   bool move(double t0_s, double t1_s, State& s) const;
-  // The motion of rectangle r only (of a grid of nx columns): an MPI rank's held nodes.
-  void cut(int nx, const NodeRect& r);
 
  private:
   struct Group {
@@ -96,7 +110,9 @@ class BottomMotion {
   std::vector<Group> groups_;
 };
 
-// The kinematic subfaults of `faults` on a grid, grouped by their timing (horizontal term included if asked).
-BottomMotion bottom_motion(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options);
+// The kinematic subfaults of `faults` at the nodes of `rect` of a grid (an MPI rank's held nodes), grouped by their
+// timing (horizontal term included if asked: the grid holds rect's neighbours' depths).
+BottomMotion bottom_motion(const Grid& grid, const std::vector<Subfault>& faults, const SourceOptions& options,
+                           const NodeRect& rect);
 
 }  // namespace scarp

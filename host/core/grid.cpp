@@ -164,6 +164,35 @@ std::vector<double> cut_rect(const std::vector<double>& whole, int nx, const Nod
   return part;
 }
 
+std::vector<double> cut_rect(const std::vector<double>& part, const NodeRect& from, const NodeRect& r) {
+  if (!rect_contains(from, r)) throw Error("cut_rect: the rectangle is not inside the values' rectangle");
+  std::vector<double> out(r.size());
+  for (int j = 0; j < r.ny; ++j) {
+    const size_t first = static_cast<size_t>(r.j0 - from.j0 + j) * static_cast<size_t>(from.nx) +
+                         static_cast<size_t>(r.i0 - from.i0);
+    std::copy(part.begin() + static_cast<std::ptrdiff_t>(first), part.begin() + static_cast<std::ptrdiff_t>(first + r.nx),
+              out.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(j) * r.nx));
+  }
+  return out;
+}
+
+bool rect_contains(const NodeRect& o, const NodeRect& r) {
+  return r.size() == 0 || (r.i0 >= o.i0 && r.j0 >= o.j0 && r.i0 + r.nx <= o.i0 + o.nx && r.j0 + r.ny <= o.j0 + o.ny);
+}
+
+NodeRect rect_union(const NodeRect& a, const NodeRect& b) {
+  if (a.size() == 0) return b;
+  if (b.size() == 0) return a;
+  const int i0 = std::min(a.i0, b.i0), j0 = std::min(a.j0, b.j0);
+  return {i0, j0, std::max(a.i0 + a.nx, b.i0 + b.nx) - i0, std::max(a.j0 + a.ny, b.j0 + b.ny) - j0};
+}
+
+NodeRect rect_grown(const NodeRect& r, int margin, int nx, int ny) {
+  if (r.size() == 0) return r;
+  const int i0 = std::max(r.i0 - margin, 0), j0 = std::max(r.j0 - margin, 0);
+  return {i0, j0, std::min(r.i0 + r.nx + margin, nx) - i0, std::min(r.j0 + r.ny + margin, ny) - j0};
+}
+
 Grid cut_grid(Grid whole, const NodeRect& r) {
   if (whole.block) throw Error(whole.path + ": cut_grid needs a grid held whole");
   whole.dep = cut_rect(whole.dep, whole.nx, r);

@@ -41,6 +41,15 @@ struct Grid {
 
 // The values of `whole` (a field of nx columns, x fastest) in rectangle r, x fastest.
 std::vector<double> cut_rect(const std::vector<double>& whole, int nx, const NodeRect& r);
+// The values of `part` (the nodes of rectangle `from`, x fastest) in rectangle r, which must lie inside it.
+std::vector<double> cut_rect(const std::vector<double>& part, const NodeRect& from, const NodeRect& r);
+
+// Rectangles of nodes (whole-grid indices): whether `outer` holds every node of `inner` (an empty inner: yes); the
+// smallest holding both (an empty one counts as none); r grown by `margin` nodes on each side, kept inside a grid
+// of nx x ny nodes.
+bool rect_contains(const NodeRect& outer, const NodeRect& inner);
+NodeRect rect_union(const NodeRect& a, const NodeRect& b);
+NodeRect rect_grown(const NodeRect& r, int margin, int nx, int ny);
 // The grid held whole, cut to rectangle r (dep only; Grid::block = r).
 Grid cut_grid(Grid whole, const NodeRect& r);
 

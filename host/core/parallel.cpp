@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 
@@ -293,6 +294,30 @@ void BlockExchange::combine_line_flags(Direction dir, std::vector<unsigned char>
 #else
   (void)wet;
 #endif
+}
+
+ranks::FirstBad ranks::first_bad(long long index, double value) {
+  if (size() == 1) return {index, index >= 0 ? value : 0.0};
+  std::vector<double> all;  // (index, value) per rank; indices are exact as doubles below 2^53
+  gather_values({static_cast<double>(index), value}, all);
+  FirstBad first;
+  for (size_t r = 0; 2 * r < all.size(); ++r) {
+    const auto i = static_cast<long long>(all[2 * r]);
+    if (i >= 0 && (first.index < 0 || i < first.index)) first = {i, all[2 * r + 1]};
+  }
+  return first;
+}
+
+std::pair<double, double> ranks::min_max(double lo, double hi) {
+  if (size() == 1) return {lo, hi};
+  std::vector<double> all;
+  gather_values({lo, hi}, all);
+  double min = INFINITY, max = -INFINITY;
+  for (size_t r = 0; 2 * r < all.size(); ++r) {
+    if (all[2 * r] < min) min = all[2 * r];
+    if (all[2 * r + 1] > max) max = all[2 * r + 1];
+  }
+  return {min, max};
 }
 
 void BlockExchange::gather_values(const std::vector<double>& mine, std::vector<double>& all) const {

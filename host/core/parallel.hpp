@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../../backends/backend.hpp"
@@ -43,6 +44,16 @@ long long sum(long long value);
 long long first_index(long long index);
 // Every rank's `mine` (any count) concatenated in rank order into `all`, on every rank.
 void gather_values(const std::vector<double>& mine, std::vector<double>& all);
+// first_index with the value this rank found at its index (any double, NaN and infinities included): every rank
+// gets the first index and the value of the rank that found it (of the lowest such rank).
+struct FirstBad {
+  long long index = -1;  // -1: none
+  double value = 0;
+};
+FirstBad first_bad(long long index, double value);
+// The smallest and the largest of every rank's (lo, hi), taken in rank order as one scan finds them: of equal values
+// (0 and -0) the lowest rank's. A rank with no values passes (+inf, -inf).
+std::pair<double, double> min_max(double lo, double hi);
 }  // namespace ranks
 
 // An error every rank raised together (the same check on the same inputs, or one rank's error shared by

@@ -19,13 +19,18 @@ void apply_walls(Grid& grid, double wall_depth) {
 }
 
 void apply_wall_sides(Grid& grid, const std::array<bool, 4>& walls) {
-  for (int j = 0; j < grid.ny; ++j) {
-    if (walls[0]) grid.dep[grid.at(0, j)] = kWallDepth;
-    if (walls[1]) grid.dep[grid.at(grid.nx - 1, j)] = kWallDepth;
+  // Of the held nodes (an MPI rank's block and halo): the sides' nodes it holds.
+  const NodeRect h = grid.held();
+  auto wall = [&](int i, int j) {
+    if (grid.holds(i, j)) grid.dep[grid.held_at(i, j)] = kWallDepth;
+  };
+  for (int j = h.j0; j < h.j0 + h.ny; ++j) {
+    if (walls[0]) wall(0, j);
+    if (walls[1]) wall(grid.nx - 1, j);
   }
-  for (int i = 0; i < grid.nx; ++i) {
-    if (walls[2]) grid.dep[grid.at(i, 0)] = kWallDepth;
-    if (walls[3]) grid.dep[grid.at(i, grid.ny - 1)] = kWallDepth;
+  for (int i = h.i0; i < h.i0 + h.nx; ++i) {
+    if (walls[2]) wall(i, 0);
+    if (walls[3]) wall(i, grid.ny - 1);
   }
 }
 

@@ -23,7 +23,8 @@ constexpr double kWallDepth = -999.0;
 void apply_walls(Grid& grid, double wall_depth);
 // The outermost nodes of each side marked in `walls` (west, east, south, north: column 0, column nx-1, row 0,
 // row ny-1) become walls (dep = kWallDepth), as apply_walls makes them: the side reflects as a land wall does
-// (the last wet node's mirror ghost, §7.3), half a spacing inside the outermost nodes. `scarp run`'s "wall" sides.
+// (the last wet node's mirror ghost, §7.3), half a spacing inside the outermost nodes. `scarp run`'s "wall" sides;
+// of the grid's held nodes.
 void apply_wall_sides(Grid& grid, const std::array<bool, 4>& walls);
 
 // The fill markers a depth variable declares (_FillValue, missing_value), as doubles; empty if none.

@@ -5,10 +5,12 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "../core/input_checks.hpp"
+#include "../core/parallel.hpp"
 #include "../core/start_up.hpp"
 #include "../core/netcdf.hpp"
 
@@ -250,7 +252,7 @@ std::vector<float> in_y_x_order(const std::vector<float>& slab, const std::vecto
 
 }  // namespace
 
-Grid read_grid_file(const GridSpec& g, const Case& c, GridReport& r) {
+Grid read_grid_file(const GridSpec& g, const Case& c, GridReport& r, const HeldNodes& held) {
   try {
     CaseInput in(c, g.key, g.file);
     const NcFile& f = in.file();
@@ -294,13 +296,30 @@ Grid read_grid_file(const GridSpec& g, const Case& c, GridReport& r) {
                                    r.x_variable, f.att_text(x_id, "units"), g.key));
     }
 
-    grid.dep = f.read_double(depth_id);  // float values widen exactly
-    for (size_t k = 0; k < grid.dep.size(); ++k)
+    // An MPI run: the depth of this rank's held nodes only (a read error of one rank's hyperslab ends every rank
+    // here, before the combined checks below: collective()).
+    if (held) grid.block = held(grid.nx, grid.ny);
+    const NodeRect h = grid.held();
+    collective([&] {
+      grid.dep = f.read_double(depth_id, {static_cast<size_t>(h.j0), static_cast<size_t>(h.i0)},
+                               {static_cast<size_t>(h.ny), static_cast<size_t>(h.nx)});  // float values widen exactly
+    });
+    // The first non-finite depth (whole-grid index), of every rank's held nodes (their union is the grid).
+    long long bad = -1;
+    for (size_t k = 0; k < grid.dep.size() && bad < 0; ++k)
       if (!std::isfinite(grid.dep[k]))
-        throw in.in_file(fmt::format("depth variable '{}' has a non-finite value ({}) at node ({}, {}) (x = {}, y = {}): "
-                                     "every node needs a depth",
-                                     r.depth_variable, grid.dep[k], k % grid.x.size() + 1, k / grid.x.size() + 1,
-                                     grid.x[k % grid.x.size()], grid.y[k / grid.x.size()]));
+        bad = static_cast<long long>(grid.at(h.i0 + static_cast<int>(k % static_cast<size_t>(h.nx)),
+                                             h.j0 + static_cast<int>(k / static_cast<size_t>(h.nx))));
+    ranks::FirstBad first{bad, bad >= 0 ? grid.dep[grid.held_at(static_cast<int>(bad % grid.nx),
+                                                                 static_cast<int>(bad / grid.nx))]
+                                        : 0.0};
+    if (grid.block) first = ranks::first_bad(first.index, first.value);
+    if (first.index >= 0) {
+      const size_t k = static_cast<size_t>(first.index), nx = grid.x.size();
+      throw in.in_file(fmt::format("depth variable '{}' has a non-finite value ({}) at node ({}, {}) (x = {}, y = {}): "
+                                   "every node needs a depth",
+                                   r.depth_variable, first.value, k % nx + 1, k / nx + 1, grid.x[k % nx], grid.y[k / nx]));
+    }
     reject_fill_values_in_depth(grid, r.depth_variable, declared_fill_values(f, depth_id));
     if (elevation)
       for (double& d : grid.dep) d = -d;
@@ -323,8 +342,46 @@ Grid read_grid_file(const GridSpec& g, const Case& c, GridReport& r) {
   }
 }
 
+Grid read_depth_box(const Grid& grid, const GridReport& r, const NodeRect& box) {
+  Grid part;
+  part.path = grid.path;
+  part.nx = grid.nx;
+  part.ny = grid.ny;
+  part.x = grid.x;
+  part.y = grid.y;
+  part.spherical = grid.spherical;
+  part.block = box;
+  collective([&] {
+    const NcFile f(grid.path, NcFile::Mode::read);
+    const int id = f.find_var(r.depth_variable);
+    if (id < 0) throw Error(fmt::format("{}: no variable '{}'", grid.path, r.depth_variable));
+    part.dep = f.read_double(id, {static_cast<size_t>(box.j0), static_cast<size_t>(box.i0)},
+                             {static_cast<size_t>(box.ny), static_cast<size_t>(box.nx)});
+  });
+  if (r.depth_is_elevation)
+    for (double& d : part.dep) d = -d;
+  return part;
+}
+
+namespace {
+
+// The values (float32, in (y, x) order) of the source nodes of rectangle r of a field (its axes `ax` among its
+// `rank` dimensions; `start` gives the record along time) from the file; none for an empty rectangle.
+std::vector<float> read_source_rect(const NcFile& f, int id, const FieldAxes& ax, std::vector<size_t> start,
+                                    const NodeRect& r) {
+  if (r.size() == 0) return {};
+  std::vector<size_t> count(start.size(), 1);
+  start[static_cast<size_t>(ax.x)] = static_cast<size_t>(r.i0);
+  start[static_cast<size_t>(ax.y)] = static_cast<size_t>(r.j0);
+  count[static_cast<size_t>(ax.x)] = static_cast<size_t>(r.nx);
+  count[static_cast<size_t>(ax.y)] = static_cast<size_t>(r.ny);
+  return in_y_x_order(f.read_float(id, start, count), count, ax);
+}
+
+}  // namespace
+
 InitialSource read_initial_source(const FieldSource& s, const Case& c, std::optional<double> t_start,
-                                  bool grid_spherical) {
+                                  bool grid_spherical, const std::vector<const Grid*>& grids) {
   try {
     CaseInput in(c, s.key, s.file);
     const NcFile& f = in.file();
@@ -364,9 +421,7 @@ InitialSource read_initial_source(const FieldSource& s, const Case& c, std::opti
     if (xf.degrees && *xf.degrees != grid_spherical)
       throw in.in_file(fmt::format("coordinate '{}' is in {} but the grid's are in {}", f.var_name(x_id),
                                    *xf.degrees ? "degrees" : "metres", grid_spherical ? "degrees" : "metres"));
-    std::vector<size_t> start(rank, 0), count(rank, 1);  // in the file's order of the dimensions
-    count[static_cast<size_t>(ax.x)] = nx;
-    count[static_cast<size_t>(ax.y)] = ny;
+    std::vector<size_t> start(rank, 0);  // in the file's order of the dimensions
     if (rank == 3) {
       const int t_id = in.coordinate(dims[ax.t], "time_variable", s.time_variable, "time", src.variable);
       src.times = in.increasing_values(t_id);
@@ -377,25 +432,71 @@ InitialSource read_initial_source(const FieldSource& s, const Case& c, std::opti
     }
     src.lattice.ts = src.times;
     src.lattice.record = src.record;
-    const std::vector<float> slab = in_y_x_order(f.read_float(id, start, count), count, ax);  // through float32 (§1.1)
     std::vector<float> fills;
     for (double v : declared_fill_values(f, id)) fills.push_back(static_cast<float>(v));
     const bool nan_is_fill = std::any_of(fills.begin(), fills.end(), [](float v) { return std::isnan(v); });
-    src.values.resize(slab.size());
-    for (size_t k = 0; k < slab.size(); ++k) {
-      const float v = slab[k];
-      if (std::isnan(v) && !nan_is_fill)
-        throw in.in_file(fmt::format("variable '{}' has a NaN at point ({}, {}) and no _FillValue NaN", src.variable,
-                                     k % nx + 1, k / nx + 1));
-      if (std::isinf(v))
-        throw in.in_file(fmt::format("variable '{}' has a non-finite value ({}) at point ({}, {})", src.variable, v,
-                                     k % nx + 1, k / nx + 1));
+    auto value_of = [&](float v) {  // a checked value as used: no data is no deformation, no velocity
       const bool fill = std::isnan(v) || std::find(fills.begin(), fills.end(), v) != fills.end();
       const double value = static_cast<double>(v);
-      src.values[k] = (fill || value < kMissingBelow) ? 0.0 : value;  // no data: no deformation, no velocity
+      return (fill || value < kMissingBelow) ? 0.0 : value;
+    };
+
+    // What is read: for the checks and the log's figures, a band of the field's rows (every row in one process, one
+    // band per rank in an MPI run); for each grid, the nodes its held nodes interpolate from (taken from the band
+    // when it holds them). A read error of one rank ends every rank here, before the combined checks (collective()).
+    const bool split = std::any_of(grids.begin(), grids.end(), [](const Grid* g) { return g->block.has_value(); });
+    const size_t n = split ? static_cast<size_t>(ranks::size()) : 1, me = split ? static_cast<size_t>(ranks::rank()) : 0;
+    const NodeRect band{0, static_cast<int>(ny * me / n), static_cast<int>(nx),
+                        static_cast<int>(ny * (me + 1) / n - ny * me / n)};
+    std::vector<float> band_values;
+    std::vector<std::vector<float>> own(grids.size());  // a grid's nodes outside the band, read for it alone
+    for (const Grid* g : grids) src.parts.push_back({source_box(src.lattice, *g), {}});
+    collective([&] {
+      band_values = read_source_rect(f, id, ax, start, band);
+      for (size_t k = 0; k < grids.size(); ++k)
+        if (!rect_contains(band, src.parts[k].box)) own[k] = read_source_rect(f, id, ax, start, src.parts[k].box);
+    });
+    // The first bad value in the field's (y, x) order, and the figures, over every rank's band.
+    long long bad = -1;
+    double bad_value = 0, lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < band_values.size(); ++k) {
+      const float v = band_values[k];
+      if ((std::isnan(v) && !nan_is_fill) || std::isinf(v)) {
+        bad = static_cast<long long>(static_cast<size_t>(band.j0) * nx + k);
+        bad_value = static_cast<double>(v);
+        break;
+      }
+      const double value = value_of(v);
+      if (value < lo) lo = value;
+      if (value > hi) hi = value;
     }
-    src.min = *std::min_element(src.values.begin(), src.values.end());
-    src.max = *std::max_element(src.values.begin(), src.values.end());
+    ranks::FirstBad first{bad, bad_value};
+    if (split) {
+      first = ranks::first_bad(bad, bad_value);
+      std::tie(lo, hi) = ranks::min_max(lo, hi);
+    }
+    if (first.index >= 0) {
+      const size_t k = static_cast<size_t>(first.index);
+      if (std::isnan(first.value))
+        throw in.in_file(fmt::format("variable '{}' has a NaN at point ({}, {}) and no _FillValue NaN", src.variable,
+                                     k % nx + 1, k / nx + 1));
+      throw in.in_file(fmt::format("variable '{}' has a non-finite value ({}) at point ({}, {})", src.variable,
+                                   static_cast<float>(first.value), k % nx + 1, k / nx + 1));
+    }
+    src.min = lo;
+    src.max = hi;
+    for (size_t k = 0; k < grids.size(); ++k) {
+      InitialSource::Part& part = src.parts[k];
+      const bool from_band = own[k].empty();
+      const std::vector<float>& from = from_band ? band_values : own[k];
+      const NodeRect r = from_band ? band : part.box;
+      part.values.resize(part.box.size());
+      for (int j = 0; j < part.box.ny; ++j)
+        for (int i = 0; i < part.box.nx; ++i)
+          part.values[static_cast<size_t>(j) * static_cast<size_t>(part.box.nx) + static_cast<size_t>(i)] =
+              value_of(from[static_cast<size_t>(part.box.j0 + j - r.j0) * static_cast<size_t>(r.nx) +
+                            static_cast<size_t>(part.box.i0 + i - r.i0)]);
+    }
     return src;
   } catch (const CaseError&) {
     throw;

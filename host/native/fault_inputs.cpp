@@ -32,26 +32,40 @@ void check_fault_positions(const Case& c, const std::vector<const Grid*>& grids)
   }
 }
 
-GridSource source_on_grid(const Case& c, const Grid& grid) {
+GridSource source_on_grid(const Case& c, const Grid& grid, const DepthReader& read_depth) {
   GridSource s;
-  s.deformation = deform_grid(grid, c.faults, c.source);
   s.lattice.xs = grid.x;
   s.lattice.ys = grid.y;
+  // The deformation is applied as an initial field on the grid's own lattice (interpolated exactly): its held nodes
+  // read these nodes of it (theirs and, at a cut, one more to the west and south: the interpolation's brackets).
+  const NodeRect out = source_box(s.lattice, grid);
+  // The depths the source reads: the grid's own in one process (held whole); else the rank reads the box it needs.
+  Grid box;
+  const Grid* depth = &grid;
+  auto hold = [&](const NodeRect& need) {
+    if (!grid.block) return;  // every rank of an MPI run reads (the same number of collective reads on each)
+    box = read_depth(need);
+    depth = &box;
+  };
+  if (c.source.kajiura_filter) hold(out);  // the filter's reach of each node of out follows from its depth
+  if (const NodeRect need = source_depth_box(*depth, out, c.source); need.size() > 0) hold(need);
+  s.deformation = deform_grid(*depth, c.faults, c.source, out);
   if (c.source.kajiura_filter) {
     const GridDeformation& d = s.deformation;
-    s.surface_extra.resize(grid.size());
-    for (size_t k = 0; k < grid.size(); ++k) s.surface_extra[k] = d.surface_uplift[k] - d.bottom_uplift[k];
+    s.surface_extra.resize(out.size());
+    for (size_t k = 0; k < out.size(); ++k) s.surface_extra[k] = d.surface_uplift[k] - d.bottom_uplift[k];
   }
-  BottomMotion motion = bottom_motion(grid, c.faults, c.source);
+  BottomMotion motion = bottom_motion(*depth, c.faults, c.source, grid.held());
   if (!motion.empty()) s.motion = std::make_shared<BottomMotion>(std::move(motion));
   return s;
 }
 
 InitialFields source_initial_fields(const InitialFields& base, const GridSource& source) {
   InitialFields f = base;
-  f.eta = {&source.lattice, &source.deformation.bottom_uplift};
+  f.eta = {&source.lattice, &source.deformation.bottom_uplift, &source.deformation.rect};
   f.bottom_deformation = true;
-  if (!source.surface_extra.empty()) f.surface_after_bottom = {&source.lattice, &source.surface_extra};
+  if (!source.surface_extra.empty())
+    f.surface_after_bottom = {&source.lattice, &source.surface_extra, &source.deformation.rect};
   return f;
 }
 

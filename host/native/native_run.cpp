@@ -111,9 +111,19 @@ std::vector<GaugeNode> place_gauges(const Case& c, int grid_index, const Grid& g
       n.i = index(g.key + ".i", *g.i, grid.nx);
       n.j = g.j ? index(g.key + ".j", *g.j, grid.ny) : 0;
     }
-    n.depth_m = grid.dep[grid.held_at(n.i, n.j)];
     nodes.push_back(n);
   }
+  // The gauges' depths, from a rank that holds each node (an MPI run: every rank gets them; NaN: not held here).
+  std::vector<double> mine, all;
+  for (const GaugeNode& n : nodes) mine.push_back(grid.holds(n.i, n.j) ? grid.dep[grid.held_at(n.i, n.j)] : NAN);
+  if (grid.block) ranks::gather_values(mine, all);
+  else all = mine;
+  for (size_t g = 0; g < nodes.size(); ++g)
+    for (size_t r = 0; r * nodes.size() < all.size(); ++r)
+      if (const double d = all[r * nodes.size() + g]; !std::isnan(d)) {
+        nodes[g].depth_m = d;
+        break;
+      }
   return nodes;
 }
 
@@ -125,7 +135,7 @@ struct GridInputs {
   State initial;                           // the initial state (§4.2), given to the grid when it starts
   CourantNumber courant;                   // the largest at the start
   std::vector<GaugeNode> gauges;           // the gauges placed in this grid
-  std::pair<double, double> depth_range;   // the depths' (min, max) over the whole grid, m (the log)
+  std::pair<double, double> depth_range;   // the depths' (min, max) over the whole grid (every rank's), m (the log)
   std::vector<std::string> frame_variables;
   std::optional<GridSource> source;        // the [source] faults on this grid (none without [source])
 };
@@ -136,7 +146,7 @@ struct RunInputs {
   std::vector<GridInputs> grids;           // as c.grids: the root first, every parent before its children
   std::shared_ptr<BoundaryInput> boundary; // [boundary], forcing the root; null if none
   const FieldSource* eta_spec = nullptr;   // surface or bottom deformation (in c)
-  std::optional<InitialSource> eta, u, v;  // the initial fields on their lattices
+  std::optional<InitialSource> eta, u, v;  // the initial fields on their lattices, each grid's part of them
   double t0 = 0;                           // model time at the start, s
   std::string directory;                   // output directory
   std::string case_hash;                   // case_file_hash of the case file (checkpoints)
@@ -152,15 +162,40 @@ void check_nesting(const Case& c, const GridInputs& child, const GridInputs& par
     throw CaseError(fmt::format("{} = \"{}\": {}", c.where(s.key + ".parent"), s.parent, problem));
 }
 
-RunInputs read_inputs(const RunOptions& opt) {
-  RunInputs in;
-  in.c = read_case(opt.case_path, opt.case_table, opt.overrides);
+// What a grid of the run holds (an MPI run: its rank's block and halo, of the layout its solver will have).
+HeldNodes held_nodes(const RunOptions& opt, const GridSpec& spec) {
+  return [&opt, &spec](int nx, int ny) -> std::optional<NodeRect> {
+    std::optional<BlockLayout> layout;
+    try {
+      layout = run_layout(nx, ny, opt.backend_options.decomposition, spec.name);
+    } catch (const CaseError&) {
+      throw;
+    } catch (const Error& e) {
+      throw CaseError(e.what());  // the layout's own error, not one of the grid file
+    }
+    if (!layout) return std::nullopt;
+    return held_rect(layout, nx, ny);
+  };
+}
+
+// The smallest and largest depth of the grid (over every rank's held nodes: the whole grid's).
+std::pair<double, double> depth_range(const Grid& grid) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double d : grid.dep) {
+    if (d < lo) lo = d;
+    if (d > hi) hi = d;
+  }
+  return grid.block ? ranks::min_max(lo, hi) : std::make_pair(lo, hi);
+}
+
+// Every grid's file, read (an MPI run: each rank reads its block of the depth), with the [source] faults on it.
+void read_grids(RunInputs& in, const RunOptions& opt) {
   const Case& c = in.c;
   in.grids.resize(c.grids.size());
   for (size_t n = 0; n < c.grids.size(); ++n) {
     GridInputs& g = in.grids[n];
     g.spec = &c.grids[n];
-    g.grid = read_grid_file(*g.spec, c, g.report);
+    g.grid = read_grid_file(*g.spec, c, g.report, held_nodes(opt, *g.spec));
   }
   if (!c.faults.empty()) {
     std::vector<const Grid*> grids;
@@ -168,20 +203,72 @@ RunInputs read_inputs(const RunOptions& opt) {
     check_fault_positions(c, grids);
   }
   for (GridInputs& g : in.grids) {
-    if (!c.faults.empty()) g.source = source_on_grid(c, g.grid);  // before walls: the slope of the sea floor
+    auto read_depth = [&g](const NodeRect& box) { return read_depth_box(g.grid, g.report, box); };
+    if (!c.faults.empty()) g.source = source_on_grid(c, g.grid, read_depth);  // before walls: the sea floor's slope
     if (g.spec->walls_at_depth_m) apply_walls(g.grid, *g.spec->walls_at_depth_m);  // §3.3, before the ICs
     if (g.spec->parent_index < 0) apply_wall_sides(g.grid, wall_sides(c));         // [boundary] "wall" sides
     if (g.spec->parent_index >= 0) check_nesting(c, g, in.grids[static_cast<size_t>(g.spec->parent_index)]);
   }
+}
+
+// The start-up of grid n (§4.2 and its checks) from the inputs read: its initial state (on its held nodes), the
+// Courant check, the gauges and the log's figures.
+void start_up_grid(RunInputs& in, size_t n) {
+  const Case& c = in.c;
+  GridInputs& g = in.grids[n];
+  const GridSpec& spec = *g.spec;
+  const GridPhysics& ph = spec.physics;
+  InitialFields fields;
+  auto field = [n](const std::optional<InitialSource>& src) {
+    const InitialSource::Part& part = src->parts[n];
+    return InitialField{&src->lattice, &part.values, &part.box};
+  };
+  if (in.eta) fields.eta = field(in.eta);
+  if (in.u) fields.u = field(in.u);
+  if (in.v) fields.v = field(in.v);
+  fields.bottom_deformation = c.bottom_deformation.has_value();
+  // §4.2 (may change grid.dep). A nested grid gets the same fields (the same record) when it starts later.
+  g.initial = initial_state(g.grid, g.source ? source_initial_fields(fields, *g.source) : fields, ph.min_flow_depth_m);
+  // Over the held nodes, the largest of every rank's (an MPI run).
+  g.courant = max_courant_number(g.grid, ShortestSpacing(g.grid), spec.time_step_s, g.initial,
+                                 std::sqrt(SCARP_G * ph.min_flow_depth_m));
+  if (g.grid.block) g.courant = max_courant_over_ranks(g.courant, g.grid.nx);
+  require_courant_at_most_one(g.courant, g.grid, spec.time_step_s, c.where(spec.key + ".time_step_s"));
+  g.gauges = place_gauges(c, static_cast<int>(n), g.grid);
+  g.depth_range = depth_range(g.grid);
+  if (c.output.frame_variables) {
+    g.frame_variables = *c.output.frame_variables;
+  } else {
+    g.frame_variables.push_back("eta");
+    if (g.grid.nx > 2) g.frame_variables.push_back("u");
+    if (g.grid.ny > 2) g.frame_variables.push_back("v");
+  }
+  // Applied: the grid's part of the fields and the deformation are not needed any more (a kinematic motion is).
+  for (auto* src : {&in.eta, &in.u, &in.v})
+    if (*src) std::vector<double>().swap((*src)->parts[n].values);
+  if (g.source) {
+    g.source->deformation = GridDeformation{};
+    std::vector<double>().swap(g.source->surface_extra);
+  }
+}
+
+RunInputs read_inputs(const RunOptions& opt) {
+  RunInputs in;
+  in.c = read_case(opt.case_path, opt.case_table, opt.overrides);
+  const Case& c = in.c;
+  read_grids(in, opt);
   const Grid& root = in.grids.front().grid;
   in.boundary = read_boundary(c, root);
   const std::optional<double> t_start =
       in.boundary ? std::optional<double>(in.boundary->start_time()) : std::nullopt;
   in.eta_spec = c.surface_deformation ? &*c.surface_deformation : c.bottom_deformation ? &*c.bottom_deformation : nullptr;
-  // Every grid uses the same coordinates (check_nesting): the root's decide what the fields must be in.
-  if (in.eta_spec) in.eta = read_initial_source(*in.eta_spec, c, t_start, root.spherical);
-  if (c.u_velocity) in.u = read_initial_source(*c.u_velocity, c, t_start, root.spherical);
-  if (c.v_velocity) in.v = read_initial_source(*c.v_velocity, c, t_start, root.spherical);
+  // Every grid uses the same coordinates (check_nesting): the root's decide what the fields must be in. Each grid
+  // gets the part of each field its held nodes interpolate from.
+  std::vector<const Grid*> grids;
+  for (const GridInputs& g : in.grids) grids.push_back(&g.grid);
+  if (in.eta_spec) in.eta = read_initial_source(*in.eta_spec, c, t_start, root.spherical, grids);
+  if (c.u_velocity) in.u = read_initial_source(*c.u_velocity, c, t_start, root.spherical, grids);
+  if (c.v_velocity) in.v = read_initial_source(*c.v_velocity, c, t_start, root.spherical, grids);
   // Start time (§6.1 step 7): the boundary start, else the first record of the primary field (eta, u, v).
   const InitialSource* primary = in.eta ? &*in.eta : in.u ? &*in.u : in.v ? &*in.v : nullptr;
   if (in.boundary)
@@ -189,31 +276,7 @@ RunInputs read_inputs(const RunOptions& opt) {
   else if (primary && !primary->times.empty())
     in.t0 = primary->times.front();
 
-  InitialFields fields;
-  if (in.eta) fields.eta = {&in.eta->lattice, &in.eta->values};
-  if (in.u) fields.u = {&in.u->lattice, &in.u->values};
-  if (in.v) fields.v = {&in.v->lattice, &in.v->values};
-  fields.bottom_deformation = c.bottom_deformation.has_value();
-  for (GridInputs& g : in.grids) {
-    const GridSpec& spec = *g.spec;
-    const GridPhysics& ph = spec.physics;
-    // §4.2 (may change grid.dep). A nested grid gets the same fields (the same record) when it starts later.
-    g.initial = initial_state(g.grid, g.source ? source_initial_fields(fields, *g.source) : fields, ph.min_flow_depth_m);
-    g.courant = max_courant_number(g.grid, ShortestSpacing(g.grid), spec.time_step_s, g.initial,
-                                   std::sqrt(SCARP_G * ph.min_flow_depth_m));
-    require_courant_at_most_one(g.courant, g.grid, spec.time_step_s, c.where(spec.key + ".time_step_s"));
-    g.gauges = place_gauges(c, static_cast<int>(&g - in.grids.data()), g.grid);
-    g.depth_range = value_range(g.grid.dep);
-    if (c.output.frame_variables) {
-      g.frame_variables = *c.output.frame_variables;
-    } else {
-      g.frame_variables.push_back("eta");
-      if (g.grid.nx > 2) g.frame_variables.push_back("u");
-      if (g.grid.ny > 2) g.frame_variables.push_back("v");
-    }
-  }
-  for (auto* src : {&in.eta, &in.u, &in.v})  // applied to every grid: only the log's figures are needed now
-    if (*src) std::vector<double>().swap((*src)->values);
+  for (size_t n = 0; n < in.grids.size(); ++n) start_up_grid(in, n);
   in.directory = !opt.out_dir.empty()            ? opt.out_dir
                  : !c.output.directory.empty() ? c.output.directory
                                                : fs::path(c.path).stem().string() + "-output";
@@ -383,15 +446,7 @@ std::unique_ptr<NestTree> make_tree(RunInputs& in, const RunOptions& opt) {
     const GridSpec& spec = *g.spec;
     NestTree::GridSetup s;
     s.name = spec.name;
-    // An MPI run: the grid, its initial state and a moving bottom are cut to this rank's block (read whole, for
-    // now: docs/mpi.md "Limits").
-    const int nx = g.grid.nx, ny = g.grid.ny;
-    if (const auto layout = run_layout(nx, ny, opt.backend_options.decomposition, spec.name)) {
-      const NodeRect held = held_rect(layout, nx, ny);
-      g.grid = cut_grid(std::move(g.grid), held);
-      g.initial = cut_state(g.initial, nx, held);
-      if (g.source && g.source->motion) g.source->motion->cut(nx, held);
-    }
+    // An MPI run: the grid, its initial state and a moving bottom are this rank's block and halo, as read.
     s.grid = std::move(g.grid);  // the tree's solver keeps the one copy: tree.grid(g) from here on
     s.parent = spec.parent_index;
     s.dt = spec.time_step_s;

@@ -7,11 +7,15 @@ with the one-process run (perf/compare_outputs.py), and the logs line for line (
   beach2d  a 2-D basin with beaches, an island, friction, gauges: moving wet/dry fronts cross the cuts; also with
            each rank's block on the kokkos and the opencl backend (one OpenCL device per rank by local rank)
   bp06c    BP6 case C, the nested conical island (inputs from validation/prepare_bp06.py), 320 outer steps
-  bp09     BP9 Okushiri, five nested grids, the first 180 s
+  bp09     BP9 Okushiri, five nested grids, the first 180 s (a CF bottom deformation read per block by every grid)
+  fault    cases/okada_thrust (Okada's deformation with the horizontal term and Kajiura's filter, computed per block
+           from a margin of the depth as wide as the filter's reach) plus a kinematic subfault (the bottom moving
+           during the run, per block), the first 300 s
   cliffs   `scarp cliffs` on BP9's OK30 with Cliffs' parameter file (120 steps; screenshots, max wave, gauge and
            the child's feed files)
   errors   a layout of the wrong size, of a 1-D grid across its line, of bad text, and a missing grid file: one
-           error line (from rank 0), exit 1, no output directory
+           error line (from rank 0), exit 1, no output directory; bad values in inputs read per block (a depth,
+           and a NaN in an initial field in one rank's block only): the one-process error line, exit 1, no hang
 
 Usage: run_equal.py SCARP_BINARY REPO_DIR CASE
 """
@@ -36,9 +40,9 @@ failures = []
 BACKENDS = subprocess.run([SCARP, "info"], capture_output=True, text=True, env=ENV).stdout
 
 
-def mpirun(n, args, cwd, check=True):
+def mpirun(n, args, cwd, check=True, timeout=900):
     cmd = [MPIEXEC, "--oversubscribe", "-n", str(n), SCARP] + args
-    p = subprocess.run(cmd, cwd=cwd, env=ENV, capture_output=True, text=True, timeout=900)
+    p = subprocess.run(cmd, cwd=cwd, env=ENV, capture_output=True, text=True, timeout=timeout)
     if check and p.returncode != 0:
         raise SystemExit(f"FAIL: {' '.join(cmd)} exited {p.returncode}:\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}")
     return p
@@ -166,6 +170,28 @@ def case_bp09(tmp):
     native(text, "bp09", [(2, None), (3, None)], tmp)
 
 
+def case_fault(tmp):
+    text = (REPO / "cases/okada_thrust.toml").read_text().replace('"okada_thrust/', f'"{REPO}/cases/okada_thrust/')
+    text = re.sub(r"(?m)^duration_s = 2400.*$", "duration_s = 300", text)
+    text = text.replace("[output.frames]\nevery_s = 120", "[output.frames]\nevery_s = 60")
+    text += """
+[[source.fault]]           # a second patch slipping during the run: the bottom moves per block
+strike_deg = 0
+dip_deg = 15
+rake_deg = 90
+slip_m = 2
+length_km = 60
+width_km = 40
+depth_km = 5
+reference = "top-center"
+x_m = 200000
+y_m = 240000
+rupture_time_s = 20
+rise_time_s = 40
+"""
+    native(text, "fault", [(2, None), (2, "1x2"), (3, None), (4, "2x2"), (4, "4x1")], tmp)
+
+
 def case_cliffs(tmp):
     g = REPO / "data/bp09_okushiri/cliffs_grids"
     params = Path(tmp) / "params"
@@ -231,6 +257,44 @@ def case_errors(tmp):
             if not ok:
                 failures.append(f"errors: {name} depth on {n} ranks: exit {p.returncode}, stderr {p.stderr[-600:]!r}")
             print(f"{'ok  ' if ok else 'FAIL'} {name} depth on {n} ranks: {errors[0] if errors else p.stderr[-200:]}")
+    native_bad_inputs(tmp)
+
+
+def native_bad_inputs(tmp):
+    """A NaN in the depth and in an initial field, each at a node of one block (and a later one in another block):
+    on 2 and 4 ranks, the one-process error line (the first bad node over the ranks), exit 1, no output, no hang."""
+    import netCDF4
+    import numpy as np
+    work = Path(tmp) / "native-bad"
+    work.mkdir()
+    text = beach2d_case(str(work)).replace("{checkpoints}", "")
+    for name, variable in [("depth", "depth"), ("eta", "eta0")]:
+        grid = work / f"basin_{name}.nc"
+        shutil.copy(work / "basin.nc", grid)
+        with netCDF4.Dataset(grid, "a") as f:
+            v = f.variables[variable]
+            v.set_auto_mask(False)
+            d = v[:]
+            d[3, 50] = np.nan   # node (51, 4): the east blocks (2x1, 2x2)
+            d[40, 5] = np.nan   # node (6, 41): the west blocks, later in memory order
+            v[:] = d
+        case = work / f"bad_{name}.toml"
+        case.write_text(text.replace(f'"{work}/basin.nc"', f'"{grid}"'))
+        lines = {}
+        for n in (1, 2, 4):
+            out = work / f"out-{name}-{n}"
+            try:
+                p = mpirun(n, ["run", str(case), "--quiet", "--out", str(out)], work, check=False, timeout=120)
+            except subprocess.TimeoutExpired:
+                failures.append(f"errors: NaN in {variable} on {n} ranks: no end within 120 s (a hang)")
+                continue
+            errors = [l for l in p.stderr.splitlines() if l.startswith("scarp: error")]
+            lines[n] = errors[0] if len(errors) == 1 else None
+            ok = p.returncode == 1 and len(errors) == 1 and "(51, 4)" in errors[0] and f"'{variable}'" in errors[0] \
+                and grid.name in errors[0] and not out.exists() and lines[n] == lines.get(1)
+            if not ok:
+                failures.append(f"errors: NaN in {variable} on {n} ranks: exit {p.returncode}, stderr {p.stderr[-600:]!r}")
+            print(f"{'ok  ' if ok else 'FAIL'} NaN in {variable} on {n} ranks: {errors[0] if errors else p.stderr[-200:]}")
 
 
 def main():

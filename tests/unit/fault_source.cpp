@@ -1,11 +1,13 @@
 // host/core/fault_source.cpp on grids built in memory: the horizontal-displacement term on a planar slope (an
-// answer known by hand), and a fault on a geographic grid against Okada evaluated by this test in GeoClaw's frame.
+// answer known by hand), a fault on a geographic grid against Okada evaluated by this test in GeoClaw's frame, and
+// the deformation of a rectangle of a grid (an MPI rank's part) against the whole grid's, bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "host/core/fault_source.hpp"
+#include "backends/error.hpp"
 #include "host/core/okada.hpp"
 
 namespace scarp {
@@ -33,10 +35,10 @@ TEST(SlopeUplift, PlanarSlopeMovedSideways) {
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) g.dep[g.at(i, j)] = 1000.0 + 0.05 * g.x[i] - 0.02 * g.y[j];
   const std::vector<double> ux(g.size(), 2.0), uy(g.size(), 3.0);
-  for (double h : slope_uplift(g, ux, uy)) EXPECT_NEAR(h, 0.04, 1e-12);
+  for (double h : slope_uplift(g, g.held(), ux, uy)) EXPECT_NEAR(h, 0.04, 1e-12);
   // Moved west, up the slope: the floor that arrives is deeper, a subsidence.
   const std::vector<double> west(g.size(), -2.0), none(g.size(), 0.0);
-  for (double h : slope_uplift(g, west, none)) EXPECT_NEAR(h, -0.1, 1e-12);
+  for (double h : slope_uplift(g, g.held(), west, none)) EXPECT_NEAR(h, -0.1, 1e-12);
 }
 
 // The same on a geographic grid: the slope per degree is turned into metres with LAT2METER (and cos(lat) along x).
@@ -46,7 +48,7 @@ TEST(SlopeUplift, GeographicSlopeInMetres) {
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) g.dep[g.at(i, j)] = 2000.0 + 0.01 * per_degree_y * (g.y[j] - 38.0);
   const std::vector<double> ux(g.size(), 5.0), uy(g.size(), 4.0);
-  for (double h : slope_uplift(g, ux, uy)) EXPECT_NEAR(h, 0.04, 1e-9);  // 4 m north, 1 cm per m deeper
+  for (double h : slope_uplift(g, g.held(), ux, uy)) EXPECT_NEAR(h, 0.04, 1e-9);  // 4 m north, 1 cm per m deeper
 }
 
 // A thrust on a 41 x 41 node grid of 0.05 degrees around (141 E, 38 N), its centroid given: scarp's uz, ux, uy at
@@ -87,6 +89,45 @@ TEST(FaultOnGeographicGrid, MatchesOkadaInGeoClawsFrame) {
   }
   EXPECT_GT(peak, 0.5);  // a real uplift on the grid (about a third of the slip)
   EXPECT_LE(worst, 1e-12 * peak);
+}
+
+// The deformation of a rectangle of nodes (an MPI rank's part: deform_grid over the rectangle, from the depths of
+// source_depth_box only) is the whole grid's at those nodes, bit for bit, with the horizontal term and Kajiura's
+// filter: over a sea floor from 4 km deep to land, so that the filter's reach (6 depths: up to 24 km, 12 nodes of
+// 2 km) varies from node to node, for rectangles inside the grid, at its edges and corners, and the whole grid.
+TEST(FaultOnBlock, RectangleIsTheWholeGridsPart) {
+  Grid g = lattice(false, 0.0, 2000.0, 60, 0.0, 2000.0, 50);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) g.dep[g.at(i, j)] = 4000.0 - 80.0 * i + 15.0 * std::sin(0.3 * j);
+  const Subfault f{"test", 10, 20, 90, 4, 40e3, 20e3, 5e3, FaultReference::top_center, 50e3, 50e3};
+  SourceOptions o;
+  o.horizontal_displacement = true;
+  o.kajiura_filter = true;
+  const GridDeformation whole = deform_grid(g, {f}, o);
+  double filtered = 0;  // how much the filter changes: the test must see it at work
+  for (size_t k = 0; k < g.size(); ++k) filtered = std::max(filtered, std::fabs(whole.surface_uplift[k] - whole.bottom_uplift[k]));
+  EXPECT_GT(filtered, 0.01);
+  for (const NodeRect r : {NodeRect{20, 15, 10, 8}, NodeRect{0, 0, 7, 9}, NodeRect{45, 30, 15, 20},
+                           NodeRect{58, 0, 2, 50}, NodeRect{0, 0, 60, 50}}) {
+    const NodeRect box = source_depth_box(g, r, o);
+    EXPECT_TRUE(rect_contains(box, r));
+    const Grid part = cut_grid(g, box);
+    const GridDeformation d = deform_grid(part, {f}, o, r);
+    ASSERT_EQ(d.surface_uplift.size(), r.size());
+    for (int j = r.j0; j < r.j0 + r.ny; ++j)
+      for (int i = r.i0; i < r.i0 + r.nx; ++i) {
+        const size_t k = static_cast<size_t>(j - r.j0) * r.nx + (i - r.i0), w = g.at(i, j);
+        EXPECT_EQ(d.bottom_uplift[k], whole.bottom_uplift[w]) << i << ", " << j;
+        EXPECT_EQ(d.surface_uplift[k], whole.surface_uplift[w]) << i << ", " << j;
+        EXPECT_EQ(d.uz[k], whole.uz[w]) << i << ", " << j;
+      }
+    const BottomMotion none = bottom_motion(part, {f}, o, r);
+    EXPECT_TRUE(none.empty());  // the fault slips at once: no motion during the run
+  }
+  // A rectangle whose depths around it are not held is refused, not computed from other nodes.
+  const NodeRect r{20, 15, 10, 8};
+  const Grid short_of_one = cut_grid(g, rect_grown(r, 1, g.nx, g.ny));
+  EXPECT_THROW(deform_grid(short_of_one, {f}, o, r), Error);
 }
 
 }  // namespace
