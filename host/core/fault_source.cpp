@@ -226,6 +226,7 @@ GridDeformation sum_subfaults(const Grid& grid, const std::vector<Subfault>& fau
 
 // The arrays of d (of the nodes of d.rect) cut to rectangle r inside it.
 void cut_deformation(GridDeformation& d, const NodeRect& r) {
+  if (r.i0 == d.rect.i0 && r.j0 == d.rect.j0 && r.nx == d.rect.nx && r.ny == d.rect.ny) return;  // one process
   for (auto* v : {&d.uz, &d.ux, &d.uy, &d.horizontal_term, &d.bottom_uplift})
     if (!v->empty()) *v = cut_rect(*v, d.rect, r);
   d.rect = r;
