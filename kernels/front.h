@@ -42,6 +42,18 @@ SCARP_FN scarp_front_state scarp_front_of_wet(scarp_real c, scarp_real u, scarp_
   return s;
 }
 
+/* The post-front state of a node that is dry at the start of the sweep and stays dry (no wet neighbour floods it):
+ * the zero state (§7.2 step 6). A node and both its neighbours dry stay dry, so a vectorised caller that finds a
+ * run of nodes all dry, with the nodes either side of it, stores this without evaluating the rule. */
+SCARP_FN scarp_front_state scarp_front_of_dry(void) {
+  scarp_front_state s;
+  s.c = SCARP_C(0.0);
+  s.u = SCARP_C(0.0);
+  s.v = SCARP_C(0.0);
+  s.flags = SCARP_FLAG_LAND;
+  return s;
+}
+
 /* The front decision of node k of a line of n nodes (0-based k), from the pre-sweep values of the node and
  * its neighbours (the *_l values are ignored when k == 0, the *_r values when k == n-1).
  * Flood-from-left (FR) has priority over flood-from-right (FL). */
@@ -68,10 +80,7 @@ SCARP_FN scarp_front_state scarp_front_rule(int k, int n, scarp_real celmin, sca
       s.v = v_r;
       s.flags |= SCARP_FLAG_WET;
     } else {
-      /* stays dry: zero state (§7.2 step 6) */
-      s.c = SCARP_C(0.0);
-      s.u = SCARP_C(0.0);
-      s.v = SCARP_C(0.0);
+      s = scarp_front_of_dry(); /* stays dry */
     }
   }
   return s;

@@ -316,6 +316,22 @@ __attribute__((always_inline)) inline bool all_wet(const scarp_real* cel, int co
   return land == 0;
 }
 
+// Whether the `count` nodes from cel on are all dry at the start of the sweep.
+__attribute__((always_inline)) inline bool all_dry(const scarp_real* cel, int count, scarp_real celmin) {
+  int wet = 0;
+#pragma omp simd reduction(| : wet)
+  for (int w = 0; w < count; ++w) wet |= !scarp_is_land(cel[w], celmin);
+  return wet == 0;
+}
+
+// The front pass of `count` nodes that stay dry (all dry, and so are their neighbours along the sweep): scratch
+// nodes o0.. get the zero state.
+__attribute__((always_inline)) inline void front_of_dry_run(scarp_real* fc, scarp_real* fu, scarp_real* fv,
+                                                            scarp_index* wf, scarp_index o0, int count) {
+#pragma omp simd
+  for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_of_dry());
+}
+
 // The front pass of `count` nodes that are all wet (all_wet): scratch nodes o0.. get their own state.
 __attribute__((always_inline)) inline void front_of_wet_run(const scarp_real* cel, const scarp_real* un,
                                                             const scarp_real* ut, scarp_real* fc, scarp_real* fu,
@@ -421,6 +437,9 @@ __attribute__((always_inline)) inline unsigned front_row_y(const SweepSetup& S, 
   } else if (kSimdFront) {
     if (all_wet(cel, count, sp.celmin)) {
       front_of_wet_run(cel, un, ut, fc, fu, fv, wf, o0, count);
+    } else if (all_dry(cel, count, sp.celmin) && all_dry(cel - nx, count, sp.celmin) &&
+               all_dry(cel + nx, count, sp.celmin)) {
+      front_of_dry_run(fc, fu, fv, wf, o0, count);
     } else {
 #pragma omp simd
       for (int w = 0; w < count; ++w) store_front(fc, fu, fv, wf, o0 + w, scarp_front_at(cel, un, ut, dep, w, w - nx, w + nx, k, n, sp));
@@ -515,6 +534,10 @@ __attribute__((always_inline)) inline unsigned front_update_simd(const SweepSetu
         const int k1 = std::min(k0 + kUpdateChunk, n - 1);
         if (all_wet(cel + k0, k1 - k0, sp.celmin)) {
           front_of_wet_run(cel + k0, un + k0, ut + k0, fc, fu, fv, wf, k0, k1 - k0);
+          continue;
+        }
+        if (all_dry(cel + k0 - 1, k1 - k0 + 2, sp.celmin)) {  // the chunk and the nodes either side of it
+          front_of_dry_run(fc, fu, fv, wf, k0, k1 - k0);
           continue;
         }
 #pragma omp simd
