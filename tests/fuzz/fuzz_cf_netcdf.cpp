@@ -23,8 +23,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const Case& c = the_case();
   scarp_fuzz::write_input("input.nc", data, size);
   GridReport report;
-  scarp_fuzz::expect_only_scarp_errors([&] { read_grid_file(c.grids.front(), c, report); });
-  scarp_fuzz::expect_only_scarp_errors([&] { read_initial_source(*c.surface_deformation, c, std::nullopt, false); });
-  scarp_fuzz::expect_only_scarp_errors([&] { read_initial_source(*c.surface_deformation, c, 5.0, true); });
+  // The field is read onto the grid of the same file when that parses (its own lattice: every node's source box),
+  // else onto a fixed 3 x 3 grid (whatever lattice the field has, inside or outside it).
+  scarp::Grid grid;
+  grid.nx = grid.ny = 3;
+  grid.x = {0, 1, 2};
+  grid.y = {0, 1, 2};
+  grid.dep.assign(9, 1.0);
+  scarp_fuzz::expect_only_scarp_errors([&] { grid = read_grid_file(c.grids.front(), c, report); });
+  const std::vector<const scarp::Grid*> grids = {&grid};
+  scarp_fuzz::expect_only_scarp_errors(
+      [&] { read_initial_source(*c.surface_deformation, c, std::nullopt, false, grids); });
+  scarp_fuzz::expect_only_scarp_errors([&] { read_initial_source(*c.surface_deformation, c, 5.0, true, grids); });
   return 0;
 }
