@@ -16,7 +16,11 @@ namespace scarp::native {
 
 namespace {
 
-constexpr size_t kMaxChunkValues = size_t{1} << 22;  // at most 4 Mi values (16 MiB of float) per chunk
+// At most 256 Ki values per chunk of a field (1 MiB of float, HDF5's default chunk cache: a chunk that fits it is
+// read and written through it), in bands of whole rows. Small chunks also keep the buffers of MPI's parallel
+// compressed writes small: HDF5 holds whole chunks on the ranks that write them, and with chunks of up to
+// 4 Mi values a grid of up to 2048 x 2048 was one chunk, held whole (perf/RESULTS.md "MPI").
+constexpr size_t kMaxChunkValues = size_t{1} << 18;
 constexpr size_t kTimeChunk = 1024;                   // records per chunk of a time series
 
 // A new NetCDF-4 file with the global attributes every scarp output has; created by every rank together if
