@@ -6,7 +6,8 @@ every output file must then equal an uninterrupted one-process run's bit for bit
 file left besides the outputs. The first checkpoint of a run on 2 ranks must be the one-process run's file: the
 same variables with the same values, the same attributes (wall-clock figures and the log's length aside).
 
-  beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 16000 steps of 1/32 s:
+  beach2d  the 2-D basin of tests/mpi/run_equal.py (moving wet/dry fronts across the cuts, gauges), 16000 steps of 1/32 s
+           (64000 of 1/128 s for the SIGTERM runs):
            1 process killed -> resumed on 2 ranks; the first checkpoint files of 1 process and of 2 ranks compared;
            2 ranks killed -> 3 ranks; 2 ranks stopped by SIGTERM -> 1 process; 3 ranks stopped by SIGTERM -> 2
   errors   a run stopped on 2 ranks, resumed on 3 with a changed input file (the initial surface), a changed case,
@@ -168,23 +169,29 @@ def same_checkpoints(a, b):
         return f"steps {int(A['grid0'].steps)}, {len(A.variables)} variables"
 
 
-# The basin's run: 500 s of model time (run_equal runs 600 s in 4 s steps; its island blows up later) in 16000 steps
-# of 1/32 s, about 4 s of wall time on 2 idle cores: long enough that a signal sent to mpiexec reaches the ranks well
-# before the end (mpiexec forwards SIGTERM about a second late: with 2000 steps of 0.25 s, 0.45 s on an idle machine,
-# every run had ended first). 10 checkpoints, frames and maxima as often as before in model time.
-BASIN_CHECKPOINTS = 1597
+# The basin's run: 500 s of model time (run_equal runs 600 s in 4 s steps; its island blows up later) in steps of
+# 1/32 s (16000 steps), 10 checkpoints, frames and maxima as often as before in model time. The runs stopped by
+# SIGTERM take steps of 1/128 s (64000 steps, 4 times as long): OpenMPI's mpiexec (4.1) passes a SIGTERM on only
+# after a second (SIGCONT to the ranks, 1 s, SIGTERM, 1 s, SIGKILL: `odls_base_sigkill_timeout`), and the
+# 16000-step run takes about a second on an idle Zen 3 (every SIGTERM came after its end there).
+BASIN_STEPS_PER_S = {"kill": 32, "term": 128}
 
 
-def basin_case(d):
-    text = beach2d_case(d, 16000).replace("time_step_s = 4.0", "time_step_s = 0.03125")
-    return text.replace("every_steps = 25", "every_steps = 3200").replace("every_steps = 50", "every_steps = 6400")
+def basin_case(d, steps_per_s):
+    """The basin's files in d: the grid, reference.toml (no checkpoints) and case.toml (10 checkpoints)."""
+    steps = 500 * steps_per_s
+    text = beach2d_case(d, steps).replace("time_step_s = 4.0", f"time_step_s = {1 / steps_per_s}")
+    text = text.replace("every_steps = 25", f"every_steps = {100 * steps_per_s}")
+    text = text.replace("every_steps = 50", f"every_steps = {200 * steps_per_s}")
+    (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
+    checkpoints = steps // 10 - 3  # not a divisor of the frame and maxima periods
+    (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {checkpoints}"))
+    single.reference_run(d)
+    return text
 
 
 def case_beach2d(d):
-    text = basin_case(d)
-    (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
-    (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {BASIN_CHECKPOINTS}"))
-    single.reference_run(d)
+    basin_case(d, BASIN_STEPS_PER_S["kill"])
     done = [chain(d, [(1, "kill"), (2, None)], "out12", d / "first_np1.nc")]
     try:  # only its first checkpoint is wanted
         stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "first2", "case.toml"], "first2", "kill",
@@ -193,19 +200,19 @@ def case_beach2d(d):
         pass
     done.append("first checkpoints of 1 process and 2 ranks the same: " +
                 same_checkpoints(d / "first_np1.nc", d / "first_np2.nc"))
+    done.append(chain(d, [(2, "kill"), (3, None)], "out23"))
     # SIGTERM: a checkpoint at the stop, later in the run than a kill's (the maxima of every block then matter)
-    done += [chain(d, [(2, "kill"), (3, None)], "out23"), chain(d, [(2, "term"), (1, None)], "out21"),
-             chain(d, [(3, "term"), (2, None)], "out32")]
+    term = d / "term"
+    term.mkdir()
+    basin_case(term, BASIN_STEPS_PER_S["term"])
+    done += [chain(term, [(2, "term"), (1, None)], "out21"), chain(term, [(3, "term"), (2, None)], "out32")]
     return "; ".join(done)
 
 
 def case_errors(d):
     """Refused resumes on 3 ranks of a run stopped on 2: one error line (rank 0's), a failed job, the outputs
     untouched; then the resume with everything put back, the one-process run's bits."""
-    text = basin_case(d)
-    (d / "reference.toml").write_text(text.replace("{checkpoints}", ""))
-    (d / "case.toml").write_text(text.replace("{checkpoints}", f"checkpoint_every_steps = {BASIN_CHECKPOINTS}"))
-    single.reference_run(d)
+    text = basin_case(d, BASIN_STEPS_PER_S["term"])
     for attempt in range(3):
         try:
             status = stop_after_checkpoint(d, 2, ["run", "--quiet", "--out", "out", "case.toml"], "out", "term")
