@@ -273,20 +273,28 @@ __attribute__((always_inline)) inline unsigned narrow_flags(const scarp_index* w
   scarp_index any = 0, fast = 0;  // index-wide, as the lanes of the doubles: no narrowing of the compares
 #pragma omp simd reduction(| : any, fast)
   for (scarp_index o = o0; o < o1; ++o) {
-    flg[o] = static_cast<unsigned char>(wf[o]);
     any |= wf[o];
     fast |= static_cast<scarp_index>(scarp_maybe_two_cell(fc[o], fu[o]));
   }
   const unsigned bits = fast ? kRowFast : 0u;
-  // No node dry at the start (no SCARP_FLAG_LAND; the flags are never 0): all wet after the front, none flooded.
-  if (!(any & SCARP_FLAG_LAND)) return bits | kRowAllWet;
+  // No node dry at the start (no SCARP_FLAG_LAND; the flags are never 0): every flag is SCARP_FLAG_WET, all wet
+  // after the front, none flooded. The bytes are then stored as a fill (the narrowing of the 64-bit lanes to bytes
+  // was about 2% of the sweeps' instructions, valgrind on OK30).
+  if (!(any & SCARP_FLAG_LAND)) {
+    std::memset(flg + o0, SCARP_FLAG_WET, static_cast<size_t>(o1 - o0));
+    return bits | kRowAllWet;
+  }
+  // flooded: bit 0 of f & (f >> 1) is scarp_flooded(f) (SCARP_FLAG_LAND and SCARP_FLAG_WET both set), one shift
+  // and one AND per lane where the bool of scarp_flooded costs compares and a widening
+  static_assert(SCARP_FLAG_LAND == 1u && SCARP_FLAG_WET == 2u, "flooded: f & (f >> 1) needs LAND = 1, WET = 2");
   scarp_index flooded = 0, all = SCARP_FLAG_WET;
 #pragma omp simd reduction(| : flooded) reduction(& : all)
   for (scarp_index o = o0; o < o1; ++o) {
-    flooded |= static_cast<scarp_index>(scarp_flooded(wf[o]));
+    flg[o] = static_cast<unsigned char>(wf[o]);
+    flooded |= wf[o] & (wf[o] >> 1);
     all &= wf[o];
   }
-  return bits | (flooded ? kRowFlooded : 0u) | ((all & SCARP_FLAG_WET) ? kRowAllWet : 0u);
+  return bits | ((flooded & 1) ? kRowFlooded : 0u) | ((all & SCARP_FLAG_WET) ? kRowAllWet : 0u);
 }
 
 // The update of nodes that are all dry after the front: their post-front state carried forward (what
@@ -294,6 +302,7 @@ __attribute__((always_inline)) inline unsigned narrow_flags(const scarp_index* w
 __attribute__((always_inline)) inline void carry_front(const scarp_real* fc, const scarp_real* fu, const scarp_real* fv,
                                                        scarp_real* cel, scarp_real* un, scarp_real* ut, scarp_index o0,
                                                        scarp_index i0, int count) {
+#pragma omp simd  // scratch and state never overlap
   for (int w = 0; w < count; ++w) {
     cel[i0 + w] = fc[o0 + w];
     un[i0 + w] = fu[o0 + w];
@@ -482,6 +491,24 @@ __attribute__((always_inline)) inline void update_row_y(const SweepSetup& S, sca
     update_y<kNoFriction, false, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
 }
 
+// Rows ahead of the front pass that the y roll asks the memory for (prefetch_row_y). A block reads each row's
+// 32 columns (4 cache lines per array) with a stride of a whole grid row: on grids of thousands of columns the
+// hardware prefetcher does not run far enough ahead of such a walk.
+constexpr int kPrefetchRows = 6;
+
+// Prefetch of row k's state (celerity, velocities, depth) for a block of `count` columns from line0.
+__attribute__((always_inline)) inline void prefetch_row_y(const SweepSetup& S, scarp_index line0, int count, int nx,
+                                                          int k) {
+  const scarp_index row = static_cast<scarp_index>(k) * nx + line0;
+  constexpr int kPerLine = 64 / static_cast<int>(sizeof(scarp_real));
+  for (int w = 0; w < count; w += kPerLine) {
+    __builtin_prefetch(S.cel + row + w, 1);
+    __builtin_prefetch(S.un + row + w, 1);
+    __builtin_prefetch(S.ut + row + w, 1);
+    __builtin_prefetch(S.dep + row + w, 0);
+  }
+}
+
 // kCount > 0: the block has that many columns (count == kCount), a constant in every loop below (no remainder
 // iterations, constant scratch strides); 0: count as given.
 template <bool kNoFriction, bool kSimdFront, int kCount>
@@ -498,6 +525,7 @@ __attribute__((always_inline)) inline void sweep_columns_y(const SweepSetup& S, 
   rows[1] = static_cast<unsigned char>(front_row_y<kSimdFront>(S, line0, count, nx, n, 1, fc, fu, fv, flg, wf));
   for (int w = 0; w < count; ++w) scarp_update_node(fc, fu, fv, flg, S.dep, S.ds, S.curv, S.cel, S.un, S.ut, L[w], sp, 0);
   for (int k = 1; k <= n - 2; ++k) {
+    if (k + kPrefetchRows < n) prefetch_row_y(S, line0, count, nx, k + kPrefetchRows);
     rows[k + 1] = static_cast<unsigned char>(front_row_y<kSimdFront>(S, line0, count, nx, n, k + 1, fc, fu, fv, flg, wf));
     update_row_y<kNoFriction>(S, line0, count, nx, k, fc, fu, fv, wf,
                               ((rows[k - 1] | rows[k] | rows[k + 1]) & kRowFast) |
@@ -697,6 +725,12 @@ void OpenMPBackend::columns_wet(const scarp_real* cel, int line0, int count, uns
   }
 }
 
+// `count` lines from line0: one block of columns (y), or `count` rows one by one (x).
+void OpenMPBackend::sweep_lines(const void* setup, int line0, int count, LineScratch& b) {
+  if (!static_cast<const SweepSetup*>(setup)->along_x) return sweep_block(setup, line0, count, b);
+  for (int r = 0; r < count; ++r) sweep_block(setup, line0 + r, 1, b);
+}
+
 void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
   if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing, line_wet);
@@ -705,8 +739,9 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
   S.given_wet = line_wet;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
   S.force_high = real_forcing(forcing.high, S.lines, force_high_);
-  // Rows are contiguous: one row at a time. Columns are strided: kLineBlock adjacent columns at a time.
-  const int block = S.along_x ? 1 : kLineBlock;
+  // Rows are contiguous: each row on its own, kRowsPerBlock of them timed together (a clock read per row was 1% of
+  // BP9's nest). Columns are strided: kLineBlock adjacent columns at a time.
+  const int block = S.along_x ? kRowsPerBlock : kLineBlock;
   const int nblocks = (S.last - S.first + block) / block;
   // Small grids run on one thread: waking a team costs more than the work (and far more when the cores are
   // oversubscribed, as under a parallel ctest).
@@ -715,7 +750,7 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
   if (seconds.size() != static_cast<size_t>(nblocks)) seconds.assign(static_cast<size_t>(nblocks), 1.0);
   if (!parallel) {
     for (int blk = 0; blk < nblocks; ++blk)
-      sweep_block(&S, S.first + blk * block, std::min(block, S.last - S.first - blk * block + 1), scratch_[0]);
+      sweep_lines(&S, S.first + blk * block, std::min(block, S.last - S.first - blk * block + 1), scratch_[0]);
     return;
   }
   // Each thread sweeps one contiguous range of blocks, the ranges of about equal cost as the last sweep measured
@@ -731,7 +766,7 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
       for (int blk = bounds[r]; blk < bounds[r + 1]; ++blk) {
         const auto t0 = std::chrono::steady_clock::now();
         const int line0 = S.first + blk * block;
-        sweep_block(&S, line0, std::min(block, S.last - line0 + 1), scratch);
+        sweep_lines(&S, line0, std::min(block, S.last - line0 + 1), scratch);
         seconds[static_cast<size_t>(blk)] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       }
   }

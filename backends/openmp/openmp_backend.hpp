@@ -29,6 +29,7 @@ class OpenMPBackend final : public Backend {
   void set_pass_timer(PassTimes* timer) override;
 
  private:
+  static constexpr int kRowsPerBlock = 4;  // rows of the x-sweep timed and given to a thread together
   static constexpr int kLineBlock = 32;  // columns swept together in the y-sweep (4 cache lines of doubles per row:
                                         // longer vector loops, fewer row fetches; OK30 1 thread: 32 is 1.5x faster than 8)
   // Scratch of one block of lines for one thread: post-front state and flag bytes, kLineBlock*max(nx, ny) each.
@@ -57,7 +58,7 @@ class OpenMPBackend final : public Backend {
   RealVector force_low_, force_high_;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny) each
   std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once
   // Per sweep direction (0: x, 1: y), the time each block of lines took in the last sweep of that direction, s
-  // (index = block number, one row or one block of kLineBlock columns): the next sweep gives each thread a
+  // (index = block number, kRowsPerBlock rows or kLineBlock columns): the next sweep gives each thread a
   // contiguous range of blocks of about equal cost (balanced_ranges). Only the placement of work on threads
   // depends on it; each block's result does not.
   std::vector<double> block_seconds_[2];
@@ -71,6 +72,7 @@ class OpenMPBackend final : public Backend {
   void report(Direction dir, const char* pass);  // observer mode: the fields, as double, to observer_
   void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet);
   void sweep_block(const void* setup, int line0, int count, LineScratch& scratch);
+  void sweep_lines(const void* setup, int line0, int count, LineScratch& scratch);
   void columns_wet(const scarp_real* cel, int line0, int count, unsigned char* wet) const;
 };
 
