@@ -208,10 +208,6 @@ class Backend {
   virtual void write_rect(const NodeRect& r, const double* values) = 0;
   // Max-wave tracking after both sweeps (docs/scheme.md §8).
   virtual void update_max() = 0;
-  // Solver::step, before its last sweep (y): that sweep may take the maxima of update_max as it goes (the OpenMP
-  // backend does, each row while in cache), update_max right after it then doing only what is left. The values are
-  // those of update_max after the sweep. Without this call a sweep leaves hmax and velmax alone.
-  virtual void take_max_in_next_sweep() {}
   // First arrival (kernels/sweep.h scarp_arrival_node): every node not yet arrived that is wet with |eta| above
   // threshold_m gets the time t (s). The times stay on the backend (none arrived at construction), so a check
   // costs no copy of the state to the host.

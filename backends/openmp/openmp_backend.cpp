@@ -169,10 +169,6 @@ struct SweepSetup {
   bool ds_per_row;           // x-sweep: ds holds one spacing per row (all rows of one spacing)
   bool low_edge, high_edge;  // the edge pass runs at the lines' low / high end (a block: only at the grid's edge)
   const unsigned char* given_wet;  // pass 0's line flags per line index (a block's, combined), or null: tested here
-  // y-sweep only, or null: the maxima (hmax, velmax of xvel, yvel) taken in the sweep, each node once it is final
-  // (fused_max_*; update_max then has nothing left to do)
-  scarp_real *hmax = nullptr, *velmax = nullptr;
-  const scarp_real *xvel = nullptr, *yvel = nullptr;
   // Line `line` with grid-layout scratch (scratch pointers then index like the state).
   scarp_line grid_line(int line, const SweepGeometry& g) const {
     if (!along_x) return scarp_grid_line(line, 1, g.nx, 0, g.ny);
@@ -495,14 +491,6 @@ __attribute__((always_inline)) inline void update_row_y(const SweepSetup& S, sca
     update_y<kNoFriction, false, false>(kc, ku, kv, kf, dep, cel, un, ut, count, nx, fm, fp, s, sp);
 }
 
-// The maxima of `count` adjacent nodes from node i0 (scarp_max_node, as update_max takes them), where the y-sweep
-// fuses them (S.hmax set): the nodes must be final for this step.
-__attribute__((always_inline)) inline void fused_max_run(const SweepSetup& S, scarp_index i0, int count) {
-  if (!S.hmax) return;
-#pragma omp simd
-  for (int w = 0; w < count; ++w) scarp_max_node(S.cel, S.xvel, S.yvel, S.hmax, S.velmax, i0 + w);
-}
-
 // Rows ahead of the front pass that the y roll asks the memory for (prefetch_row_y). A block reads each row's
 // 32 columns (4 cache lines per array) with a stride of a whole grid row: on grids of thousands of columns the
 // hardware prefetcher does not run far enough ahead of such a walk.
@@ -548,12 +536,9 @@ __attribute__((always_inline)) inline void sweep_columns_y(const SweepSetup& S, 
     if (k >= 2 && (rows[k - 1] & kRowFlooded)) {
       for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], k - 1);
     }
-    // row k-1 is final: later passes only read it (the edge pass writes rows 0 and n-1: sweep_block)
-    if (k >= 2) fused_max_run(S, static_cast<scarp_index>(k - 1) * nx + line0, count);
   }
   if (rows[n - 2] & kRowFlooded)
     for (int w = 0; w < count; ++w) scarp_shore_node(flg, S.cel, S.un, L[w], n - 2);
-  fused_max_run(S, static_cast<scarp_index>(n - 2) * nx + line0, count);
 }
 
 // Returns the x-sweep row's kRow* bits (0 in the y-sweep, which runs its shore pass itself); `rows`: scratch of
@@ -723,15 +708,8 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
     }
     front_update(frictionless, S, L, run, nx, false, fc, fu, fv, flg, b.wide_flags.data(), b.row_bits.data());
     shore_and_edges(S, L, line_of, run, false, fc, fu, fv, flg);
-    fused_max_run(S, line0 + c, run);  // rows 0 and n-1 after the edge pass
-    fused_max_run(S, static_cast<scarp_index>(geo_.ny - 1) * nx + line0 + c, run);
     c = end;
   }
-  // Columns without a wet node (not swept): their maxima row by row (the x-sweep may have changed them)
-  if (S.hmax && std::memchr(wet, 0, static_cast<size_t>(count)))
-    for (int k = 0; k < geo_.ny; ++k)
-      for (int c = 0; c < count; ++c)
-        if (!wet[c]) fused_max_run(S, static_cast<scarp_index>(k) * nx + line0 + c, 1);
 }
 
 // Pass 0 of `count` adjacent columns from column `line0`: wet[c] = 1 if column line0+c has a wet node
@@ -754,18 +732,9 @@ void OpenMPBackend::sweep_lines(const void* setup, int line0, int count, LineScr
 }
 
 void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet) {
-  // update_max skips its pass only right after a y-sweep that took the maxima (take_max_in_next_sweep)
-  const bool take_max = max_requested_ && dir == Direction::y;
-  max_requested_ = max_fused_ = false;
   if (dir == Direction::x ? !geo_.xrun() : !geo_.yrun()) return;
   if (observer_ || timer_) return sweep_pass_by_pass(dir, forcing, line_wet);
   SweepSetup S = make_setup(dir, geo_, s_, s1_, s2_, zeta_, zeros_);
-  if (take_max) {  // the last sweep of a step: the maxima in it, each row while in cache
-    S.hmax = s_.hmax.data();
-    S.velmax = s_.velmax.data();
-    S.xvel = s_.xvel.data();
-    S.yvel = s_.yvel.data();
-  }
   S.ds_per_row = s1_per_row_;
   S.given_wet = line_wet;
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
@@ -782,7 +751,7 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
   if (!parallel) {
     for (int blk = 0; blk < nblocks; ++blk)
       sweep_lines(&S, S.first + blk * block, std::min(block, S.last - S.first - blk * block + 1), scratch_[0]);
-    return max_outside_columns(&S);
+    return;
   }
   // Each thread sweeps one contiguous range of blocks, the ranges of about equal cost as the last sweep measured
   // it: the wet part of a grid (the work) is rarely spread evenly, so equal counts of lines leave a thread
@@ -801,20 +770,6 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
         seconds[static_cast<size_t>(blk)] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       }
   }
-  max_outside_columns(&S);
-}
-
-// After a y-sweep that took the maxima (S.hmax set): those of the columns it does not sweep (the grid's first and
-// last, a block's halo), so that every node has had scarp_max_node once, as in update_max.
-void OpenMPBackend::max_outside_columns(const void* setup) {
-  const SweepSetup& S = *static_cast<const SweepSetup*>(setup);
-  if (!S.hmax) return;
-  for (int k = 0; k < geo_.ny; ++k) {
-    const scarp_index row = static_cast<scarp_index>(k) * geo_.nx;
-    fused_max_run(S, row, S.first);
-    fused_max_run(S, row + S.last + 1, geo_.nx - S.last - 1);
-  }
-  max_fused_ = true;
 }
 
 void OpenMPBackend::ensure_arrival() {
@@ -959,10 +914,6 @@ void OpenMPBackend::sweep_pass_by_pass(Direction dir, const SweepForcing& forcin
 }
 
 void OpenMPBackend::update_max() {
-  if (max_fused_) {  // the y-sweep took them (fused_max_run)
-    max_fused_ = false;
-    return;
-  }
   const scarp_index n = static_cast<scarp_index>(geo_.nx) * geo_.ny;
   const scarp_real* cel = s_.cel.data();
   const scarp_real* xv = s_.xvel.data();

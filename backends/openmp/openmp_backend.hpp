@@ -22,7 +22,6 @@ class OpenMPBackend final : public Backend {
   void read_rect(const NodeRect& r, double* values) override;
   void write_rect(const NodeRect& r, const double* values) override;
   void update_max() override;
-  void take_max_in_next_sweep() override { max_requested_ = true; }
   void update_arrival(double t, double threshold_m) override;
   void download_arrival(std::vector<double>& arrival) override;
   void upload_arrival(const std::vector<double>& arrival) override;
@@ -53,8 +52,6 @@ class OpenMPBackend final : public Backend {
   RealState s_;                     // the state, owned by the backend
   RealVector arrival_;              // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny once used
   RealVector s1_, s2_, zeta_;       // the geometry's metrics as scarp_real (s1_: one per row if s1_per_row_)
-  bool max_fused_ = false;          // the last sweep was a y-sweep that took the maxima: update_max has none left
-  bool max_requested_ = false;      // take_max_in_next_sweep was called since the last sweep
   bool s1_per_row_ = false;         // every row's x spacing is one value: s1_ holds ny values
   std::vector<unsigned char> uniform_row_;  // per row: its x spacing is one value (front_update_simd)
   RealVector zeros_;                // curvature factor of the x-sweep (none): max(nx,ny) zeros
@@ -76,7 +73,6 @@ class OpenMPBackend final : public Backend {
   void sweep_pass_by_pass(Direction dir, const SweepForcing& forcing, const unsigned char* line_wet);
   void sweep_block(const void* setup, int line0, int count, LineScratch& scratch);
   void sweep_lines(const void* setup, int line0, int count, LineScratch& scratch);
-  void max_outside_columns(const void* setup);
   void columns_wet(const scarp_real* cel, int line0, int count, unsigned char* wet) const;
 };
 

@@ -177,10 +177,7 @@ void Solver::sweep(Direction dir, const SweepForcing& f) {
 
 void Solver::step(const SweepForcing& fx, const SweepForcing& fy) {
   if (geo_.xrun()) sweep(Direction::x, fx);
-  if (geo_.yrun()) {
-    backend_->take_max_in_next_sweep();
-    sweep(Direction::y, fy);
-  }
+  if (geo_.yrun()) sweep(Direction::y, fy);
   backend_->update_max();
   host_current_ = false;
   ++steps_;

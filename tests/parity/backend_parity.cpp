@@ -112,9 +112,6 @@ class BackendParity : public ::testing::TestWithParam<std::string> {
     for (int s = 1; s <= steps; ++s) {
       for (auto* be : {ref.get(), cand.get()}) {
         be->sweep(Direction::x, fx);
-        // as Solver::step: the OpenMP reference takes the maxima in its y-sweep, the candidates (Kokkos, OpenCL)
-        // in update_max: hmax and velmax, compared below, check the one against the other
-        be->take_max_in_next_sweep();
         be->sweep(Direction::y, fy);
         be->update_max();
         be->update_arrival(s * dt, threshold);
