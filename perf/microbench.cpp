@@ -300,6 +300,7 @@ int main(int argc, char** argv) {
                                    BM_grid_sweep, name, dir)
           ->Arg(256)
           ->Arg(1024)
+          ->Arg(4096)  // the grid-size dependence (issue 11: flat cost per node from 256^2 to 4096^2)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
   benchmark::RunSpecifiedBenchmarks();

@@ -107,13 +107,14 @@ OpenMPBackend::OpenMPBackend(const SweepGeometry& geometry) : geo_(geometry.scal
     force_low_.assign(3 * longest, 0);
     force_high_.assign(3 * longest, 0);
   }
+  line_block_ = geo_.nx >= kWideFromColumns ? kWideLineBlock : kLineBlock;
   scratch_.resize(static_cast<size_t>(max_threads()));
   for (auto& b : scratch_) {
-    b.c.assign(kLineBlock * longest, 0.0);
-    b.u.assign(kLineBlock * longest, 0.0);
-    b.v.assign(kLineBlock * longest, 0.0);
-    b.flags.assign(kLineBlock * longest, 0);
-    b.wide_flags.assign(kLineBlock * longest, 0);
+    b.c.assign(line_block_ * longest, 0.0);
+    b.u.assign(line_block_ * longest, 0.0);
+    b.v.assign(line_block_ * longest, 0.0);
+    b.flags.assign(line_block_ * longest, 0);
+    b.wide_flags.assign(line_block_ * longest, 0);
     b.row_bits.assign(longest, 0);
   }
 }
@@ -310,8 +311,10 @@ __attribute__((always_inline)) inline void carry_front(const scarp_real* fc, con
   }
 }
 
-// Columns of a full y block (OpenMPBackend::kLineBlock): the common case, compiled with the count as a constant.
+// Columns of a full y block (OpenMPBackend::kLineBlock, kWideLineBlock): the common cases, compiled with the count
+// as a constant.
 constexpr int kFullBlock = 32;
+constexpr int kWideBlock = 64;
 
 // Nodes of a row taken together in the x-sweep: a chunk with no wet node after the front (land) is carried, not
 // updated; a chunk wet before the front is its own post-front state, the front rule not evaluated.
@@ -602,6 +605,8 @@ __attribute__((always_inline)) inline unsigned front_update_simd(const SweepSetu
   }
   if (count == kFullBlock)
     sweep_columns_y<kNoFriction, kSimdFront, kFullBlock>(S, L, count, nx, fc, fu, fv, flg, wf, rows);
+  else if (count == kWideBlock)
+    sweep_columns_y<kNoFriction, kSimdFront, kWideBlock>(S, L, count, nx, fc, fu, fv, flg, wf, rows);
   else
     sweep_columns_y<kNoFriction, kSimdFront, 0>(S, L, count, nx, fc, fu, fv, flg, wf, rows);
   return 0;
@@ -663,7 +668,7 @@ void shore_and_edges(const SweepSetup& S, const scarp_line* L, const int* line_o
 
 }  // namespace
 
-// All passes of a block of `count` adjacent lines (count <= kLineBlock; one row in the x-sweep), node index
+// All passes of a block of `count` adjacent lines (count <= line_block_; one row in the x-sweep), node index
 // outermost: in the y-sweep the block's columns are then read as contiguous runs of the rows. Dry lines are
 // skipped (§14.1): the y-sweep runs each run of adjacent wet columns as one block of lanes (front_update), its
 // scratch interleaving the run's columns (node k of its c-th column at k*count + c).
@@ -683,9 +688,10 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
     shore_and_edges(S, &l, &line0, 1, (bits & kRowFlooded) != 0, fc, fu, fv, flg);
     return;
   }
-  static_assert(kLineBlock == kFullBlock, "front_update_simd's constant block width is the y block's");
+  static_assert(kLineBlock == kFullBlock && kWideLineBlock == kWideBlock,
+                "front_update_simd's constant block widths are the y blocks'");
   const int nx = geo_.nx;
-  unsigned char wet[kLineBlock];
+  unsigned char wet[kWideLineBlock];
   if (S.given_wet)
     std::memcpy(wet, S.given_wet + line0, static_cast<size_t>(count));
   else
@@ -698,8 +704,8 @@ void OpenMPBackend::sweep_block(const void* setup, int line0, int count, LineScr
     int end = c + 1;
     while (end < count && wet[end]) ++end;
     const int run = end - c;
-    scarp_line L[kLineBlock];
-    int line_of[kLineBlock];
+    scarp_line L[kWideLineBlock];
+    int line_of[kWideLineBlock];
     for (int w = 0; w < run; ++w) {
       line_of[w] = line0 + c + w;
       L[w] = S.grid_line(line_of[w], geo_);
@@ -740,8 +746,8 @@ void OpenMPBackend::sweep(Direction dir, const SweepForcing& forcing, const unsi
   S.force_low = real_forcing(forcing.low, S.lines, force_low_);
   S.force_high = real_forcing(forcing.high, S.lines, force_high_);
   // Rows are contiguous: each row on its own, kRowsPerBlock of them timed together (a clock read per row was 1% of
-  // BP9's nest). Columns are strided: kLineBlock adjacent columns at a time.
-  const int block = S.along_x ? kRowsPerBlock : kLineBlock;
+  // BP9's nest). Columns are strided: line_block_ adjacent columns at a time.
+  const int block = S.along_x ? kRowsPerBlock : line_block_;
   const int nblocks = (S.last - S.first + block) / block;
   // Small grids run on one thread: waking a team costs more than the work (and far more when the cores are
   // oversubscribed, as under a parallel ctest).

@@ -32,7 +32,12 @@ class OpenMPBackend final : public Backend {
   static constexpr int kRowsPerBlock = 4;  // rows of the x-sweep timed and given to a thread together
   static constexpr int kLineBlock = 32;  // columns swept together in the y-sweep (4 cache lines of doubles per row:
                                         // longer vector loops, fewer row fetches; OK30 1 thread: 32 is 1.5x faster than 8)
-  // Scratch of one block of lines for one thread: post-front state and flag bytes, kLineBlock*max(nx, ny) each.
+  // Grids of at least kWideFromColumns columns sweep kWideLineBlock at a time: fewer, longer row fetches where a
+  // grid row is tens of kB (wet4096 +10%); narrower grids keep 32, which shares them out better between threads
+  // (OK30s, 357 columns: 64 was 5-10% slower). Only the grouping of columns changes, not a value.
+  static constexpr int kWideLineBlock = 64;
+  static constexpr int kWideFromColumns = 2048;
+  // Scratch of one block of lines for one thread: post-front state and flag bytes, line_block_*max(nx, ny) each.
   struct LineScratch {
     RealVector c, u, v;
     std::vector<unsigned char> flags;
@@ -49,6 +54,7 @@ class OpenMPBackend final : public Backend {
   using RealState = State;
 #endif
   SweepGeometry geo_;
+  int line_block_ = kLineBlock;     // columns of a y block: kLineBlock or kWideLineBlock
   RealState s_;                     // the state, owned by the backend
   RealVector arrival_;              // first-arrival time per node, s (SCARP_NOT_ARRIVED: not yet), nx*ny once used
   RealVector s1_, s2_, zeta_;       // the geometry's metrics as scarp_real (s1_: one per row if s1_per_row_)
@@ -58,7 +64,7 @@ class OpenMPBackend final : public Backend {
   RealVector force_low_, force_high_;  // float build: the sweep's forcing as scarp_real, 3*max(nx,ny) each
   std::vector<LineScratch> scratch_;  // one per OpenMP thread, allocated once
   // Per sweep direction (0: x, 1: y), the time each block of lines took in the last sweep of that direction, s
-  // (index = block number, kRowsPerBlock rows or kLineBlock columns): the next sweep gives each thread a
+  // (index = block number, kRowsPerBlock rows or line_block_ columns): the next sweep gives each thread a
   // contiguous range of blocks of about equal cost (balanced_ranges). Only the placement of work on threads
   // depends on it; each block's result does not.
   std::vector<double> block_seconds_[2];

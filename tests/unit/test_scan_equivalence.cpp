@@ -366,10 +366,10 @@ TEST(ScanEquivalence, ExhaustiveShortLinesBatched) {
 
 // The OpenMP backend's vectorised path (front and update passes with SIMD lanes along a row in the x-sweep and
 // across the adjacent columns of a block in the y-sweep; it runs where every line of a block is wet) against the
-// reference scan: widths nx = 3..21 (rows and column blocks whose interior is not a multiple of the vector width,
-// a last y block narrower than the others), rows and columns that start at unaligned addresses (odd nx: row j
-// starts at j*nx doubles; y lanes start at column 1 + 8b), rows of one spacing (spacing passed as a scalar) and
-// of varying spacing, friction on and off (manning_n_squared = +0 and -0), dry nodes inside wet lines (mirror ghosts,
+// reference scan: widths nx = 3..21 and 2085 (rows and column blocks whose interior is not a multiple of the vector
+// width, a last y block narrower than the others, the wide y blocks of grids of 2048 columns and more), rows and
+// columns that start at unaligned addresses (odd nx: row j starts at j*nx doubles; y lanes start at column 1 + 8b),
+// rows of one spacing (spacing passed as a scalar) and of varying spacing, friction on and off (manning_n_squared = +0 and -0), dry nodes inside wet lines (mirror ghosts,
 // floods, shore limiter) and supercritical flow (the two-cell branch). Every node compared bitwise.
 TEST(ScanEquivalence, VectorisedPathTailsAndOffsets) {
   SCARP_SKIP_IN_FLOAT_BUILD("asserts bitwise equality with the double-precision reference scan");
@@ -378,7 +378,12 @@ TEST(ScanEquivalence, VectorisedPathTailsAndOffsets) {
   const double min_flow_depth_m = kGround, celmin = std::sqrt(g * min_flow_depth_m);
   ref::ScanCounters cnt;
   long compared = 0;
-  for (int nx = 3; nx <= 21; ++nx) {
+  std::vector<int> widths;
+  for (int nx = 3; nx <= 21; ++nx) widths.push_back(nx);
+  // wide y blocks (OpenMPBackend::kWideFromColumns: 2048 columns and more sweep 64 at a time), the last one
+  // narrower (2085 = 32 * 64 + 37), on two threads where the test runs with them
+  widths.push_back(2085);
+  for (int nx : widths) {
     for (int ny : {3, 4, 11, 12}) {
       for (int variant = 0; variant < 4; ++variant) {
         const bool uniform = variant % 2 == 0;
