@@ -110,10 +110,13 @@ foreach(ckpt_case single sigterm nested killed errors)
   set_tests_properties(regression_checkpoint_${ckpt_case} PROPERTIES LABELS regression TIMEOUT 300)
 endforeach()
 
-# Regression: the latitude tangents of the original (host/cliffs_tan.hpp), pinned by its numbers on a 5-node case.
-add_test(NAME python_cliffs_latitude_tangent
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cliffs_latitude_tangent.py $<TARGET_FILE:scarp>)
-set_tests_properties(python_cliffs_latitude_tangent PROPERTIES LABELS regression)
+# Regression: the latitude tangents of the original (host/cliffs_tan.hpp), pinned by its numbers on a 5-node case
+# (its bits: the double build only, as the differential tests below).
+if(SCARP_REAL STREQUAL "double")
+  add_test(NAME python_cliffs_latitude_tangent
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_cliffs_latitude_tangent.py $<TARGET_FILE:scarp>)
+  set_tests_properties(python_cliffs_latitude_tangent PROPERTIES LABELS regression)
+endif()
 
 # Differential tests against the original Cliffs (label reference): random cases, every output bit for bit, and
 # the companion tools (tests/reference/differential.py). The original is built by scripts/setup into
@@ -121,7 +124,9 @@ set_tests_properties(python_cliffs_latitude_tangent PROPERTIES LABELS regression
 set(SCARP_CLIFFS_REFERENCE "${PROJECT_SOURCE_DIR}/.cliffs-reference" CACHE PATH
     "Directory of the original Cliffs programs for the differential tests")
 set(SCARP_DIFFERENTIAL_CASES 400 CACHE STRING "Random cases of the differential test in ctest")
-if(EXISTS "${SCARP_CLIFFS_REFERENCE}/cliffs")
+if(NOT SCARP_REAL STREQUAL "double")
+  # every output bit for bit with the original's double precision: not a test of the float build
+elseif(EXISTS "${SCARP_CLIFFS_REFERENCE}/cliffs")
   add_test(NAME reference_differential_cliffs
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/reference/differential.py
                    --cliffs ${SCARP_CLIFFS_REFERENCE} --scarp $<TARGET_FILE:scarp>

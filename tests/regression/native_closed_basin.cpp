@@ -151,16 +151,20 @@ TEST_F(ClosedBasin, HumpInAFlatBasinWithVerticalWalls) {
 // and readable. (Before the samples, the frame at 15 s found it.)
 TEST_F(ClosedBasin, SolutionThatBlowsUpStopsTheRunWithReadableOutputs) {
   const Outcome o = run_case(bowl, 0.3, "", "manning_n_squared = 0.01");
+#if defined(SCARP_REAL_FLOAT)
+  const std::string what = "the solution has a negative flow depth (celerity < 0)";  // float32 meets this first
+#else
+  const std::string what = "the solution is not finite";
+#endif
   EXPECT_EQ(o.exit_code, 1);
-  EXPECT_NE(o.err.find("scarp: error: case.toml: the solution is not finite at t = 12.5 s at node ("), std::string::npos)
-      << o.err;
+  EXPECT_NE(o.err.find("scarp: error: case.toml: " + what + " at t = 12.5 s at node ("), std::string::npos) << o.err;
   EXPECT_NE(o.err.find(" m) of grid 'basin': the run stopped there"), std::string::npos) << o.err;
   EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
   const std::vector<double> t = read_all(dir_ / "out/basin_frames.nc", "time");
   ASSERT_EQ(t.size(), 3u);  // 0, 5 and 10 s, the frames before it
   EXPECT_EQ(t.back(), 10.0);
   EXPECT_EQ(read_all(dir_ / "out/basin_maxima.nc", "max_elevation").size(), static_cast<size_t>(kN * kN));
-  EXPECT_NE(slurp(dir_ / "out/log.txt").find("error: case.toml: the solution is not finite"), std::string::npos);
+  EXPECT_NE(slurp(dir_ / "out/log.txt").find("error: case.toml: " + what), std::string::npos);
 }
 
 }  // namespace

@@ -92,8 +92,14 @@ TEST_F(FaultSource, KinematicRuptureRaisesTheSurfaceOverItsRiseTime) {
   const size_t n = 121 * 81;
   ASSERT_EQ(eta.size(), 5 * n);
   auto peak = [&](int frame) { return *std::max_element(eta.begin() + frame * n, eta.begin() + (frame + 1) * n); };
-  EXPECT_EQ(peak(0), 0.0);  // before the rupture
-  EXPECT_EQ(peak(1), 0.0);  // at its start
+  // still water: eta = c*c/g - d is 0 in the double build's frames; float32 celerities leave up to ~1e-3 m
+#if defined(SCARP_REAL_FLOAT)
+  const double still = 1e-3;
+#else
+  const double still = 0.0;
+#endif
+  EXPECT_LE(std::fabs(peak(0)), still);  // before the rupture
+  EXPECT_LE(std::fabs(peak(1)), still);  // at its start
   EXPECT_GT(peak(2), 0.3);  // half way up
   EXPECT_GT(peak(3), peak(2));
   write_text(dir_ / "deform.toml", basin_case(kFault));
